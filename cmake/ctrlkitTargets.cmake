@@ -1,0 +1,84 @@
+# Helpers for ctrlkit's own tests, examples and benchmarks (warnings are PRIVATE to them).
+
+set(CTRLKIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
+
+# ctrlkit_add_test_suite(<module> SOURCES <files...> [SIMULATION])
+# One GoogleTest executable per module, ctrlkit_<module>_tests. SIMULATION links ctrlkit::simulation;
+# such a suite is skipped (with a message) when SUNDIALS was not found.
+function(ctrlkit_add_test_suite module)
+  cmake_parse_arguments(ARG "SIMULATION" "" "SOURCES" ${ARGN})
+  set(lib ctrlkit::ctrlkit)
+  if(ARG_SIMULATION)
+    if(NOT TARGET ctrlkit::simulation)
+      message(STATUS "ctrlkit: test suite '${module}' needs SUNDIALS; skipped")
+      return()
+    endif()
+    set(lib ctrlkit::simulation)
+  endif()
+  set(exe ctrlkit_${module}_tests)
+  add_executable(${exe} ${ARG_SOURCES})
+  target_link_libraries(${exe} PRIVATE ${lib} GTest::gtest_main)
+  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_options(${exe} PRIVATE ${CTRLKIT_WARNINGS})
+  target_compile_definitions(${exe} PRIVATE CTRLKIT_DATA_DIR="${CTRLKIT_DATA_DIR}"
+                                            CTRLKIT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+  gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+endfunction()
+
+# ctrlkit_add_example(<name> SOURCES <files...> [SIMULATION] [DEMO] [ARGS <args...>])
+# An example program, registered as the test example.<name> run with ARGS (it returns non-zero when
+# its own sanity check fails). SIMULATION examples are built only when ctrlkit::simulation exists.
+# DEMO marks the program that `cmake --workflow --preset demo` runs.
+function(ctrlkit_add_example name)
+  cmake_parse_arguments(ARG "SIMULATION;DEMO" "" "SOURCES;ARGS" ${ARGN})
+  set(lib ctrlkit::ctrlkit)
+  if(ARG_SIMULATION)
+    if(NOT TARGET ctrlkit::simulation)
+      message(STATUS "ctrlkit: example '${name}' needs SUNDIALS; skipped")
+      return()
+    endif()
+    set(lib ctrlkit::simulation)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${lib})
+  target_compile_options(${name} PRIVATE ${CTRLKIT_WARNINGS})
+  target_compile_definitions(${name} PRIVATE CTRLKIT_DATA_DIR="${CTRLKIT_DATA_DIR}"
+                                             CTRLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME example.${name} COMMAND ${name} ${ARG_ARGS}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set(labels example)
+  if(ARG_DEMO)
+    list(APPEND labels demo)
+  endif()
+  set_tests_properties(example.${name} PROPERTIES LABELS "${labels}")
+endfunction()
+
+# ctrlkit_add_benchmark(<name> SOURCES <files...> [SIMULATION]): a Google Benchmark program (not a test).
+function(ctrlkit_add_benchmark name)
+  cmake_parse_arguments(ARG "SIMULATION" "" "SOURCES" ${ARGN})
+  set(lib ctrlkit::ctrlkit)
+  if(ARG_SIMULATION)
+    if(NOT TARGET ctrlkit::simulation)
+      return()
+    endif()
+    set(lib ctrlkit::simulation)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${lib} benchmark::benchmark)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_options(${name} PRIVATE ${CTRLKIT_WARNINGS})
+  target_compile_definitions(${name} PRIVATE CTRLKIT_DATA_DIR="${CTRLKIT_DATA_DIR}"
+                                             CTRLKIT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+endfunction()
+
+# Every sub-folder with a CMakeLists.txt is a module: each module owns its folder, so modules never
+# edit a shared list.
+function(ctrlkit_add_module_folders)
+  file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT children)
+  foreach(child IN LISTS children)
+    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+      add_subdirectory(${child})
+    endif()
+  endforeach()
+endfunction()

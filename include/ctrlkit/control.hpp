@@ -1,0 +1,7 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// Umbrella of the control module.
+
+#include <ctrlkit/core.hpp>

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// ctrlkit's exceptions and the precondition / invariant macros.
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace ctrlkit {
+
+/// Thrown when a caller breaks a documented precondition (bad size, non-finite data, bad option).
+/// The message names the function, what was expected and what came.
+class invalid_argument : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Thrown only where a status cannot be returned (constructors, CVODE set-up failures).
+class numerical_error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+namespace detail {
+
+/// Concatenates the streamable arguments into one string.
+template <class... Parts>
+[[nodiscard]] std::string concat(Parts&&... parts) {
+  std::ostringstream os;
+  (os << ... << std::forward<Parts>(parts));
+  return os.str();
+}
+
+[[noreturn]] inline void assert_fail(const char* cond, const char* msg, const char* file, int line) {
+  std::fprintf(stderr, "ctrlkit: internal assertion '%s' failed at %s:%d: %s\n", cond, file, line, msg);
+  std::abort();
+}
+
+}  // namespace detail
+}  // namespace ctrlkit
+
+/// Debug-only check of an internal invariant; aborts with a message. Define `CTRLKIT_ASSERT`
+/// before including ctrlkit to replace it.
+#ifndef CTRLKIT_ASSERT
+#ifdef NDEBUG
+#define CTRLKIT_ASSERT(cond, msg) ((void)0)
+#else
+#define CTRLKIT_ASSERT(cond, msg) \
+  ((cond) ? (void)0 : ::ctrlkit::detail::assert_fail(#cond, msg, __FILE__, __LINE__))
+#endif
+#endif
+
+/// Always-on precondition check: throws `ctrlkit::invalid_argument` whose message is
+/// `"<func>: "` followed by the remaining streamable arguments.
+#define CTRLKIT_REQUIRE(cond, func, ...)                                          \
+  do {                                                                            \
+    if (!(cond)) throw ::ctrlkit::invalid_argument(::ctrlkit::detail::concat(func, ": ", __VA_ARGS__)); \
+  } while (false)
+
+/// Always-on size check: `"<func>: <what>: expected RxC, got rxc"`.
+#define CTRLKIT_REQUIRE_SIZE(mat, expected_rows, expected_cols, func, what)                                \
+  do {                                                                                                     \
+    if ((mat).rows() != (expected_rows) || (mat).cols() != (expected_cols))                                \
+      throw ::ctrlkit::invalid_argument(::ctrlkit::detail::concat(func, ": ", what, ": expected ",          \
+                                                                  (expected_rows), "x", (expected_cols),   \
+                                                                  ", got ", (mat).rows(), "x", (mat).cols())); \
+  } while (false)
