@@ -4,6 +4,6 @@
 /// \file
 /// ctrlkit's version; a test checks it against the CMake project version.
 
-#define CTRLKIT_VERSION_MAJOR 0
-#define CTRLKIT_VERSION_MINOR 1
-#define CTRLKIT_VERSION_PATCH 0
+#define CTRLKIT_VERSION_MAJOR 0  ///< Major version: incompatible API changes.
+#define CTRLKIT_VERSION_MINOR 1  ///< Minor version: compatible additions.
+#define CTRLKIT_VERSION_PATCH 0  ///< Patch version: fixes.

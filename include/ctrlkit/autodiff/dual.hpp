@@ -42,8 +42,8 @@ class Dual {
   static_assert(N >= 1, "ctrlkit::ad::Dual needs at least one direction");
 
  public:
-  using value_type = T;
-  static constexpr int directions = N;
+  using value_type = T;                   ///< The scalar of the value and of each derivative.
+  static constexpr int directions = N;  ///< Number of derivative directions.
 
   /// Zero.
   constexpr Dual() : value_(0), deriv_{} { deriv_.fill(T(0)); }
@@ -59,12 +59,21 @@ class Dual {
   /// Seeds a variable of value `a` and unit derivative along direction `k`.
   [[nodiscard]] static constexpr Dual variable(T a, int k) { return Dual(a, k); }
 
+  /// The value (the function's value at the point).
+  ///@{
   [[nodiscard]] constexpr const T& value() const { return value_; }
   [[nodiscard]] constexpr T& value() { return value_; }
-  /// Derivative along direction `k`.
+  ///@}
+  /// Derivative along direction `k`, 0 <= k < N.
+  ///@{
   [[nodiscard]] constexpr const T& derivative(int k) const { return deriv_[static_cast<std::size_t>(k)]; }
   [[nodiscard]] constexpr T& derivative(int k) { return deriv_[static_cast<std::size_t>(k)]; }
+  ///@}
+  /// All N derivatives.
   [[nodiscard]] constexpr const std::array<T, N>& derivatives() const { return deriv_; }
+
+  /// Compound arithmetic with a dual or a constant; derivatives follow the sum, product and quotient rules.
+  ///@{
 
   constexpr Dual& operator+=(const Dual& b) {
     value_ += b.value_;
@@ -112,6 +121,7 @@ class Dual {
   constexpr Dual& operator/=(const C& c) {
     return *this *= T(1) / T(c);
   }
+  ///@}
 
  private:
   T value_;
@@ -120,6 +130,8 @@ class Dual {
 
 // ---- arithmetic -------------------------------------------------------------------------------
 
+/// Arithmetic between duals, and between a dual and a constant (`T` or an arithmetic type).
+///@{
 template <class T, int N>
 [[nodiscard]] constexpr Dual<T, N> operator+(const Dual<T, N>& a) { return a; }
 template <class T, int N>
@@ -159,7 +171,10 @@ template <class T, int N, class C>
   requires DualConstant<C, T>
 [[nodiscard]] constexpr Dual<T, N> operator/(const C& c, const Dual<T, N>& a) { return Dual<T, N>(c) /= a; }
 
-// Comparisons look at values only (pivoting and branches in generic code).
+///@}
+
+/// Comparisons look at values only (for pivoting and value-based branches in generic code).
+///@{
 template <class T, int N>
 [[nodiscard]] constexpr bool operator==(const Dual<T, N>& a, const Dual<T, N>& b) { return a.value() == b.value(); }
 template <class T, int N>
@@ -171,6 +186,9 @@ template <class T, int N, class C>
   requires DualConstant<C, T>
 [[nodiscard]] constexpr auto operator<=>(const Dual<T, N>& a, const C& c) { return a.value() <=> T(c); }
 
+///@}
+
+/// Prints `value [d0, d1, ...]`.
 template <class T, int N>
 std::ostream& operator<<(std::ostream& os, const Dual<T, N>& a) {
   os << a.value() << " [";
@@ -205,6 +223,11 @@ template <class T, int N>
 
 // ---- elementary functions (found by ADL) -------------------------------------------------------
 
+/// Elementary functions of a dual, with exact derivatives by the chain rule. They are found by
+/// argument-dependent lookup: write `using std::sin;` (or `using namespace ctrlkit::math;`) then `sin(x)`.
+/// `abs` takes the derivative from the positive side at 0; `pow(a, b)` with a dual exponent needs a > 0;
+/// `isfinite` checks the value and every derivative.
+///@{
 template <class T, int N>
 [[nodiscard]] Dual<T, N> sin(const Dual<T, N>& a) {
   using std::cos, std::sin;
@@ -334,6 +357,8 @@ template <class T, int N>
 [[nodiscard]] constexpr const Dual<T, N>& real(const Dual<T, N>& a) { return a; }
 template <class T, int N>
 [[nodiscard]] constexpr Dual<T, N> imag(const Dual<T, N>&) { return Dual<T, N>(0); }
+
+///@}
 
 }  // namespace ctrlkit::ad
 
