@@ -5,3 +5,6 @@
 /// Umbrella of the automatic differentiation module.
 
 #include <ctrlkit/autodiff/dual.hpp>
+#include <ctrlkit/autodiff/taylor.hpp>
+#include <ctrlkit/autodiff/lie_derivative.hpp>
+#include <ctrlkit/autodiff/lie_bracket.hpp>
