@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <Eigen/Dense>
+
+#include <ctrlkit/autodiff.hpp>
+#include <ctrlkit/control.hpp>
+#include <ctrlkit/models.hpp>
+
+#include "autodiff/lie_test_models.hpp"
+#include "support/test_support.hpp"
+
+namespace {
+
+namespace ad = ctrlkit::ad;
+namespace control = ctrlkit::control;
+namespace tol = ctrlkit::testing::tol;
+using ctrlkit::Status;
+using ctrlkit::Vector;
+
+TEST(RelativeDegree, AtanSystemHasRelativeDegreeTwo) {
+  const ctrlkit::models::AtanSystem sys;
+  for (const double x2 : {-3.0, 0.0, 0.5}) {
+    const auto r = control::relative_degree(sys, Vector<double, 2>(1.0, x2));
+    EXPECT_EQ(r.status, Status::success) << r.message;
+    EXPECT_EQ(r.degrees(0), 2);
+    EXPECT_EQ(r.total, 2);
+    EXPECT_NEAR(r.decoupling_conditioning, 1.0, tol::exact);  // 1x1 A: sigma_min = sigma_max
+  }
+}
+
+TEST(RelativeDegree, FlexibleJointIsFullyLinearisable) {
+  const ctrlkit::models::FlexibleJoint robot;
+  const Vector<double, 4> x(0.3, 0.1, -0.2, 0.5);
+  const auto r = control::relative_degree(robot, x);
+  EXPECT_EQ(r.status, Status::success) << r.message;
+  EXPECT_EQ(r.degrees(0), 4);
+  EXPECT_EQ(r.total, 4);  // = n: no zero dynamics
+}
+
+TEST(RelativeDegree, MimoModelHasDegreesOneAndTwo) {
+  const ctrlkit::testing::MimoOneTwo sys;
+  const Vector<double, 3> x(0.2, 0.9, -1.1);
+  const auto r = control::relative_degree(sys, x);
+  EXPECT_EQ(r.status, Status::success) << r.message;
+  EXPECT_EQ(r.degrees, Eigen::Vector2i(1, 2));
+  EXPECT_EQ(r.total, 3);
+  // Normal form (h1, h2, L_f h2) = (x3, x1, x2), from the hot path and from the direct call.
+  const auto D = ad::decoupling<2>(sys, x, r.degrees);
+  EXPECT_TRUE(ctrlkit::testing::near(control::normal_form(D), Eigen::Vector3d(x(2), x(0), x(1)), tol::exact));
+  EXPECT_TRUE(ctrlkit::testing::near(control::normal_form<2>(sys, x, r.degrees),
+                                     Eigen::Vector3d(x(2), x(0), x(1)), tol::exact));
+}
+
+TEST(RelativeDegree, UndefinedWhereTheInputGainVanishesOnlyAtThePoint) {
+  // L_g h = x1: relative degree 1 for x1 != 0; at x1 = 0 it vanishes but its gradient (1, 0) does not.
+  const ctrlkit::testing::VanishingGain sys;
+  const auto away = control::relative_degree(sys, Vector<double, 2>(0.5, 0.3));
+  EXPECT_EQ(away.status, Status::success);
+  EXPECT_EQ(away.degrees(0), 1);
+  const auto at = control::relative_degree(sys, Vector<double, 2>(0.0, 0.3));
+  EXPECT_EQ(at.status, Status::undefined_relative_degree);
+  EXPECT_EQ(at.degrees(0), -1);
+  EXPECT_EQ(at.output, 0);
+  EXPECT_EQ(at.order, 0);
+  EXPECT_NEAR(at.gradient_norm, 1.0, tol::exact);
+  EXPECT_NE(at.message.find("L_g L_f^0 h vanishes at x"), std::string::npos) << at.message;
+}
+
+TEST(RelativeDegree, SingularDecouplingMatrixIsReported) {
+  const ctrlkit::testing::SingularDecoupling sys;
+  const auto r = control::relative_degree(sys, Vector<double, 2>(0.1, 0.2));
+  EXPECT_EQ(r.status, Status::singular_decoupling);
+  EXPECT_EQ(r.degrees, Eigen::Vector2i(1, 1));
+  EXPECT_LE(r.decoupling_conditioning, tol::exact);
+  EXPECT_NE(r.message.find("full row rank"), std::string::npos) << r.message;
+}
+
+// x' = (0, u), y = x1 + 0 x2 with f = 0: y never sees u (L_g L_f^k h = 0 identically).
+struct Blind {
+  static constexpr int state_dim = 2, input_dim = 1, output_dim = 1;
+  template <class S>
+  Vector<S, 2> drift(const Vector<S, 2>& /*x*/) const {
+    return Vector<S, 2>(S(0), S(0));
+  }
+  template <class S>
+  ctrlkit::Matrix<S, 2, 1> input_matrix(const Vector<S, 2>& /*x*/) const {
+    return ctrlkit::Matrix<S, 2, 1>(S(0), S(1));
+  }
+  template <class S>
+  Vector<S, 1> output(const Vector<S, 2>& x) const {
+    Vector<S, 1> y;
+    y(0) = x(0);
+    return y;
+  }
+};
+
+TEST(RelativeDegree, OutputUntouchedByTheInputHasNoRelativeDegree) {
+  const auto r = control::relative_degree(Blind{}, Vector<double, 2>(0.3, 0.4));
+  EXPECT_EQ(r.status, Status::undefined_relative_degree);
+  EXPECT_EQ(r.degrees(0), -1);
+  EXPECT_NE(r.message.find("for every k < MaxOrder = 2"), std::string::npos) << r.message;
+}
+
+TEST(RelativeDegree, RejectsANonPositiveTolerance) {
+  const ctrlkit::models::AtanSystem sys;
+  try {
+    (void)control::relative_degree(sys, Vector<double, 2>(0, 0), -1.0);
+    FAIL() << "no throw";
+  } catch (const ctrlkit::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ctrlkit::control::relative_degree: tol = -1 must be positive"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
