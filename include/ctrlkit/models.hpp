@@ -5,3 +5,8 @@
 /// Umbrella of the models module: model concepts and the bundled models.
 
 #include <ctrlkit/models/concepts.hpp>
+#include <ctrlkit/models/lagrangian.hpp>
+#include <ctrlkit/models/first_order.hpp>
+#include <ctrlkit/models/biped5.hpp>
+#include <ctrlkit/models/biped5_kinematics.hpp>
+#include <ctrlkit/models/two_link_arm.hpp>

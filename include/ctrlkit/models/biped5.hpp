@@ -1,0 +1,201 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// The planar five-link human biped robot (FLHBR) in closed form: D(q) q'' + H(q, q') + G(q) = tau,
+/// Appendix A of the biped paper as corrected by an independent derivation (see docs/biped-model.md).
+
+#include <Eigen/Core>
+
+#include <ctrlkit/core/concepts.hpp>
+#include <ctrlkit/core/math.hpp>
+#include <ctrlkit/core/types.hpp>
+#include <ctrlkit/models/concepts.hpp>
+
+namespace ctrlkit::models {
+
+/// Physical parameters of the five-link biped, in SI units; the defaults are the paper's values
+/// (Section 2 and Appendix A). Link 1: stance shank, 2: stance thigh, 3: torso, 4: swing thigh,
+/// 5: swing shank. `d_i` is the distance of link i's centre of mass from its lower joint (so links
+/// 4 and 5, which hang below the hip, have theirs at `l_i − d_i` from their upper joint).
+struct Biped5Params {
+  double m1 = 4.55, m2 = 7.63, m3 = 49.0, m4 = 7.63, m5 = 4.55;  ///< link masses [kg]
+  /// Link lengths [m]. The paper gives no torso length `l3`; it enters neither the dynamics nor the
+  /// centre-of-mass positions, only the drawn head point of the kinematics (default 2 `d3`).
+  double l1 = 0.502, l2 = 0.431, l3 = 0.56, l4 = 0.431, l5 = 0.502;
+  double d1 = 0.247, d2 = 0.247, d3 = 0.280, d4 = 0.247, d5 = 0.247;  ///< centre-of-mass distances [m]
+  double i1 = 0.105, i2 = 0.089, i3 = 2.350, i4 = 0.089, i5 = 0.105;  ///< inertias about the c.o.m. [kg m²]
+  double g = 9.8;                                                       ///< gravity [m/s²]
+};
+
+/// The constant coefficients of the closed form: `D_ii = dii`, `D_ij = aij cos(θi ∓ θj)`,
+/// `G_i = gi sin θi` (Appendix A, (A12)–(A16), (A24)–(A72)).
+struct Biped5Coefficients {
+  double d11 = 0, d22 = 0, d33 = 0, d44 = 0, d55 = 0;  ///< constant diagonal of D [kg m²]
+  double a12 = 0, a13 = 0, a14 = 0, a15 = 0;           ///< off-diagonal amplitudes, row 1 [kg m²]
+  double a23 = 0, a24 = 0, a25 = 0, a45 = 0;           ///< off-diagonal amplitudes, rows 2, 4 [kg m²]
+  double g1 = 0, g2 = 0, g3 = 0, g4 = 0, g5 = 0;       ///< gravity amplitudes [N m]
+
+  /// The coefficients of the biped with parameters `p`.
+  [[nodiscard]] static constexpr Biped5Coefficients from(const Biped5Params& p) {
+    const double l4c = p.l4 - p.d4, l5c = p.l5 - p.d5;  // c.o.m. of links 4, 5 below their upper joint
+    Biped5Coefficients c{};
+    c.d11 = p.i1 + p.m1 * p.d1 * p.d1 + (p.m2 + p.m3 + p.m4 + p.m5) * p.l1 * p.l1;  // (A24)
+    c.d22 = p.i2 + p.m2 * p.d2 * p.d2 + (p.m3 + p.m4 + p.m5) * p.l2 * p.l2;          // (A36)
+    c.d33 = p.i3 + p.m3 * p.d3 * p.d3;                                                // (A48)
+    c.d44 = p.i4 + p.m4 * l4c * l4c + p.m5 * p.l4 * p.l4;                             // (A60)
+    c.d55 = p.i5 + p.m5 * l5c * l5c;                                                  // (A72)
+    c.a12 = p.m2 * p.d2 * p.l1 + (p.m3 + p.m4 + p.m5) * p.l1 * p.l2;                  // (A25)
+    c.a13 = p.m3 * p.l1 * p.d3;                                                       // (A26)
+    c.a14 = p.m4 * p.l1 * l4c + p.m5 * p.l1 * p.l4;                                   // (A27)
+    c.a15 = p.m5 * p.l1 * l5c;                                                        // (A28)
+    c.a23 = p.m3 * p.l2 * p.d3;                                                       // (A37)
+    c.a24 = p.m4 * p.l2 * l4c + p.m5 * p.l2 * p.l4;                                   // (A38)
+    c.a25 = p.m5 * p.l2 * l5c;                                                        // (A39)
+    c.a45 = p.m5 * p.l4 * l5c;                                                        // (A61)
+    c.g1 = -p.g * (p.m1 * p.d1 + (p.m2 + p.m3 + p.m4 + p.m5) * p.l1);                // (A12)
+    c.g2 = -p.g * (p.m2 * p.d2 + (p.m3 + p.m4 + p.m5) * p.l2);                        // (A13)
+    c.g3 = -p.g * p.m3 * p.d3;                                                        // (A14)
+    c.g4 = p.g * (p.m4 * l4c + p.m5 * p.l4);                                          // (A15)
+    c.g5 = p.g * p.m5 * l5c;                                                          // (A16)
+    return c;
+  }
+};
+
+namespace detail {
+/// sin/cos of the link angles and of the eight angle combinations the closed form uses, by the
+/// addition theorems (five sin/cos pairs instead of thirteen).
+template <class S>
+struct Biped5Trig {
+  S s[5], c[5];
+  S c12, s12, c13, s13, c23, s23, c14, s14, c15, s15, c24, s24, c25, s25, c45, s45;
+  explicit Biped5Trig(const Vector<S, 5>& q) {
+    using math::cos, math::sin;
+    for (int i = 0; i < 5; ++i) {
+      s[i] = sin(q(i));
+      c[i] = cos(q(i));
+    }
+    // differences θi − θj for the pairs within {1, 2, 3} and (4, 5); sums θi + θj across the hip
+    c12 = c[0] * c[1] + s[0] * s[1], s12 = s[0] * c[1] - c[0] * s[1];
+    c13 = c[0] * c[2] + s[0] * s[2], s13 = s[0] * c[2] - c[0] * s[2];
+    c23 = c[1] * c[2] + s[1] * s[2], s23 = s[1] * c[2] - c[1] * s[2];
+    c45 = c[3] * c[4] + s[3] * s[4], s45 = s[3] * c[4] - c[3] * s[4];
+    c14 = c[0] * c[3] - s[0] * s[3], s14 = s[0] * c[3] + c[0] * s[3];
+    c15 = c[0] * c[4] - s[0] * s[4], s15 = s[0] * c[4] + c[0] * s[4];
+    c24 = c[1] * c[3] - s[1] * s[3], s24 = s[1] * c[3] + c[1] * s[3];
+    c25 = c[1] * c[4] - s[1] * s[4], s25 = s[1] * c[4] + c[1] * s[4];
+  }
+};
+}  // namespace detail
+
+/// Five-link planar biped (FLHBR), paper Appendix A, in closed form:
+/// \f[ D(q) q'' + H(q, q') + G(q) = \tau. \f]
+/// q = (θ1, …, θ5) are absolute link angles [rad]: links 1–3 from the upward vertical, links 4–5
+/// (swing leg, hanging below the hip) from the downward vertical, all positive towards +x.
+/// u = tau, the five generalized torques [N·m] (B = I). Satisfies `LagrangianModel`; the
+/// first-order form is `FirstOrder<Biped5>` (first_order.hpp).
+class Biped5 {
+ public:
+  /// Number of generalized coordinates.
+  static constexpr int dof = 5;
+  /// Number of inputs (torques).
+  static constexpr int input_dim = 5;
+
+  /// The biped with parameters `p` (default: the paper's values).
+  explicit Biped5(const Biped5Params& p = {}) : params_(p), coeff_(Biped5Coefficients::from(p)) {}
+
+  /// The parameters.
+  [[nodiscard]] const Biped5Params& params() const { return params_; }
+  /// The constant coefficients of the closed form.
+  [[nodiscard]] const Biped5Coefficients& coefficients() const { return coeff_; }
+
+  /// Mass matrix D(q), (A24)–(A72) and (A78): symmetric positive definite, D34 = D35 = 0.
+  template <Scalar S>
+  [[nodiscard]] Matrix<S, dof, dof> mass_matrix(const Vector<S, dof>& q) const {
+    return mass_matrix_from(detail::Biped5Trig<S>(q));
+  }
+
+  /// The coefficients H_ijj = ∂D_ij/∂θj of (A29)–(A76), as a matrix (row i, column j; zero
+  /// diagonal). The full Coriolis/centrifugal vector is H_i = Σ_j H_ijj θj'² exactly: the cross
+  /// products θi' θj' cancel because D_ij depends on θi and θj only and D_ii is constant.
+  template <Scalar S>
+  [[nodiscard]] Matrix<S, dof, dof> velocity_coefficients(const Vector<S, dof>& q) const {
+    return velocity_coefficients_from(detail::Biped5Trig<S>(q));
+  }
+
+  /// Coriolis and centrifugal terms H(q, q'), (A79)–(A84) with the (A84) typo corrected
+  /// (H5 uses H522 for θ2'²).
+  template <Scalar S>
+  [[nodiscard]] Vector<S, dof> velocity_terms(const Vector<S, dof>& q, const Vector<S, dof>& qd) const {
+    return velocity_terms_from(detail::Biped5Trig<S>(q), qd);
+  }
+
+  /// Gravity terms G(q) = ∂V/∂q, (A12)–(A16).
+  template <Scalar S>
+  [[nodiscard]] Vector<S, dof> gravity(const Vector<S, dof>& q) const {
+    return gravity_from(detail::Biped5Trig<S>(q));
+  }
+
+  /// H(q, q') + G(q).
+  template <Scalar S>
+  [[nodiscard]] Vector<S, dof> bias_forces(const Vector<S, dof>& q, const Vector<S, dof>& qd) const {
+    const detail::Biped5Trig<S> t(q);
+    return velocity_terms_from(t, qd) + gravity_from(t);
+  }
+
+  /// The input map: the identity (each torque acts on its own coordinate).
+  [[nodiscard]] Matrix<double, dof, input_dim> input_map() const {
+    return Matrix<double, dof, input_dim>::Identity();
+  }
+
+ private:
+  template <class S>
+  Matrix<S, dof, dof> mass_matrix_from(const detail::Biped5Trig<S>& t) const {
+    const Biped5Coefficients& k = coeff_;
+    Matrix<S, dof, dof> D;
+    const S d12 = k.a12 * t.c12, d13 = k.a13 * t.c13, d14 = k.a14 * t.c14, d15 = k.a15 * t.c15;
+    const S d23 = k.a23 * t.c23, d24 = k.a24 * t.c24, d25 = k.a25 * t.c25, d45 = k.a45 * t.c45;
+    const S z(0);
+    D << S(k.d11), d12, d13, d14, d15,  //
+        d12, S(k.d22), d23, d24, d25,   //
+        d13, d23, S(k.d33), z, z,       //
+        d14, d24, z, S(k.d44), d45,     //
+        d15, d25, z, d45, S(k.d55);
+    return D;
+  }
+
+  template <class S>
+  Matrix<S, dof, dof> velocity_coefficients_from(const detail::Biped5Trig<S>& t) const {
+    const Biped5Coefficients& k = coeff_;
+    // ∂/∂θj of aij cos(θi − θj) is +aij sin(θi − θj), of aij cos(θi + θj) is −aij sin(θi + θj).
+    const S h12 = k.a12 * t.s12, h13 = k.a13 * t.s13, h23 = k.a23 * t.s23, h45 = k.a45 * t.s45;
+    const S h14 = -k.a14 * t.s14, h15 = -k.a15 * t.s15, h24 = -k.a24 * t.s24, h25 = -k.a25 * t.s25;
+    const S z(0);
+    Matrix<S, dof, dof> H;
+    H << z, h12, h13, h14, h15,  // (A29)–(A32)
+        -h12, z, h23, h24, h25,  // (A40)–(A43)
+        -h13, -h23, z, z, z,     // (A51)–(A54)
+        h14, h24, z, z, h45,     // (A62)–(A65)
+        h15, h25, z, -h45, z;    // (A73)–(A76)
+    return H;
+  }
+
+  template <class S>
+  Vector<S, dof> velocity_terms_from(const detail::Biped5Trig<S>& t, const Vector<S, dof>& qd) const {
+    const Vector<S, dof> w = qd.cwiseProduct(qd);
+    return velocity_coefficients_from(t) * w;
+  }
+
+  template <class S>
+  Vector<S, dof> gravity_from(const detail::Biped5Trig<S>& t) const {
+    const Biped5Coefficients& k = coeff_;
+    Vector<S, dof> G;
+    G << k.g1 * t.s[0], k.g2 * t.s[1], k.g3 * t.s[2], k.g4 * t.s[3], k.g5 * t.s[4];
+    return G;
+  }
+
+  Biped5Params params_;
+  Biped5Coefficients coeff_;
+};
+
+}  // namespace ctrlkit::models
