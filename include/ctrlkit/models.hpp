@@ -7,3 +7,8 @@
 #include <ctrlkit/models/concepts.hpp>
 #include <ctrlkit/models/atan_system.hpp>
 #include <ctrlkit/models/flexible_joint.hpp>
+#include <ctrlkit/models/lagrangian.hpp>
+#include <ctrlkit/models/first_order.hpp>
+#include <ctrlkit/models/biped5.hpp>
+#include <ctrlkit/models/biped5_kinematics.hpp>
+#include <ctrlkit/models/two_link_arm.hpp>
