@@ -5,3 +5,5 @@
 /// Umbrella of the analysis module.
 
 #include <ctrlkit/core.hpp>
+#include <ctrlkit/analysis/lyapunov.hpp>
+#include <ctrlkit/analysis/stability.hpp>
