@@ -7,3 +7,4 @@
 #include <ctrlkit/core.hpp>
 #include <ctrlkit/analysis/lyapunov.hpp>
 #include <ctrlkit/analysis/stability.hpp>
+#include <ctrlkit/analysis/transient_metrics.hpp>
