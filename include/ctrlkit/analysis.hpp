@@ -5,3 +5,6 @@
 /// Umbrella of the analysis module.
 
 #include <ctrlkit/core.hpp>
+#include <ctrlkit/analysis/lyapunov.hpp>
+#include <ctrlkit/analysis/stability.hpp>
+#include <ctrlkit/analysis/transient_metrics.hpp>
