@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// The eps-scaled feedback-linearizing tracking controller of the paper, (82)-(87), for any square
+/// input-affine model with a well-defined vector relative degree.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
+#include <Eigen/Dense>
+
+#include <ctrlkit/autodiff/lie_derivative.hpp>
+#include <ctrlkit/control/reference.hpp>
+#include <ctrlkit/control/tracking_gains.hpp>
+#include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/status.hpp>
+#include <ctrlkit/core/types.hpp>
+
+namespace ctrlkit::control {
+
+/// What the controller does where the decoupling matrix A(x) is singular or too ill-conditioned.
+enum class SingularPolicy {
+  report,                ///< u = 0 and status `singular_decoupling` with x and cond(A) in the result
+  damped_least_squares,  ///< u = A^T (A A^T + lambda^2 I)^-1 (v - b): bounded, approximate tracking
+};
+
+/// Options of `FeedbackLinearization`.
+struct FeedbackLinearizationOptions {
+  /// A(x) counts as singular when its estimated 1-norm condition number exceeds this.
+  double max_condition = 1e12;
+  SingularPolicy singular_policy = SingularPolicy::report;  ///< see SingularPolicy
+  double damping = 1e-6;  ///< lambda of the damped least-squares policy (relative to |A|_1)
+  /// Actuator limits |u_j| <= u_max(j), one per input; empty (the default) means unlimited.
+  Eigen::VectorXd u_max;
+};
+
+/// One evaluation of the controller.
+template <class S, int M, int N>
+struct FeedbackLinearizationStep {
+  Vector<S, M> u;                   ///< the command sent to the plant (after saturation)
+  Vector<S, M> u_unsaturated;       ///< A(x)^-1 (-b(x) + v) before the actuator limits
+  Vector<S, M> v;                   ///< the virtual input (87)
+  Status status = Status::success;  ///< `success` or `singular_decoupling`
+  double condition = 1.0;           ///< estimated 1-norm condition number of A(x)
+  bool saturated = false;           ///< true if any entry was clipped
+  double clipped = 0.0;             ///< max_j |u_unsaturated(j) - u(j)|
+  Vector<double, N> x;              ///< the state of this evaluation (diagnostics)
+};
+
+/// u = A(x)^-1 (-b(x) + v), v_i = y_d,i^(r_i) - sum_j eps^(j-1-r_i) alpha_j^i (L_f^(j-1) h_i - y_d,i^(j-1)):
+/// the paper's (82)-(87). A, b and the L_f^k h come from `ad::decoupling` (automatic differentiation of
+/// the model). A(x) is factorised by partial-pivoting LU (never inverted).
+/// \tparam K the largest relative degree (K = 2 for mechanical models with position outputs).
+template <int K, ad::LieSystem Model, ReferenceSignal<Model::output_dim> Reference>
+class FeedbackLinearization {
+ public:
+  static constexpr int state_dim = Model::state_dim;  ///< n
+  static constexpr int input_dim = Model::input_dim;  ///< m
+  static_assert(Model::input_dim == Model::output_dim,
+                "ctrlkit::control::FeedbackLinearization needs as many outputs as inputs (a square A(x))");
+  static_assert(K >= 1 && K <= max_reference_order,
+                "ctrlkit::control::FeedbackLinearization: K out of range");
+
+  /// \param relative_degree r_i of each output (find it with `control::relative_degree`).
+  /// \param gains alpha^i of length r_i for each output, and eps.
+  /// \throws invalid_argument if sizes disagree, some r_i is outside 1..K, or a gain vector has length !=
+  /// r_i.
+  FeedbackLinearization(Model model, const Eigen::Matrix<int, Model::output_dim, 1>& relative_degree,
+                        TrackingGains gains, Reference reference, FeedbackLinearizationOptions options = {})
+      : model_(std::move(model)),
+        r_(relative_degree),
+        gains_(std::move(gains)),
+        reference_(std::move(reference)),
+        options_(std::move(options)) {
+    const char* f = "ctrlkit::control::FeedbackLinearization";
+    CTRLKIT_REQUIRE(gains_.outputs() == r_.size(), f, "gains: expected ", r_.size(), " outputs, got ",
+                    gains_.outputs());
+    for (int i = 0; i < r_.size(); ++i) {
+      CTRLKIT_REQUIRE(r_(i) >= 1 && r_(i) <= K, f, "relative_degree(", i, "): expected 1..", K, ", got ",
+                      r_(i));
+      CTRLKIT_REQUIRE(gains_.order(i) == r_(i), f, "gains for output ", i, ": expected ", r_(i),
+                      " coefficients (the relative degree), got ", gains_.order(i));
+    }
+    CTRLKIT_REQUIRE(options_.u_max.size() == 0 || options_.u_max.size() == r_.size(), f,
+                    "u_max: expected 0 or ", r_.size(), " entries, got ", options_.u_max.size());
+    CTRLKIT_REQUIRE(options_.u_max.size() == 0 || (options_.u_max.array() > 0).all(), f,
+                    "u_max: expected positive limits");
+    CTRLKIT_REQUIRE(options_.max_condition >= 1, f, "max_condition: expected >= 1, got ",
+                    options_.max_condition);
+  }
+
+  /// The controller at time t and state x, with its diagnostics. Never returns NaN for finite x:
+  /// a singular A(x) gives `status == singular_decoupling` and the policy's command.
+  /// \throws invalid_argument for a state of the wrong size or with non-finite entries.
+  template <class S>
+  [[nodiscard]] FeedbackLinearizationStep<S, input_dim, state_dim> evaluate(
+      double t, const Vector<S, state_dim>& x) const {
+    const ad::Decoupling<S, Model::output_dim, input_dim, K> d = ad::decoupling<K>(model_, x, r_);
+    const ReferenceDerivatives<Model::output_dim> ref = reference_.derivatives(t, r_.maxCoeff());
+    FeedbackLinearizationStep<S, input_dim, state_dim> step;
+    step.x = x.unaryExpr([](const S& s) { return ad::scalar_value(s); });
+    const int p = static_cast<int>(r_.size());
+    step.v.resize(p);
+    for (int i = 0; i < p; ++i) step.v(i) = gains_.template virtual_input<S>(i, d.lie.row(i), ref);
+    const Vector<S, input_dim> rhs = step.v - d.b;
+
+    const Matrix<double, input_dim, input_dim> A_value =
+        d.A.unaryExpr([](const S& s) { return ad::scalar_value(s); });
+    const Eigen::PartialPivLU<Matrix<double, input_dim, input_dim>> lu_value(A_value);
+    const double rcond = lu_value.rcond();
+    step.condition = rcond > 0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
+    if (!(step.condition <= options_.max_condition)) {
+      step.status = Status::singular_decoupling;
+      if (options_.singular_policy == SingularPolicy::report) {
+        step.u_unsaturated = Vector<S, input_dim>::Zero(p);
+        step.u = step.u_unsaturated;
+        return step;
+      }
+      const double lambda = options_.damping * A_value.cwiseAbs().colwise().sum().maxCoeff();
+      const Matrix<S, input_dim, input_dim> AAt =
+          d.A * d.A.transpose() + Matrix<S, input_dim, input_dim>::Identity(p, p) * S(lambda * lambda);
+      step.u_unsaturated = d.A.transpose() * AAt.ldlt().solve(rhs);
+    } else if constexpr (std::is_same_v<S, double>) {
+      step.u_unsaturated = lu_value.solve(rhs);
+    } else {
+      step.u_unsaturated = d.A.partialPivLu().solve(rhs);
+    }
+    saturate(step);
+    return step;
+  }
+
+  /// The command u(t, x) alone (for simulators). Where A(x) is singular this is the policy's command.
+  template <class S>
+  [[nodiscard]] Vector<S, input_dim> operator()(double t, const Vector<S, state_dim>& x) const {
+    return evaluate(t, x).u;
+  }
+
+  /// The model.
+  [[nodiscard]] const Model& model() const { return model_; }
+  /// The relative degrees used.
+  [[nodiscard]] const Eigen::Matrix<int, Model::output_dim, 1>& relative_degree() const { return r_; }
+  /// The gains and eps.
+  [[nodiscard]] const TrackingGains& gains() const { return gains_; }
+  /// The reference.
+  [[nodiscard]] const Reference& reference() const { return reference_; }
+  /// The options.
+  [[nodiscard]] const FeedbackLinearizationOptions& options() const { return options_; }
+
+ private:
+  template <class S>
+  void saturate(FeedbackLinearizationStep<S, input_dim, state_dim>& step) const {
+    step.u = step.u_unsaturated;
+    if (options_.u_max.size() == 0) return;
+    for (int j = 0; j < step.u.size(); ++j) {
+      const double limit = options_.u_max(j);
+      const double value = ad::scalar_value(step.u(j));
+      if (std::abs(value) > limit) {
+        step.u(j) = S(value > 0 ? limit : -limit);  // clipped: the derivative of a saturated input is zero
+        step.saturated = true;
+        step.clipped = std::max(step.clipped, std::abs(value) - limit);
+      }
+    }
+  }
+
+  Model model_;
+  Eigen::Matrix<int, Model::output_dim, 1> r_;
+  TrackingGains gains_;
+  Reference reference_;
+  FeedbackLinearizationOptions options_;
+};
+
+}  // namespace ctrlkit::control
