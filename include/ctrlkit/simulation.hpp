@@ -1,0 +1,9 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// Umbrella of the simulation module (needs SUNDIALS CVODE: link `ctrlkit::simulation`).
+
+#include <ctrlkit/simulation/cvode.hpp>
+#include <ctrlkit/simulation/options.hpp>
+#include <ctrlkit/simulation/trajectory.hpp>

@@ -1,0 +1,454 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// A generic ODE integrator `x' = F(t, x)` on SUNDIALS CVODE, with Newton Jacobians by forward-mode
+/// automatic differentiation. This module is the only code in ctrlkit that includes SUNDIALS.
+
+#include <concepts>
+#include <exception>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+#include <Eigen/Core>
+
+#include <ctrlkit/autodiff/dual.hpp>
+#include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/status.hpp>
+#include <ctrlkit/core/types.hpp>
+#include <ctrlkit/simulation/detail/sundials_handles.hpp>
+#include <ctrlkit/simulation/options.hpp>
+#include <ctrlkit/simulation/trajectory.hpp>
+
+namespace ctrlkit::simulation {
+
+/// A right-hand side `F(t, x)` that can be evaluated with `double` states of dimension `N`.
+template <class F, int N>
+concept OdeRhs = requires(const F& f, double t, const Vector<double, N>& x) {
+  { f(t, x) } -> std::convertible_to<Vector<double, N>>;
+};
+
+/// The AD scalar the integrator uses for the Jacobian of an `N`-state system: `ad::Dual<double, N>`
+/// (all columns in one evaluation) for a static `N`, `ad::Dual<double, 1>` (one column per
+/// evaluation) for a dynamic size.
+template <int N>
+using JacobianDual = ad::Dual<double, (N == dynamic ? 1 : N)>;
+
+/// A right-hand side that also accepts `Vector<S, N>` and returns a vector of scalar `S` (for
+/// example a generic lambda or a member template on the scalar); `S` is `JacobianDual<N>` when
+/// checking whether AD Jacobians are available. A callable that only takes `double` states does
+/// not satisfy it (its result has scalar `double`).
+template <class F, int N, class S>
+concept OdeRhsFor = requires(const F& f, double t, const Vector<S, N>& x) {
+  {f(t, x)};
+  requires std::same_as<typename std::remove_cvref_t<decltype(f(t, x))>::Scalar, S>;
+};
+
+/// True when the Jacobian of `F` can be taken by forward-mode AD.
+template <class F, int N>
+inline constexpr bool ad_differentiable = OdeRhsFor<F, N, JacobianDual<N>>;
+
+/// The Jacobian `dF/dx (t, x)` by forward-mode AD (one evaluation in `ad::Dual<double, N>` for a
+/// static N, n evaluations in `ad::Dual<double, 1>` for a dynamic size).
+/// \param f right-hand side satisfying `OdeRhsFor<F, N, JacobianDual<N>>`.
+/// \return the n x n Jacobian.
+template <int N, class F>
+requires OdeRhsFor<F, N, JacobianDual<N>>
+[[nodiscard]] Matrix<double, N, N> rhs_jacobian(const F& f, double t, const Vector<double, N>& x) {
+  using D = JacobianDual<N>;
+  const Eigen::Index n = x.size();
+  Matrix<double, N, N> J(n, n);
+  Vector<D, N> xd(n);
+  if constexpr (N != dynamic) {
+    for (int i = 0; i < N; ++i) xd(i) = D(x(i), i);
+    const Vector<D, N> fd = f(t, xd);
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) J(i, j) = fd(i).derivative(j);
+  } else {
+    for (Eigen::Index i = 0; i < n; ++i) xd(i) = D(x(i));
+    for (Eigen::Index j = 0; j < n; ++j) {
+      xd(j).derivative(0) = 1.0;
+      const Vector<D, N> fd = f(t, xd);
+      CTRLKIT_REQUIRE(fd.size() == n, "ctrlkit::simulation::rhs_jacobian", "F(t, x): expected ", n,
+                      " entries, got ", fd.size());
+      for (Eigen::Index i = 0; i < n; ++i) J(i, j) = fd(i).derivative(0);
+      xd(j).derivative(0) = 0.0;
+    }
+  }
+  return J;
+}
+
+/// An owned CVODE integrator for `x' = F(t, x)`: the SUNDIALS context, state vector, dense matrix,
+/// linear and nonlinear solvers and CVODE memory are RAII members, released on every exit path.
+/// Most users call `integrate` / `integrate_steps`; this class is for loops that restart CVODE
+/// (sampled-data control) or drive it step by step.
+///
+/// An exception thrown by `F` inside CVODE's callback is caught, CVODE is told the callback failed
+/// (it returns), and the exception is rethrown from `advance`. A non-finite `F` value is reported
+/// to CVODE as a recoverable failure (it retries with a smaller step).
+/// \tparam N state dimension (may be `dynamic`).
+/// \tparam F right-hand side satisfying `OdeRhs<F, N>`; held by value.
+template <int N, class F>
+requires OdeRhs<F, N>
+class CvodeIntegrator {
+ public:
+  /// True when the Newton Jacobian can come from AD.
+  static constexpr bool ad_capable = ad_differentiable<F, N>;
+
+  /// Sets CVODE up at `(t0, x0)`.
+  /// \throws ctrlkit::invalid_argument for a non-finite `x0`/`t0` or bad options.
+  /// \throws ctrlkit::numerical_error when SUNDIALS cannot allocate its objects.
+  CvodeIntegrator(F f, double t0, const Vector<double, N>& x0, const Options& options = {})
+      : f_(std::move(f)), n_(x0.size()), options_(options), x_(x0), work_(x0) {
+    constexpr const char* func = "ctrlkit::simulation::CvodeIntegrator";
+    CTRLKIT_REQUIRE(n_ > 0, func, "x0: expected at least one state, got 0");
+    CTRLKIT_REQUIRE(std::isfinite(t0) && x0.allFinite(), func, "t0 and x0 must be finite");
+    detail::validate(options, n_, func);
+    const auto n = static_cast<sunindextype>(n_);
+    ctx_ = detail::make_sun_context();
+    y_ = detail::checked(detail::NVectorHandle(N_VNew_Serial(n, ctx_.get())), "N_VNew_Serial");
+    load(x0);
+    mem_ = detail::checked(
+        detail::CvodeMemoryHandle(CVodeCreate(options.method == Method::bdf ? CV_BDF : CV_ADAMS, ctx_.get())),
+        "CVodeCreate");
+    void* mem = mem_.get();
+    detail::check_flag(CVodeSetErrHandlerFn(mem, &CvodeIntegrator::on_error, this), "CVodeSetErrHandlerFn");
+    detail::check_flag(CVodeInit(mem, &CvodeIntegrator::rhs, t0, y_.get()), "CVodeInit");
+    detail::check_flag(CVodeSetUserData(mem, this), "CVodeSetUserData");
+    if (options.atol_vector.size() != 0) {
+      detail::NVectorHandle atol(
+          detail::checked(detail::NVectorHandle(N_VNew_Serial(n, ctx_.get())), "N_VNew_Serial"));
+      Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(atol.get()), n_) = options.atol_vector;
+      detail::check_flag(CVodeSVtolerances(mem, options.rtol, atol.get()),
+                         "CVodeSVtolerances");  // CVODE copies it
+    } else {
+      detail::check_flag(CVodeSStolerances(mem, options.rtol, options.atol), "CVodeSStolerances");
+    }
+    detail::check_flag(CVodeSetMaxNumSteps(mem, options.max_steps), "CVodeSetMaxNumSteps");
+    if (options.initial_step > 0.0)
+      detail::check_flag(CVodeSetInitStep(mem, options.initial_step), "CVodeSetInitStep");
+    if (options.max_step > 0.0) detail::check_flag(CVodeSetMaxStep(mem, options.max_step), "CVodeSetMaxStep");
+    if (options.max_order > 0) detail::check_flag(CVodeSetMaxOrd(mem, options.max_order), "CVodeSetMaxOrd");
+    if (options.iteration == Iteration::newton) {
+      A_ = detail::checked(detail::SunMatrixHandle(SUNDenseMatrix(n, n, ctx_.get())), "SUNDenseMatrix");
+      ls_ = detail::checked(detail::SunLinearSolverHandle(SUNLinSol_Dense(y_.get(), A_.get(), ctx_.get())),
+                            "SUNLinSol_Dense");
+      detail::check_flag(CVodeSetLinearSolver(mem, ls_.get(), A_.get()), "CVodeSetLinearSolver");
+      if constexpr (ad_capable) {
+        if (options.jacobian == Jacobian::automatic) {
+          detail::check_flag(CVodeSetJacFn(mem, &CvodeIntegrator::jac), "CVodeSetJacFn");
+          jacobian_by_ad_ = true;
+        }
+      }
+    } else {
+      nls_ =
+          detail::checked(detail::SunNonlinearSolverHandle(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx_.get())),
+                          "SUNNonlinSol_FixedPoint");
+      detail::check_flag(CVodeSetNonlinearSolver(mem, nls_.get()), "CVodeSetNonlinearSolver");
+    }
+    t_ = t0;
+  }
+
+  CvodeIntegrator(const CvodeIntegrator&) = delete;  // CVODE holds a pointer to this object
+  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
+  ~CvodeIntegrator() = default;
+
+  /// Advances towards `tout`: to `tout` itself (`one_step = false`, CVODE interpolates) or by one
+  /// internal step (`one_step = true`). Never steps past `tstop`.
+  /// \return CVODE's flag (>= 0 on success; < 0 on failure, `time()` is then the time reached).
+  /// \throws whatever `F` threw during the call.
+  int advance(double tout, double tstop, bool one_step = false) {
+    CTRLKIT_REQUIRE(tout > t_ && tstop >= tout, "ctrlkit::simulation::CvodeIntegrator::advance",
+                    "need time() < tout <= tstop, got time() = ", t_, ", tout = ", tout, ", tstop = ", tstop);
+    detail::check_flag(CVodeSetStopTime(mem_.get(), tstop), "CVodeSetStopTime");
+    error_ = nullptr;
+    realtype t = t_;
+    const int flag = CVode(mem_.get(), tout, y_.get(), &t, one_step ? CV_ONE_STEP : CV_NORMAL);
+    if (error_) {
+      std::exception_ptr e = std::exchange(error_, nullptr);
+      std::rethrow_exception(e);
+    }
+    if (flag < 0) {
+      realtype tcur = t_;
+      if (CVodeGetCurrentTime(mem_.get(), &tcur) == CV_SUCCESS) t = tcur;
+      // CVODE leaves y at its last output on failure; the current internal state is the best
+      // account of where the integration stopped.
+      CVodeGetDky(mem_.get(), t, 0, y_.get());
+    }
+    t_ = t;
+    x_ = Eigen::Map<const Vector<double, N>>(N_VGetArrayPointer(y_.get()), n_);
+    return flag;
+  }
+
+  /// Restarts the integration at `(t0, x0)` (keeps options and solvers; adds the statistics so far
+  /// to the running totals).
+  void reinit(double t0, const Vector<double, N>& x0) {
+    CTRLKIT_REQUIRE_SIZE(x0, n_, 1, "ctrlkit::simulation::CvodeIntegrator::reinit", "x0");
+    CTRLKIT_REQUIRE(x0.allFinite(), "ctrlkit::simulation::CvodeIntegrator::reinit", "x0 must be finite");
+    accumulate();
+    load(x0);
+    detail::check_flag(CVodeReInit(mem_.get(), t0, y_.get()), "CVodeReInit");
+    t_ = t0;
+    x_ = x0;
+    ++totals_.restarts;
+  }
+
+  /// Current time.
+  [[nodiscard]] double time() const noexcept { return t_; }
+  /// Current state (at `time()`).
+  [[nodiscard]] const Vector<double, N>& state() const noexcept { return x_; }
+  /// Number of states.
+  [[nodiscard]] Eigen::Index size() const noexcept { return n_; }
+  /// True when the Newton Jacobian is computed by AD.
+  [[nodiscard]] bool jacobian_by_ad() const noexcept { return jacobian_by_ad_; }
+  /// The right-hand side.
+  [[nodiscard]] const F& rhs_function() const noexcept { return f_; }
+  /// The last error CVODE reported through its error handler ("" if none).
+  [[nodiscard]] const std::string& cvode_message() const noexcept { return cvode_message_; }
+
+  /// Statistics since construction (summed over restarts).
+  [[nodiscard]] Statistics statistics() const {
+    Statistics s = totals_;
+    const Statistics c = current();
+    s.steps += c.steps;
+    s.rhs_evals += c.rhs_evals;
+    s.rhs_evals_jacobian += c.rhs_evals_jacobian;
+    s.jacobian_evals += c.jacobian_evals;
+    s.linear_setups += c.linear_setups;
+    s.error_test_failures += c.error_test_failures;
+    s.nonlinear_iterations += c.nonlinear_iterations;
+    s.nonlinear_convergence_failures += c.nonlinear_convergence_failures;
+    s.last_step = c.steps > 0 ? c.last_step : totals_.last_step;
+    return s;
+  }
+
+ private:
+  void load(const Vector<double, N>& x) {
+    Eigen::Map<Vector<double, N>>(N_VGetArrayPointer(y_.get()), n_) = x;
+  }
+
+  [[nodiscard]] Statistics current() const {
+    Statistics s;
+    void* mem = mem_.get();
+    CVodeGetNumSteps(mem, &s.steps);
+    CVodeGetNumRhsEvals(mem, &s.rhs_evals);
+    CVodeGetNumErrTestFails(mem, &s.error_test_failures);
+    CVodeGetNumNonlinSolvIters(mem, &s.nonlinear_iterations);
+    CVodeGetNumNonlinSolvConvFails(mem, &s.nonlinear_convergence_failures);
+    realtype h = 0.0;
+    CVodeGetLastStep(mem, &h);
+    s.last_step = h;
+    if (options_.iteration == Iteration::newton) {
+      CVodeGetNumJacEvals(mem, &s.jacobian_evals);
+      CVodeGetNumLinRhsEvals(mem, &s.rhs_evals_jacobian);
+      CVodeGetNumLinSolvSetups(mem, &s.linear_setups);
+    }
+    return s;
+  }
+
+  void accumulate() { totals_ = statistics(); }
+
+  static int rhs(realtype t, N_Vector y, N_Vector ydot, void* user) noexcept {
+    auto* self = static_cast<CvodeIntegrator*>(user);
+    try {
+      self->work_ = Eigen::Map<const Vector<double, N>>(N_VGetArrayPointer(y), self->n_);
+      const Vector<double, N> dx = self->f_(t, self->work_);
+      CTRLKIT_REQUIRE(dx.size() == self->n_, "ctrlkit::simulation::CvodeIntegrator", "F(t, x): expected ",
+                      self->n_, " entries, got ", dx.size());
+      Eigen::Map<Vector<double, N>>(N_VGetArrayPointer(ydot), self->n_) = dx;
+      return dx.allFinite() ? 0 : 1;
+    } catch (...) {
+      self->error_ = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int jac(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user, N_Vector /*tmp1*/,
+                 N_Vector /*tmp2*/, N_Vector /*tmp3*/) noexcept {
+    auto* self = static_cast<CvodeIntegrator*>(user);
+    if constexpr (ad_capable) {
+      try {
+        self->work_ = Eigen::Map<const Vector<double, N>>(N_VGetArrayPointer(y), self->n_);
+        const Matrix<double, N, N> Jx = rhs_jacobian<N>(self->f_, t, self->work_);
+        Eigen::Map<Matrix<double, N, N>>(SUNDenseMatrix_Data(J), self->n_, self->n_) = Jx;
+        return Jx.allFinite() ? 0 : 1;
+      } catch (...) {
+        self->error_ = std::current_exception();
+        return -1;
+      }
+    } else {
+      (void)t, (void)y, (void)J, (void)self;
+      return -1;
+    }
+  }
+
+  static void on_error(int code, const char* /*module*/, const char* function, char* msg,
+                       void* user) noexcept {
+    if (code >= 0) return;  // warnings (e.g. t + h == t) are not failures
+    auto* self = static_cast<CvodeIntegrator*>(user);
+    try {
+      self->cvode_message_ = ::ctrlkit::detail::concat(function, ": ", msg);
+    } catch (...) {  // out of memory while recording a message: keep the flag only
+    }
+  }
+
+  F f_;
+  Eigen::Index n_;
+  Options options_;
+  Vector<double, N> x_;
+  Vector<double, N> work_;
+  double t_ = 0.0;
+  bool jacobian_by_ad_ = false;
+  std::exception_ptr error_;
+  std::string cvode_message_;
+  Statistics totals_;
+  // Declaration order = reverse destruction order: CVODE memory goes first, the context last.
+  detail::SunContextHandle ctx_;
+  detail::NVectorHandle y_;
+  detail::SunMatrixHandle A_;
+  detail::SunLinearSolverHandle ls_;
+  detail::SunNonlinearSolverHandle nls_;
+  detail::CvodeMemoryHandle mem_;
+};
+
+namespace detail {
+
+/// A hint for each CVODE failure a user can act on.
+[[nodiscard]] inline const char* cvode_hint(int flag) noexcept {
+  switch (flag) {
+    case CV_TOO_MUCH_WORK:
+      return "too many internal steps: raise Options::max_steps, use Method::bdf for a stiff problem, or the "
+             "solution may blow up in finite time";
+    case CV_TOO_MUCH_ACC:
+      return "the tolerances cannot be met in double precision: loosen rtol/atol";
+    case CV_ERR_FAILURE:
+      return "the error test failed repeatedly with |h| at its minimum: a singularity, a discontinuity or a "
+             "finite-time blow-up near this time";
+    case CV_CONV_FAILURE:
+      return "the Newton iteration failed repeatedly with |h| at its minimum: a singularity near this time, "
+             "a "
+             "wrong Jacobian, or a stiff problem run with functional iteration";
+    case CV_LSETUP_FAIL:
+    case CV_LSOLVE_FAIL:
+      return "the Jacobian or the Newton matrix could not be evaluated or factorized";
+    case CV_RHSFUNC_FAIL:
+    case CV_FIRST_RHSFUNC_ERR:
+    case CV_REPTD_RHSFUNC_ERR:
+    case CV_UNREC_RHSFUNC_ERR:
+      return "the right-hand side returned non-finite values repeatedly";
+    case CV_TOO_CLOSE:
+      return "the output time is too close to the initial time";
+    default:
+      return "see the CVODE documentation of this flag";
+  }
+}
+
+template <int N, class Result, class F>
+void record_failure(Result& r, const CvodeIntegrator<N, F>& cv, int flag, const char* func) {
+  r.status = Status::integration_failure;
+  r.cvode_flag = flag;
+  r.t_reached = cv.time();
+  r.message = ::ctrlkit::detail::concat(func, ": CVODE failed with ", cvode_flag_name(flag), " (", flag,
+                                        ") at t = ", cv.time(), ": ", cvode_hint(flag));
+  if (!cv.cvode_message().empty())
+    r.message += ::ctrlkit::detail::concat(" [CVODE: ", cv.cvode_message(), "]");
+}
+
+inline void validate_grid(std::span<const double> grid, const char* func) {
+  CTRLKIT_REQUIRE(grid.size() >= 2, func, "grid: expected at least 2 times, got ", grid.size());
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    CTRLKIT_REQUIRE(std::isfinite(grid[k]), func, "grid[", k, "] is not finite");
+    if (k > 0)
+      CTRLKIT_REQUIRE(grid[k] > grid[k - 1], func, "grid must increase strictly; grid[", k, "] = ", grid[k],
+                      " <= grid[", k - 1, "] = ", grid[k - 1]);
+  }
+}
+
+}  // namespace detail
+
+/// `count` equally spaced times from `t0` to `tf` (both included).
+/// \throws ctrlkit::invalid_argument if `count < 2` or `tf <= t0`.
+[[nodiscard]] inline std::vector<double> time_grid(double t0, double tf, int count) {
+  CTRLKIT_REQUIRE(count >= 2 && tf > t0, "ctrlkit::simulation::time_grid",
+                  "need count >= 2 and tf > t0, got count = ", count, ", t0 = ", t0, ", tf = ", tf);
+  std::vector<double> g(static_cast<std::size_t>(count));
+  for (int k = 0; k < count; ++k) g[static_cast<std::size_t>(k)] = t0 + (tf - t0) * k / (count - 1);
+  g.back() = tf;
+  return g;
+}
+
+/// Integrates `x' = F(t, x)` from `x(grid[0]) = x0` and returns the states at every time of `grid`.
+/// \param f right-hand side `F(t, x)`; templated on the scalar for AD Jacobians, else difference quotients.
+/// \param x0 initial state (n entries, finite).
+/// \param grid output times, strictly increasing, at least two; `grid[0]` is the initial time.
+/// \param options method, iteration, Jacobian source and tolerances (defaults: BDF, Newton, AD, 1e-3 / 1e-6).
+/// \return the samples, status and statistics (see `Trajectory` for the failure policy).
+/// \throws ctrlkit::invalid_argument for a bad grid, x0 or options; rethrows exceptions thrown by `f`.
+template <int N, class F>
+requires OdeRhs<F, N>
+[[nodiscard]] Trajectory<N> integrate(const F& f, const Vector<double, N>& x0, std::span<const double> grid,
+                                      const Options& options = {}) {
+  constexpr const char* func = "ctrlkit::simulation::integrate";
+  detail::validate_grid(grid, func);
+  CvodeIntegrator<N, const F&> cv(f, grid[0], x0, options);
+  Trajectory<N> r;
+  r.jacobian_by_ad = cv.jacobian_by_ad();
+  r.t.reserve(grid.size());
+  r.x.reserve(grid.size());
+  r.t.push_back(grid[0]);
+  r.x.push_back(x0);
+  for (std::size_t k = 1; k < grid.size(); ++k) {
+    const int flag = cv.advance(grid[k], grid.back());
+    r.cvode_flag = flag;
+    r.t.push_back(cv.time());
+    r.x.push_back(cv.state());
+    if (flag < 0) {
+      detail::record_failure(r, cv, flag, func);
+      break;
+    }
+  }
+  if (r.ok()) r.t_reached = grid.back();
+  r.stats = cv.statistics();
+  return r;
+}
+
+/// Integrates `x' = F(t, x)` from `x(t0) = x0` to `tf` and returns the state after every internal
+/// CVODE step (CVODE's own step selection: the cheapest faithful record of the solution).
+/// \return samples at `t0`, every internal step, and `tf` (CVODE stops exactly there).
+/// \throws ctrlkit::invalid_argument for `tf <= t0`, a bad x0 or options; rethrows exceptions thrown by `f`.
+template <int N, class F>
+requires OdeRhs<F, N>
+[[nodiscard]] Trajectory<N> integrate_steps(const F& f, double t0, const Vector<double, N>& x0, double tf,
+                                            const Options& options = {}) {
+  constexpr const char* func = "ctrlkit::simulation::integrate_steps";
+  CTRLKIT_REQUIRE(std::isfinite(tf) && tf > t0, func, "need a finite tf > t0, got t0 = ", t0, ", tf = ", tf);
+  CvodeIntegrator<N, const F&> cv(f, t0, x0, options);
+  Trajectory<N> r;
+  r.jacobian_by_ad = cv.jacobian_by_ad();
+  r.t.push_back(t0);
+  r.x.push_back(x0);
+  while (cv.time() < tf) {
+    const int flag = cv.advance(tf, tf, true);
+    r.cvode_flag = flag;
+    r.t.push_back(cv.time());
+    r.x.push_back(cv.state());
+    if (flag < 0) {
+      detail::record_failure(r, cv, flag, func);
+      break;
+    }
+  }
+  if (r.ok()) r.t_reached = cv.time();
+  r.stats = cv.statistics();
+  return r;
+}
+
+}  // namespace ctrlkit::simulation
