@@ -5,3 +5,4 @@
 /// Umbrella of the control module.
 
 #include <ctrlkit/core.hpp>
+#include <ctrlkit/control/pid.hpp>

@@ -7,3 +7,5 @@
 #include <ctrlkit/simulation/cvode.hpp>
 #include <ctrlkit/simulation/options.hpp>
 #include <ctrlkit/simulation/trajectory.hpp>
+#include <ctrlkit/simulation/closed_loop.hpp>
+#include <ctrlkit/simulation/sampled_data.hpp>
