@@ -107,7 +107,8 @@ S saturate(const S& v, double lo, double hi) {
 template <int M>
 class DiscretePid {
  public:
-  /// \param params gains, limits and anti-windup scheme; \param sample_time h [s].
+  /// \param params gains, limits and anti-windup scheme.
+  /// \param sample_time h [s].
   /// \throws ctrlkit::invalid_argument for bad parameters or a non-positive sample time.
   DiscretePid(const PidParameters<M>& params, double sample_time) : p_(params), h_(sample_time) {
     detail::validate_pid(params, "ctrlkit::control::DiscretePid");
@@ -116,7 +117,8 @@ class DiscretePid {
   }
 
   /// One sample: returns u_k and advances the integrator and filter states.
-  /// \param r reference r_k; \param y measurement y_k.
+  /// \param r reference r_k.
+  /// \param y measurement y_k.
   /// \throws ctrlkit::invalid_argument for non-finite r or y.
   Vector<double, M> update(const Vector<double, M>& r, const Vector<double, M>& y) {
     CTRLKIT_REQUIRE(r.allFinite() && y.allFinite(), "ctrlkit::control::DiscretePid::update",
@@ -291,8 +293,9 @@ class PidLoop {
   /// Number of controller states.
   static constexpr int state_dim = ContinuousPid<M>::state_dim;
 
-  /// \param pid the controller; \param measure `y = h(x)`, callable with `Vector<S, N>` returning `Vector<S,
-  /// M>`; \param reference `r(t)` returning `Vector<double, M>`.
+  /// \param pid the controller.
+  /// \param measure `y = h(x)`, callable with `Vector<S, N>` returning `Vector<S, M>`.
+  /// \param reference `r(t)` returning `Vector<double, M>`.
   PidLoop(ContinuousPid<M> pid, Measure measure, Reference reference)
       : pid_(std::move(pid)), measure_(std::move(measure)), reference_(std::move(reference)) {}
 

@@ -2,7 +2,7 @@
 #pragma once
 
 /// \file
-/// The continuous closed loop `x' = f(x) + g(x) u(t, x) + q(x) w(t)` integrated by CVODE, with
+/// The continuous closed loop `dx/dt = f(x) + g(x) u(t, x) + q(x) w(t)` integrated by CVODE, with
 /// static controllers `u(t, x)` and dynamic ones whose states join the ODE state.
 
 #include <concepts>
@@ -44,7 +44,7 @@ concept DisturbanceSignal = requires(const D& d, double t) {
 };
 
 /// A dynamic controller with `state_dim` internal states z, evaluated in scalar `S`:
-/// `u = output(t, x, z)` and `z' = state_derivative(t, x, z)` (for instance `control::PidLoop`).
+/// `u = output(t, x, z)` and `dz/dt = state_derivative(t, x, z)` (for instance `control::PidLoop`).
 template <class C, int N, int M, class S>
 concept DynamicControllerFor = requires(const C& c, double t, const Vector<S, N>& x,
                                         const Vector<S, C::state_dim>& z) {
@@ -137,12 +137,14 @@ ClosedLoopTrajectory<N, M> with_inputs(Trajectory<N>&& base) {
 
 }  // namespace detail
 
-/// Simulates the closed loop `x' = f(x) + g(x) u(t, x) + q(x) w(t)` (paper (3) with a state
+/// Simulates the closed loop `dx/dt = f(x) + g(x) u(t, x) + q(x) w(t)` (paper (3) with a state
 /// feedback) with CVODE on an output grid, and records `u` at every output time.
 /// \param model a `ControlAffineModel`; with a disturbance, a `DisturbedModel`.
 /// \param controller `u = c(t, x)`; a template on the scalar for AD Jacobians (else difference quotients).
 /// \param disturbance `w(t)` with `Model::disturbance_dim` entries, or `NoDisturbance{}`.
-/// \param x0 initial state; \param grid output times (`grid[0]` is t0); \param options integrator options.
+/// \param x0 initial state.
+/// \param grid output times (`grid[0]` is t0).
+/// \param options integrator options.
 /// \return states, inputs, status and statistics (failure policy: see `Trajectory`).
 /// \throws ctrlkit::invalid_argument for bad arguments; rethrows exceptions from model, controller or
 /// disturbance.
@@ -170,7 +172,13 @@ requires Controller<C, Model::state_dim, Model::input_dim>
 /// Simulates the plant together with a dynamic controller (integrator and filter states of a
 /// continuous PID, an observer, ...): the ODE state is `[x; z]`, integrated by CVODE as one system
 /// (so the Newton Jacobian covers the plant-controller coupling), and `u` is recorded.
+/// \param model a `ControlAffineModel`; with a disturbance, a `DisturbedModel`.
+/// \param controller a dynamic controller (`DynamicController`).
+/// \param disturbance `w(t)`, or `NoDisturbance{}`.
+/// \param x0 initial plant state.
 /// \param z0 initial controller state (`C::state_dim` entries).
+/// \param grid output times (`grid[0]` is t0).
+/// \param options integrator options.
 /// \return a trajectory of `[x; z]` (`state_dim + C::state_dim` entries) and `u`.
 template <ControlAffineModel Model, class C, class D = NoDisturbance>
 requires DynamicController<C, Model::state_dim, Model::input_dim>

@@ -2,7 +2,7 @@
 #pragma once
 
 /// \file
-/// A generic ODE integrator `x' = F(t, x)` on SUNDIALS CVODE, with Newton Jacobians by forward-mode
+/// A generic ODE integrator `dx/dt = F(t, x)` on SUNDIALS CVODE, with Newton Jacobians by forward-mode
 /// automatic differentiation. This module is the only code in ctrlkit that includes SUNDIALS.
 
 #include <concepts>
@@ -59,25 +59,27 @@ inline constexpr bool ad_differentiable = OdeRhsFor<F, N, JacobianDual<N>>;
 
 /// The Jacobian `dF/dx (t, x)` by forward-mode AD (one evaluation in `ad::Dual<double, N>` for a
 /// static N, n evaluations in `ad::Dual<double, 1>` for a dynamic size).
-/// \param f right-hand side satisfying `OdeRhsFor<F, N, JacobianDual<N>>`.
+/// \param rhs right-hand side satisfying `OdeRhsFor<F, N, JacobianDual<N>>`.
+/// \param t time.
+/// \param x state (n entries).
 /// \return the n x n Jacobian.
 template <int N, class F>
 requires OdeRhsFor<F, N, JacobianDual<N>>
-[[nodiscard]] Matrix<double, N, N> rhs_jacobian(const F& f, double t, const Vector<double, N>& x) {
+[[nodiscard]] Matrix<double, N, N> rhs_jacobian(const F& rhs, double t, const Vector<double, N>& x) {
   using D = JacobianDual<N>;
   const Eigen::Index n = x.size();
   Matrix<double, N, N> J(n, n);
   Vector<D, N> xd(n);
   if constexpr (N != dynamic) {
     for (int i = 0; i < N; ++i) xd(i) = D(x(i), i);
-    const Vector<D, N> fd = f(t, xd);
+    const Vector<D, N> fd = rhs(t, xd);
     for (int i = 0; i < N; ++i)
       for (int j = 0; j < N; ++j) J(i, j) = fd(i).derivative(j);
   } else {
     for (Eigen::Index i = 0; i < n; ++i) xd(i) = D(x(i));
     for (Eigen::Index j = 0; j < n; ++j) {
       xd(j).derivative(0) = 1.0;
-      const Vector<D, N> fd = f(t, xd);
+      const Vector<D, N> fd = rhs(t, xd);
       CTRLKIT_REQUIRE(fd.size() == n, "ctrlkit::simulation::rhs_jacobian", "F(t, x): expected ", n,
                       " entries, got ", fd.size());
       for (Eigen::Index i = 0; i < n; ++i) J(i, j) = fd(i).derivative(0);
@@ -87,7 +89,7 @@ requires OdeRhsFor<F, N, JacobianDual<N>>
   return J;
 }
 
-/// An owned CVODE integrator for `x' = F(t, x)`: the SUNDIALS context, state vector, dense matrix,
+/// An owned CVODE integrator for `dx/dt = F(t, x)`: the SUNDIALS context, state vector, dense matrix,
 /// linear and nonlinear solvers and CVODE memory are RAII members, released on every exit path.
 /// Most users call `integrate` / `integrate_steps`; this class is for loops that restart CVODE
 /// (sampled-data control) or drive it step by step.
@@ -158,9 +160,10 @@ class CvodeIntegrator {
     t_ = t0;
   }
 
-  CvodeIntegrator(const CvodeIntegrator&) = delete;  // CVODE holds a pointer to this object
+  /// Not copyable (nor movable): CVODE holds a pointer to this object.
+  CvodeIntegrator(const CvodeIntegrator&) = delete;
+  /// Not copy-assignable.
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
-  ~CvodeIntegrator() = default;
 
   /// Advances towards `tout`: to `tout` itself (`one_step = false`, CVODE interpolates) or by one
   /// internal step (`one_step = true`). Never steps past `tstop`.
@@ -386,20 +389,20 @@ inline void validate_grid(std::span<const double> grid, const char* func) {
   return g;
 }
 
-/// Integrates `x' = F(t, x)` from `x(grid[0]) = x0` and returns the states at every time of `grid`.
-/// \param f right-hand side `F(t, x)`; templated on the scalar for AD Jacobians, else difference quotients.
+/// Integrates `dx/dt = F(t, x)` from `x(grid[0]) = x0` and returns the states at every time of `grid`.
+/// \param rhs right-hand side `F(t, x)`; templated on the scalar for AD Jacobians, else difference quotients.
 /// \param x0 initial state (n entries, finite).
 /// \param grid output times, strictly increasing, at least two; `grid[0]` is the initial time.
 /// \param options method, iteration, Jacobian source and tolerances (defaults: BDF, Newton, AD, 1e-3 / 1e-6).
 /// \return the samples, status and statistics (see `Trajectory` for the failure policy).
-/// \throws ctrlkit::invalid_argument for a bad grid, x0 or options; rethrows exceptions thrown by `f`.
+/// \throws ctrlkit::invalid_argument for a bad grid, x0 or options; rethrows exceptions thrown by `rhs`.
 template <int N, class F>
 requires OdeRhs<F, N>
-[[nodiscard]] Trajectory<N> integrate(const F& f, const Vector<double, N>& x0, std::span<const double> grid,
+[[nodiscard]] Trajectory<N> integrate(const F& rhs, const Vector<double, N>& x0, std::span<const double> grid,
                                       const Options& options = {}) {
   constexpr const char* func = "ctrlkit::simulation::integrate";
   detail::validate_grid(grid, func);
-  CvodeIntegrator<N, const F&> cv(f, grid[0], x0, options);
+  CvodeIntegrator<N, const F&> cv(rhs, grid[0], x0, options);
   Trajectory<N> r;
   r.jacobian_by_ad = cv.jacobian_by_ad();
   r.t.reserve(grid.size());
@@ -421,17 +424,23 @@ requires OdeRhs<F, N>
   return r;
 }
 
-/// Integrates `x' = F(t, x)` from `x(t0) = x0` to `tf` and returns the state after every internal
+/// Integrates `dx/dt = F(t, x)` from `x(t0) = x0` to `tf` and returns the state after every internal
 /// CVODE step (CVODE's own step selection: the cheapest faithful record of the solution).
 /// \return samples at `t0`, every internal step, and `tf` (CVODE stops exactly there).
-/// \throws ctrlkit::invalid_argument for `tf <= t0`, a bad x0 or options; rethrows exceptions thrown by `f`.
+/// \param rhs right-hand side `F(t, x)`.
+/// \param t0 initial time.
+/// \param x0 initial state.
+/// \param tf final time (> t0).
+/// \param options integrator options.
+/// \throws ctrlkit::invalid_argument for `tf <= t0`, a bad x0 or options; rethrows exceptions thrown by
+/// `rhs`.
 template <int N, class F>
 requires OdeRhs<F, N>
-[[nodiscard]] Trajectory<N> integrate_steps(const F& f, double t0, const Vector<double, N>& x0, double tf,
+[[nodiscard]] Trajectory<N> integrate_steps(const F& rhs, double t0, const Vector<double, N>& x0, double tf,
                                             const Options& options = {}) {
   constexpr const char* func = "ctrlkit::simulation::integrate_steps";
   CTRLKIT_REQUIRE(std::isfinite(tf) && tf > t0, func, "need a finite tf > t0, got t0 = ", t0, ", tf = ", tf);
-  CvodeIntegrator<N, const F&> cv(f, t0, x0, options);
+  CvodeIntegrator<N, const F&> cv(rhs, t0, x0, options);
   Trajectory<N> r;
   r.jacobian_by_ad = cv.jacobian_by_ad();
   r.t.push_back(t0);

@@ -40,14 +40,17 @@ struct HeldInputRhs {
 
 /// Simulates a sampled-data loop: at t_k = t0 + k h the controller computes `u_k = c(t_k, x_k)`,
 /// which is held constant (zero-order hold) while CVODE integrates
-/// `x' = f(x) + g(x) u_k + q(x) w(t)` to t_{k+1}; CVODE is restarted at every sample since u jumps
+/// `dx/dt = f(x) + g(x) u_k + q(x) w(t)` to t_{k+1}; CVODE is restarted at every sample since u jumps
 /// there. The controller is called exactly once per sample, in order, so it may keep state (a
 /// `control::DiscretePid` captured by reference, an observer, a counter).
 /// \param model a `ControlAffineModel` (a `DisturbedModel` when `disturbance` is given).
 /// \param controller `u = c(t_k, x_k)`, returning `Vector<double, input_dim>`; may be mutable.
-/// \param x0 initial state; \param t0, tf time span (tf > t0); \param sample_time h > 0 (the last
-/// interval is shortened when (tf - t0) / h is not an integer).
-/// \param options integrator options; \param disturbance `w(t)`, or `NoDisturbance{}`.
+/// \param x0 initial state.
+/// \param t0 initial time.
+/// \param tf final time (> t0).
+/// \param sample_time h > 0 (the last interval is shortened when (tf - t0) / h is not an integer).
+/// \param options integrator options.
+/// \param disturbance `w(t)`, or `NoDisturbance{}`.
 /// \return the samples at every t_k and at tf, with `u[k]` the input held on [t_k, t_{k+1})
 /// (at tf: the last held input); statistics summed over the restarts.
 /// \throws ctrlkit::invalid_argument for bad arguments; rethrows exceptions from model, controller or
