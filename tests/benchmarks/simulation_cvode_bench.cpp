@@ -4,14 +4,13 @@
 // 10 states, e(0) = 0.2, e'(0) = 0, over 10 s. BDF vs Adams, AD vs difference-quotient Jacobian,
 // at the paper's tolerances (rtol 1e-3, atol 1e-6) and at rtol 1e-10 (atol 1e-12).
 // Counters: internal steps, RHS evaluations (integrator + Jacobian difference quotients),
-// Jacobian evaluations and the max-norm final-state error against the exact solution.
+// Jacobian evaluations and the max-norm final-state error against the exact (closed-form) solution.
 
 #include <cmath>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include <ctrlkit/simulation.hpp>
 
@@ -42,18 +41,21 @@ Vector<double, 10> initial_state() {
   return x0;
 }
 
-// Exact final state: [e, e', s, c] with s = sin t, c = cos t is linear, so it is exp(Z 10) z0.
+// Exact solution per copy: e = e_p + C1 exp(l1 t) + C2 exp(l2 t), with the particular solution
+// e_p = a sin t + b cos t from (c0 - 1) a - c1 b = 0.1, c1 a + (c0 - 1) b = 0, and the real roots
+// l1,2 of l^2 + c1 l + c0 fitted to e(0) = 0.2, e'(0) = 0.
 Vector<double, 10> exact_final_state() {
-  Eigen::Matrix4d Z = Eigen::Matrix4d::Zero();
-  Z(0, 1) = 1.0;
-  Z(1, 0) = -c0;
-  Z(1, 1) = -c1;
-  Z(1, 2) = 0.1;
-  Z(2, 3) = 1.0;
-  Z(3, 2) = -1.0;
-  const Eigen::Vector4d z = (Z * 10.0).exp() * Eigen::Vector4d(0.2, 0.0, 0.0, 1.0);
+  const double t = 10.0, k = c0 - 1.0;
+  const double a = 0.1 * k / (k * k + c1 * c1), b = -0.1 * c1 / (k * k + c1 * c1);
+  const double disc = std::sqrt(c1 * c1 - 4.0 * c0);
+  const double l1 = 0.5 * (-c1 + disc), l2 = 0.5 * (-c1 - disc);
+  // C1 + C2 = 0.2 - b, l1 C1 + l2 C2 = -a.
+  const double C1 = (-a - l2 * (0.2 - b)) / (l1 - l2), C2 = (0.2 - b) - C1;
+  const double e = a * std::sin(t) + b * std::cos(t) + C1 * std::exp(l1 * t) + C2 * std::exp(l2 * t);
+  const double ed =
+      a * std::cos(t) - b * std::sin(t) + C1 * l1 * std::exp(l1 * t) + C2 * l2 * std::exp(l2 * t);
   Vector<double, 10> x;
-  for (int i = 0; i < 5; ++i) x.segment<2>(2 * i) = z.head<2>();
+  for (int i = 0; i < 5; ++i) x.segment<2>(2 * i) = Eigen::Vector2d(e, ed);
   return x;
 }
 
@@ -85,21 +87,21 @@ void BM_Cvode_StiffLinear(benchmark::State& state, sim::Method m, sim::Jacobian 
 
 using M = sim::Method;
 using J = sim::Jacobian;
-BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, bdf_ad_rtol1e - 3, M::bdf, J::automatic, 1e-3, 1e-6)
+BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, bdf_ad_paper_tol, M::bdf, J::automatic, 1e-3, 1e-6)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, bdf_fd_rtol1e - 3, M::bdf, J::finite_difference, 1e-3, 1e-6)
+BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, bdf_fd_paper_tol, M::bdf, J::finite_difference, 1e-3, 1e-6)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, adams_ad_rtol1e - 3, M::adams, J::automatic, 1e-3, 1e-6)
+BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, adams_ad_paper_tol, M::adams, J::automatic, 1e-3, 1e-6)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, adams_fd_rtol1e - 3, M::adams, J::finite_difference, 1e-3, 1e-6)
+BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, adams_fd_paper_tol, M::adams, J::finite_difference, 1e-3, 1e-6)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, bdf_ad_rtol1e - 10, M::bdf, J::automatic, 1e-10, 1e-12)
+BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, bdf_ad_tight_tol, M::bdf, J::automatic, 1e-10, 1e-12)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, bdf_fd_rtol1e - 10, M::bdf, J::finite_difference, 1e-10, 1e-12)
+BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, bdf_fd_tight_tol, M::bdf, J::finite_difference, 1e-10, 1e-12)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, adams_ad_rtol1e - 10, M::adams, J::automatic, 1e-10, 1e-12)
+BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, adams_ad_tight_tol, M::adams, J::automatic, 1e-10, 1e-12)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, adams_fd_rtol1e - 10, M::adams, J::finite_difference, 1e-10, 1e-12)
+BENCHMARK_CAPTURE(BM_Cvode_StiffLinear, adams_fd_tight_tol, M::adams, J::finite_difference, 1e-10, 1e-12)
     ->Unit(benchmark::kMicrosecond);
 
 // The same system through the closed-loop API: e'' = u + 0.1 sin t with u = -c0 e - c1 e' (the
@@ -156,8 +158,8 @@ void BM_Cvode_ClosedLoop(benchmark::State& state, double rtol, double atol) {
   state.counters["jac"] = static_cast<double>(r.stats.jacobian_evals);
   state.counters["err"] = (r.x.back() - exact).cwiseAbs().maxCoeff();
 }
-BENCHMARK_CAPTURE(BM_Cvode_ClosedLoop, bdf_ad_rtol1e - 3, 1e-3, 1e-6)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Cvode_ClosedLoop, bdf_ad_rtol1e - 10, 1e-10, 1e-12)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Cvode_ClosedLoop, bdf_ad_paper_tol, 1e-3, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Cvode_ClosedLoop, bdf_ad_tight_tol, 1e-10, 1e-12)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
