@@ -6,3 +6,4 @@
 
 #include <ctrlkit/core.hpp>
 #include <ctrlkit/control/relative_degree.hpp>
+#include <ctrlkit/control/pid.hpp>
