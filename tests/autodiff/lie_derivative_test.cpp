@@ -174,10 +174,8 @@ TEST(LieDerivatives, AgreeWithCentralFiniteDifferencesOnRandomSmoothModels) {
 }
 
 TEST(LieDerivatives, DecouplingAgreesWithMixedDerivativesOnRandomModels) {
-  // Two code paths (input as a dual along the controlled flow vs duals seeded along g_j): with
-  // r_i = K the hot path equals L_g L_f^{K-1} h only if lower orders vanish identically, which
-  // RandomSmooth does not satisfy; so compare at K = 1, where A = L_g h and b = L_f h hold always,
-  // and compare the L_f^k h part at K = 3 (values do not depend on the relative degree).
+  // Two code paths (the hot path's truncated sweep vs the full dual sweep): A, b and L_f^k h agree for
+  // any r, here r = (1, 1) and r = (3, 3) on a model whose relative degree is 1.
   for (std::uint64_t seed : {4u, 5u}) {
     const RandomSmooth m = random_smooth(seed);
     auto gen = ctrlkit::testing::rng(200 + seed);
@@ -187,6 +185,7 @@ TEST(LieDerivatives, DecouplingAgreesWithMixedDerivativesOnRandomModels) {
     EXPECT_TRUE(ctrlkit::testing::near(D1.A, G.along[0], tol::exact));
     EXPECT_TRUE(ctrlkit::testing::near(D1.b, G.lie.col(1), tol::exact));
     const auto D3 = ad::decoupling<3>(m, x);
+    EXPECT_TRUE(ctrlkit::testing::near_rel(D3.A, G.along[2], tol::exact));
     EXPECT_TRUE(ctrlkit::testing::near_rel(D3.lie, G.lie.leftCols<3>(), tol::exact));
     EXPECT_TRUE(ctrlkit::testing::near_rel(D3.b, G.lie.col(3), tol::exact));
     EXPECT_GT(D3.input_leakage, 1e-3);  // r = (3, 3) is not this model's relative degree: flagged

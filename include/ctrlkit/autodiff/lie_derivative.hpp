@@ -11,9 +11,11 @@
 /// `x(t)` of `x' = f(x)` through `x(0) = x` are propagated sweep by sweep, `x_{d+1} = [f(x(t))]_d / (d+1)`,
 /// and then `L_f^k h(x) = k! [h(x(t))]_k`. Mixed derivatives carry first-order duals on top: seeding
 /// `x(0) = x + sum_j eps_j v_j(x)` gives `L_{v_j} L_f^k h` as the eps_j-derivative of `L_f^k h`.
-/// The decoupling matrix instead treats the input as a dual `u = eps` at `u = 0`: along
-/// `x' = f(x) + g(x) u`, `y_i^(r_i) = L_f^{r_i} h_i + sum_j L_{g_j} L_f^{r_i - 1} h_i u_j` exactly when
-/// `r` is the relative degree near x, so one sweep yields `b`, `A` and every `L_f^k h_i`, k < r_i.
+/// The decoupling matrix seeds `x(0) = x + sum_j eps_j g_j(x)` with `Dual<S, m>` (one dual direction
+/// per input) and needs the eps-parts only up to order `max r_i - 1`, so the last sweep runs on plain
+/// values: for relative degree 2 the cost is one `Dual<S, m>` and one `Taylor<S, 1>` evaluation of f
+/// plus one evaluation of g. (Treating u as a dual along `x' = f + g u` gives the same A and b where
+/// r is the relative degree near x, but also needs g's derivative along f; it measured about 1.5x slower.)
 ///
 /// Every function is templated on the scalar `S` of the state: `S = double`, or an AD type such as
 /// `ad::Dual<double, n>` to differentiate the results once more (closed-loop Jacobians).
@@ -68,8 +70,8 @@ struct Decoupling {
   Vector<S, P> b;              ///< b(i) = L_f^{r_i} h_i(x)
   Matrix<S, P, K> lie;         ///< lie(i, k) = L_f^k h_i(x) for k < r_i; zero for k >= r_i
   Eigen::Matrix<int, P, 1> r;  ///< the relative degrees used
-  /// max over i, k < r_i, j of |d y_i^(k) / d u_j| at u = 0, i.e. |sum_l L_f^l L_{g_j} L_f^{k-1-l} h_i|:
-  /// zero (to rounding) when r is the relative degree near x. A large value means r is wrong.
+  /// max over i, j and k < r_i - 1 of |L_{g_j} L_f^k h_i(x)|: zero (to rounding) when r is the
+  /// relative degree at x. A large value means r is wrong there.
   double input_leakage = 0.0;
 };
 
@@ -202,10 +204,9 @@ template <int K, LieSystem M, class S>
 
 /// The controller's hot path: for relative degrees r (1 <= r_i <= K), the decoupling matrix
 /// `A(i, j) = L_{g_j} L_f^{r_i-1} h_i(x)`, `b(i) = L_f^{r_i} h_i(x)` and every `L_f^k h_i(x)`, k < r_i,
-/// in one Taylor sweep of `x' = f(x) + g(x) u` with u a dual at u = 0 (see the file comment).
-/// Valid when r is the relative degree in a neighbourhood of x (`input_leakage` then vanishes);
-/// find r with `ctrlkit::control::relative_degree`. Sweep 1 uses first-order duals only (m + 1
-/// directions for f, one for g), so relative degree 2 costs about one `Dual<S, m+1>` evaluation of f.
+/// in one Taylor sweep along f from `x + sum_j eps_j g_j(x)` (see the file comment). The result is
+/// exact for any r; it is the controller's `A`, `b` when r is the relative degree at x (find it with
+/// `ctrlkit::control::relative_degree`; `input_leakage` is then zero).
 /// \tparam K the largest relative degree (choose K = max r_i; sweeps run to K).
 /// \param r relative degrees, entries in [1, K].
 /// \throws ctrlkit::invalid_argument on a size mismatch, non-finite x, or r_i outside [1, K].
@@ -225,49 +226,30 @@ template <int K, LieSystem M, class S>
   for (int i = 0; i < p; ++i)
     CTRLKIT_REQUIRE(r(i) >= 1 && r(i) <= K, func, "r(", i, ") = ", r(i), " is outside [1, K = ", K, "]");
 
-  using E = Dual<S, Mi>;  // first derivatives with respect to u at u = 0
-  std::array<Vector<E, N>, K + 1> X;
-  X[0] = x.template cast<E>();
-  const Vector<S, N> f0 = model.drift(x);
+  // Flow of x(0) = x + sum_j eps_j g_j(x) along f: the eps_j-part of L_f^k h is L_{g_j} L_f^k h. The
+  // eps-parts are needed up to order K - 1 only, so the last sweep runs on values.
+  using E = Dual<S, Mi>;
   const Matrix<S, N, Mi> g0 = model.input_matrix(x);
-  X[1] = ctrlkit::detail::seed_directions<Mi>(f0, g0);  // x_1 = f + g eps
-  if constexpr (K >= 2) {
-    // x_2 = [f(x(t)) + g(x(t)) eps]_1 / 2 = (J_f f + eps (J_f g + J_g f)) / 2 to first order in eps.
-    Matrix<S, N, Mi + 1> dirs;
-    dirs.resize(n, Mi + 1);
-    dirs.col(0) = f0;
-    dirs.template rightCols<Mi>() = g0;
-    const Vector<Dual<S, Mi + 1>, N> f1 = model.drift(ctrlkit::detail::seed_directions<Mi + 1>(x, dirs));
-    const Matrix<Dual<S, 1>, N, Mi> g1 = model.input_matrix(ctrlkit::detail::seed_directions<1>(x, f0));
-    X[2].resize(n);
-    for (int i = 0; i < n; ++i) {
-      E e(f1(i).derivative(0));
-      for (int j = 0; j < Mi; ++j) e.derivative(j) = f1(i).derivative(j + 1) + g1(i, j).derivative(0);
-      X[2](i) = 0.5 * e;
+  std::array<Vector<E, N>, K + 1> X;
+  {
+    const auto low = ctrlkit::detail::flow_coefficients<K - 1>(detail::DriftField<M>{&model},
+                                                               ctrlkit::detail::seed_directions<Mi>(x, g0));
+    for (int k = 0; k < K; ++k) X[static_cast<std::size_t>(k)] = low[static_cast<std::size_t>(k)];
+  }
+  if constexpr (K == 1) {
+    const Vector<S, N> f0 = model.drift(x);
+    X[1] = f0.template cast<E>();
+  } else {
+    std::array<Vector<S, N>, K> V;
+    for (int k = 0; k < K; ++k) {
+      V[static_cast<std::size_t>(k)].resize(n);
+      for (int i = 0; i < n; ++i)
+        V[static_cast<std::size_t>(k)](i) = X[static_cast<std::size_t>(k)](i).value();
     }
+    const Vector<Taylor<S, K - 1>, N> F = model.drift(ctrlkit::detail::taylor_vector<K - 1>(V));
+    X[K].resize(n);
+    for (int i = 0; i < n; ++i) X[K](i) = E(F(i)[K - 1] / double(K));
   }
-  // Sweeps 2..K-1: f in Taylor<E, d>; g only to zeroth order in eps (it multiplies eps), in Taylor<S, d>.
-  [&]<int... D>(std::integer_sequence<int, D...>) {
-    (
-        [&] {
-          constexpr int d = D + 2;
-          const Vector<Taylor<E, d>, N> F = model.drift(ctrlkit::detail::taylor_vector<d>(X));
-          Vector<Taylor<S, d>, N> xbar;
-          xbar.resize(n);
-          for (int i = 0; i < n; ++i)
-            for (int k = 0; k <= d; ++k) xbar(i)[k] = X[static_cast<std::size_t>(k)](i).value();
-          const Matrix<Taylor<S, d>, N, Mi> G = model.input_matrix(xbar);
-          auto& next = X[static_cast<std::size_t>(d + 1)];
-          next.resize(n);
-          for (int i = 0; i < n; ++i) {
-            E e = F(i)[d];
-            for (int j = 0; j < Mi; ++j) e.derivative(j) += G(i, j)[d];
-            next(i) = e / double(d + 1);
-          }
-        }(),
-        ...);
-  }
-  (std::make_integer_sequence<int, (K >= 3 ? K - 2 : 0)>{});
 
   const Vector<Taylor<E, K>, P> Y = model.output(ctrlkit::detail::taylor_vector<K>(X));
   Decoupling<S, P, Mi, K> out;
@@ -277,15 +259,14 @@ template <int K, LieSystem M, class S>
   out.r = r;
   double leak = 0.0;
   for (int i = 0; i < p; ++i) {
-    for (int k = 0; k < r(i); ++k) {
-      const double fk = ctrlkit::detail::factorial(k);
-      out.lie(i, k) = fk * Y(i)[k].value();
+    for (int k = 0; k < r(i); ++k) out.lie(i, k) = ctrlkit::detail::factorial(k) * Y(i)[k].value();
+    for (int k = 0; k + 1 < r(i); ++k)
       for (int j = 0; j < Mi; ++j)
-        leak = std::max(leak, std::abs(fk * ad::scalar_value(Y(i)[k].derivative(j))));
-    }
-    const double fr = ctrlkit::detail::factorial(r(i));
-    out.b(i) = fr * Y(i)[r(i)].value();
-    for (int j = 0; j < Mi; ++j) out.A(i, j) = fr * Y(i)[r(i)].derivative(j);
+        leak =
+            std::max(leak, std::abs(ctrlkit::detail::factorial(k) * ad::scalar_value(Y(i)[k].derivative(j))));
+    const double fa = ctrlkit::detail::factorial(r(i) - 1);
+    out.b(i) = fa * double(r(i)) * Y(i)[r(i)].value();
+    for (int j = 0; j < Mi; ++j) out.A(i, j) = fa * Y(i)[r(i) - 1].derivative(j);
   }
   out.input_leakage = leak;
   return out;
