@@ -119,6 +119,7 @@ struct InvolutivityResult {
 
 /// Tests whether `span{v_1..v_d}`, the columns of the matrix field `V(x)`, is involutive at x:
 /// every `[v_i, v_j](x)` must lie in the span of the `v_k(x)`.
+/// \param x the point (finite).
 /// \param V callable mapping `Vector<U, N>` to a `N x d` matrix for every scalar U.
 /// \param rank_tol relative tolerance: a singular value below `rank_tol * sigma_max` counts as zero,
 ///   and a bracket is in the span when its relative residual is at most `rank_tol`.

@@ -143,6 +143,8 @@ template <int K, LieSystem M, class S>
 
 /// Mixed Lie derivatives `L_{v_j} L_f^k h_i(x)`, k = 0..K, along the columns v_j of a matrix V
 /// evaluated at x (e.g. `model.input_matrix(x)`): `along[k](i, j) = grad(L_f^k h_i)(x) . v_j`.
+/// \param model a `LieSystem`.
+/// \param x state (size `state_dim`), finite.
 /// \param V `state_dim x D` matrix of directions (D fixed or dynamic).
 /// \throws ctrlkit::invalid_argument on a size mismatch or non-finite x.
 template <int K, LieSystem M, class S, int D>
@@ -208,6 +210,8 @@ template <int K, LieSystem M, class S>
 /// exact for any r; it is the controller's `A`, `b` when r is the relative degree at x (find it with
 /// `ctrlkit::control::relative_degree`; `input_leakage` is then zero).
 /// \tparam K the largest relative degree (choose K = max r_i; sweeps run to K).
+/// \param model a `LieSystem` with a fixed `input_dim`.
+/// \param x state (size `state_dim`), finite.
 /// \param r relative degrees, entries in [1, K].
 /// \throws ctrlkit::invalid_argument on a size mismatch, non-finite x, or r_i outside [1, K].
 template <int K, LieSystem M, class S>

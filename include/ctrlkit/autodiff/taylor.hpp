@@ -47,7 +47,7 @@ class Taylor {
   static_assert(K >= 0, "ctrlkit::ad::Taylor needs a non-negative degree");
 
  public:
-  using value_type = T;
+  using value_type = T;  ///< the coefficient type
   /// The degree K of the truncation (K + 1 coefficients).
   static constexpr int degree = K;
 
@@ -84,6 +84,8 @@ class Taylor {
   /// All coefficients `a_0..a_K`.
   [[nodiscard]] constexpr const std::array<T, K + 1>& coefficients() const { return c_; }
 
+  /// Compound arithmetic with a Taylor polynomial or a constant (`T` or an arithmetic type), modulo t^(K+1).
+  ///@{
   constexpr Taylor& operator+=(const Taylor& b) {
     for (int k = 0; k <= K; ++k) c_[k] += b.c_[k];
     return *this;
@@ -140,6 +142,8 @@ class Taylor {
 
 // ---- arithmetic -------------------------------------------------------------------------------
 
+/// Arithmetic between Taylor polynomials, and with a constant (`T` or an arithmetic type).
+///@{
 template <class T, int K>
 [[nodiscard]] constexpr Taylor<T, K> operator+(const Taylor<T, K>& a) {
   return a;
@@ -194,7 +198,10 @@ requires TaylorConstant<C, T>
   return Taylor<T, K>(c) /= a;
 }
 
-// Comparisons look at the values a_0 only (pivoting and branches in generic code).
+///@}
+
+/// Comparisons look at the values a_0 only (pivoting and branches in generic code).
+///@{
 template <class T, int K>
 [[nodiscard]] constexpr bool operator==(const Taylor<T, K>& a, const Taylor<T, K>& b) {
   return a[0] == b[0];
@@ -210,6 +217,9 @@ template <class T, int K, class C>
 requires TaylorConstant<C, T>
 [[nodiscard]] constexpr auto operator<=>(const Taylor<T, K>& a, const C& c) { return a[0] <=> T(c); }
 
+///@}
+
+/// Prints the coefficients as `{a_0, a_1, ..., a_K}`.
 template <class T, int K>
 std::ostream& operator<<(std::ostream& os, const Taylor<T, K>& a) {
   os << "{";
@@ -323,6 +333,8 @@ template <class T, int K>
   }
   return c;
 }
+/// sin(a), cos(a), sinh(a), cosh(a) from the paired recurrences s' = a' c, c' = -+ a' s.
+///@{
 template <class T, int K>
 [[nodiscard]] Taylor<T, K> sin(const Taylor<T, K>& a) {
   Taylor<T, K> s, c;
@@ -347,6 +359,7 @@ template <class T, int K>
   detail::taylor_sincos<true>(a, s, c);
   return c;
 }
+///@}
 /// tan(a): c' = a' (1 + c^2).
 template <class T, int K>
 [[nodiscard]] Taylor<T, K> tan(const Taylor<T, K>& a) {
@@ -418,17 +431,21 @@ template <class T, int K>
   }
   return c;
 }
+/// atan2 with one constant argument.
+///@{
 template <class T, int K, class C>
 requires TaylorConstant<C, T>
 [[nodiscard]] Taylor<T, K> atan2(const Taylor<T, K>& y, const C& x) { return atan2(y, Taylor<T, K>(x)); }
 template <class T, int K, class C>
 requires TaylorConstant<C, T>
 [[nodiscard]] Taylor<T, K> atan2(const C& y, const Taylor<T, K>& x) { return atan2(Taylor<T, K>(y), x); }
+///@}
 /// |a| = sign(a_0) a; at a_0 = 0 the positive branch is taken (the function is not smooth there).
 template <class T, int K>
 [[nodiscard]] Taylor<T, K> abs(const Taylor<T, K>& a) {
   return a[0] < T(0) ? -a : a;
 }
+/// a^2.
 template <class T, int K>
 [[nodiscard]] Taylor<T, K> abs2(const Taylor<T, K>& a) {
   return a * a;
@@ -484,6 +501,8 @@ template <class T, int K>
     if (!isfinite(a[k])) return false;
   return true;
 }
+/// NaN / infinity tests of the value a_0.
+///@{
 template <class T, int K>
 [[nodiscard]] bool isnan(const Taylor<T, K>& a) {
   using std::isnan;
@@ -494,7 +513,10 @@ template <class T, int K>
   using std::isinf;
   return isinf(a[0]);
 }
-// Real scalars for Eigen's generic code.
+///@}
+
+/// Real-scalar helpers for Eigen's generic code: conj(a) = real(a) = a, imag(a) = 0.
+///@{
 template <class T, int K>
 [[nodiscard]] constexpr const Taylor<T, K>& conj(const Taylor<T, K>& a) {
   return a;

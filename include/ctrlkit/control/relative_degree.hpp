@@ -50,18 +50,22 @@ inline constexpr int default_max_order = M::state_dim == Eigen::Dynamic ? 6 : M:
 /// `L_{g_j} L_f^k h_i` to vanish on a neighbourhood of x; this is tested to first order (value and
 /// gradient both at most `tol`; a function vanishing to second order at x, like x1^2, is not caught),
 /// and the decoupling matrix must have full row rank (`sigma_min > tol * sigma_max`).
-/// \tparam MaxOrder largest relative degree searched (default `state_dim`, or 6 for dynamic models).
+/// \tparam MaxOrder largest relative degree searched; 0 (the default) means `state_dim`, or 6 for
+///   models of dynamic size.
+/// \param model a `ctrlkit::ad::LieSystem`.
+/// \param x the point (size `state_dim`), finite.
 /// \param tol absolute tolerance on the Lie derivatives (their units are those of y over time^k;
 ///   scale the model so that O(1) entries are meaningful).
 /// \throws ctrlkit::invalid_argument if `tol <= 0`, x has the wrong size, or x is not finite.
-template <int MaxOrder, ad::LieSystem M>
+template <int MaxOrder = 0, ad::LieSystem M>
 [[nodiscard]] RelativeDegreeResult<M::output_dim> relative_degree(const M& model,
                                                                   const Vector<double, M::state_dim>& x,
                                                                   double tol = 1e-10) {
-  static_assert(MaxOrder >= 1, "ctrlkit::control::relative_degree: MaxOrder must be at least 1");
+  static_assert(MaxOrder >= 0, "ctrlkit::control::relative_degree: MaxOrder must be non-negative");
+  constexpr int max_order = MaxOrder == 0 ? detail::default_max_order<M> : MaxOrder;
   constexpr const char* func = "ctrlkit::control::relative_degree";
   CTRLKIT_REQUIRE(tol > 0, func, "tol = ", tol, " must be positive");
-  constexpr int K = MaxOrder - 1;
+  constexpr int K = max_order - 1;
   const auto mixed = ad::input_lie_derivatives<K>(model, x);
   const int p = ctrlkit::detail::output_size(model);
   const int n = static_cast<int>(x.size());
@@ -112,7 +116,7 @@ template <int MaxOrder, ad::LieSystem M>
         out.status = Status::undefined_relative_degree;
         out.output = i;
         out.message = ctrlkit::detail::concat(
-            "output ", i, ": L_g L_f^k h vanishes at x for every k < MaxOrder = ", MaxOrder);
+            "output ", i, ": L_g L_f^k h vanishes at x for every k < MaxOrder = ", max_order);
       }
       out.degrees(i) = -1;
     } else {
@@ -135,15 +139,6 @@ template <int MaxOrder, ad::LieSystem M>
         ") does not have full row rank: sigma_min/sigma_max = ", out.decoupling_conditioning);
   }
   return out;
-}
-
-/// `relative_degree` with MaxOrder = `state_dim` (6 for models of dynamic size).
-/// \throws ctrlkit::invalid_argument if `tol <= 0`, x has the wrong size, or x is not finite.
-template <ad::LieSystem M>
-[[nodiscard]] RelativeDegreeResult<M::output_dim> relative_degree(const M& model,
-                                                                  const Vector<double, M::state_dim>& x,
-                                                                  double tol = 1e-10) {
-  return relative_degree<detail::default_max_order<M>>(model, x, tol);
 }
 
 /// Normal-form coordinates from a decoupling sweep:
