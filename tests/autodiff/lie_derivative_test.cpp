@@ -245,6 +245,43 @@ TEST(LieDerivatives, DynamicSizeModelsGiveTheFixedSizeResults) {
                ctrlkit::invalid_argument);
 }
 
+// x' = A x + B u, y = C x: L_f^k h = C A^k x and L_g L_f^k h = C A^k B.
+struct LinearSystem {
+  static constexpr int state_dim = 3, input_dim = 1, output_dim = 1;
+  Eigen::Matrix3d A;
+  Eigen::Vector3d B;
+  Eigen::RowVector3d C;
+  template <class S>
+  Vector<S, 3> drift(const Vector<S, 3>& x) const {
+    return A.cast<S>() * x;
+  }
+  template <class S>
+  Matrix<S, 3, 1> input_matrix(const Vector<S, 3>& /*x*/) const {
+    return B.cast<S>();
+  }
+  template <class S>
+  Vector<S, 1> output(const Vector<S, 3>& x) const {
+    return C.cast<S>() * x;
+  }
+};
+
+TEST(LieDerivatives, LinearSystemToOrderSixMatchesMatrixPowers) {
+  LinearSystem sys;
+  sys.A << -0.5, 1.0, 0.2, -1.1, 0.3, 0.4, 0.6, -0.7, -0.2;
+  sys.B << 0.3, -1.0, 0.8;
+  sys.C << 1.0, 0.5, -0.4;
+  const Eigen::Vector3d x(0.9, -0.3, 1.4);
+  const auto L = ad::lie_derivatives<6>(sys, x);
+  const auto G = ad::input_lie_derivatives<6>(sys, x);
+  Eigen::Matrix3d Ak = Eigen::Matrix3d::Identity();
+  for (int k = 0; k <= 6; ++k) {
+    // |C A^k x| stays O(1) here; Taylor recurrences vs matrix products, k roundings: 10 tol::exact.
+    EXPECT_NEAR(L(0, k), (sys.C * Ak * x)(0), tol::exact * 10) << "k = " << k;
+    EXPECT_NEAR(G.along[k](0, 0), (sys.C * Ak * sys.B)(0), tol::exact * 10) << "k = " << k;
+    Ak = sys.A * Ak;
+  }
+}
+
 TEST(LieDerivatives, RejectBadArgumentsWithAMessage) {
   const FlexibleJoint robot;
   Vector<double, 4> x(0.1, 0.2, 0.3, 0.4);
