@@ -49,7 +49,7 @@ class Dual {
   constexpr Dual() : value_(0), deriv_{} { deriv_.fill(T(0)); }
   /// A constant: value `a`, zero derivatives.
   template <class C>
-  requires DualConstant<C, T>
+    requires DualConstant<C, T>
   constexpr Dual(C a) : value_(T(a)), deriv_{} {  // NOLINT(google-explicit-constructor): a constant is a dual
     deriv_.fill(T(0));
   }
@@ -88,19 +88,19 @@ class Dual {
     return *this;
   }
   template <class C>
-  requires DualConstant<C, T>
+    requires DualConstant<C, T>
   constexpr Dual& operator+=(const C& c) {
     value_ += T(c);
     return *this;
   }
   template <class C>
-  requires DualConstant<C, T>
+    requires DualConstant<C, T>
   constexpr Dual& operator-=(const C& c) {
     value_ -= T(c);
     return *this;
   }
   template <class C>
-  requires DualConstant<C, T>
+    requires DualConstant<C, T>
   constexpr Dual& operator*=(const C& c) {
     const T s(c);
     value_ *= s;
@@ -108,8 +108,10 @@ class Dual {
     return *this;
   }
   template <class C>
-  requires DualConstant<C, T>
-  constexpr Dual& operator/=(const C& c) { return *this *= T(1) / T(c); }
+    requires DualConstant<C, T>
+  constexpr Dual& operator/=(const C& c) {
+    return *this *= T(1) / T(c);
+  }
 
  private:
   T value_;
@@ -119,70 +121,54 @@ class Dual {
 // ---- arithmetic -------------------------------------------------------------------------------
 
 template <class T, int N>
-[[nodiscard]] constexpr Dual<T, N> operator+(const Dual<T, N>& a) {
-  return a;
-}
+[[nodiscard]] constexpr Dual<T, N> operator+(const Dual<T, N>& a) { return a; }
 template <class T, int N>
-[[nodiscard]] constexpr Dual<T, N> operator-(const Dual<T, N>& a) {
-  return Dual<T, N>(0) -= a;
-}
+[[nodiscard]] constexpr Dual<T, N> operator-(const Dual<T, N>& a) { return Dual<T, N>(0) -= a; }
 
 template <class T, int N>
-[[nodiscard]] constexpr Dual<T, N> operator+(Dual<T, N> a, const Dual<T, N>& b) {
-  return a += b;
-}
+[[nodiscard]] constexpr Dual<T, N> operator+(Dual<T, N> a, const Dual<T, N>& b) { return a += b; }
 template <class T, int N>
-[[nodiscard]] constexpr Dual<T, N> operator-(Dual<T, N> a, const Dual<T, N>& b) {
-  return a -= b;
-}
+[[nodiscard]] constexpr Dual<T, N> operator-(Dual<T, N> a, const Dual<T, N>& b) { return a -= b; }
 template <class T, int N>
-[[nodiscard]] constexpr Dual<T, N> operator*(Dual<T, N> a, const Dual<T, N>& b) {
-  return a *= b;
-}
+[[nodiscard]] constexpr Dual<T, N> operator*(Dual<T, N> a, const Dual<T, N>& b) { return a *= b; }
 template <class T, int N>
-[[nodiscard]] constexpr Dual<T, N> operator/(Dual<T, N> a, const Dual<T, N>& b) {
-  return a /= b;
-}
+[[nodiscard]] constexpr Dual<T, N> operator/(Dual<T, N> a, const Dual<T, N>& b) { return a /= b; }
 
 template <class T, int N, class C>
-requires DualConstant<C, T>
+  requires DualConstant<C, T>
 [[nodiscard]] constexpr Dual<T, N> operator+(Dual<T, N> a, const C& c) { return a += c; }
 template <class T, int N, class C>
-requires DualConstant<C, T>
+  requires DualConstant<C, T>
 [[nodiscard]] constexpr Dual<T, N> operator+(const C& c, Dual<T, N> a) { return a += c; }
 template <class T, int N, class C>
-requires DualConstant<C, T>
+  requires DualConstant<C, T>
 [[nodiscard]] constexpr Dual<T, N> operator-(Dual<T, N> a, const C& c) { return a -= c; }
 template <class T, int N, class C>
-requires DualConstant<C, T>
+  requires DualConstant<C, T>
 [[nodiscard]] constexpr Dual<T, N> operator-(const C& c, const Dual<T, N>& a) { return Dual<T, N>(c) -= a; }
 template <class T, int N, class C>
-requires DualConstant<C, T>
+  requires DualConstant<C, T>
 [[nodiscard]] constexpr Dual<T, N> operator*(Dual<T, N> a, const C& c) { return a *= c; }
 template <class T, int N, class C>
-requires DualConstant<C, T>
+  requires DualConstant<C, T>
 [[nodiscard]] constexpr Dual<T, N> operator*(const C& c, Dual<T, N> a) { return a *= c; }
 template <class T, int N, class C>
-requires DualConstant<C, T>
+  requires DualConstant<C, T>
 [[nodiscard]] constexpr Dual<T, N> operator/(Dual<T, N> a, const C& c) { return a /= c; }
 template <class T, int N, class C>
-requires DualConstant<C, T>
+  requires DualConstant<C, T>
 [[nodiscard]] constexpr Dual<T, N> operator/(const C& c, const Dual<T, N>& a) { return Dual<T, N>(c) /= a; }
 
 // Comparisons look at values only (pivoting and branches in generic code).
 template <class T, int N>
-[[nodiscard]] constexpr bool operator==(const Dual<T, N>& a, const Dual<T, N>& b) {
-  return a.value() == b.value();
-}
+[[nodiscard]] constexpr bool operator==(const Dual<T, N>& a, const Dual<T, N>& b) { return a.value() == b.value(); }
 template <class T, int N>
-[[nodiscard]] constexpr auto operator<=>(const Dual<T, N>& a, const Dual<T, N>& b) {
-  return a.value() <=> b.value();
-}
+[[nodiscard]] constexpr auto operator<=>(const Dual<T, N>& a, const Dual<T, N>& b) { return a.value() <=> b.value(); }
 template <class T, int N, class C>
-requires DualConstant<C, T>
+  requires DualConstant<C, T>
 [[nodiscard]] constexpr bool operator==(const Dual<T, N>& a, const C& c) { return a.value() == T(c); }
 template <class T, int N, class C>
-requires DualConstant<C, T>
+  requires DualConstant<C, T>
 [[nodiscard]] constexpr auto operator<=>(const Dual<T, N>& a, const C& c) { return a.value() <=> T(c); }
 
 template <class T, int N>
@@ -197,18 +183,14 @@ std::ostream& operator<<(std::ostream& os, const Dual<T, N>& a) {
 /// The value of a scalar, one level down: `value(Dual<T>) -> T`, `value(double) -> double`.
 template <class S>
 [[nodiscard]] constexpr auto value(const S& x) {
-  if constexpr (DualNumber<S>)
-    return x.value();
-  else
-    return x;
+  if constexpr (DualNumber<S>) return x.value();
+  else return x;
 }
 /// The innermost `double` of a (possibly nested) scalar.
 template <class S>
 [[nodiscard]] constexpr double scalar_value(const S& x) {
-  if constexpr (DualNumber<S>)
-    return scalar_value(x.value());
-  else
-    return static_cast<double>(x);
+  if constexpr (DualNumber<S>) return scalar_value(x.value());
+  else return static_cast<double>(x);
 }
 
 namespace detail {
@@ -260,15 +242,14 @@ template <class T, int N>
   using std::atan2;
   const T r2 = x.value() * x.value() + y.value() * y.value();
   Dual<T, N> r(T(atan2(y.value(), x.value())));
-  for (int k = 0; k < N; ++k)
-    r.derivative(k) = (x.value() * y.derivative(k) - y.value() * x.derivative(k)) / r2;
+  for (int k = 0; k < N; ++k) r.derivative(k) = (x.value() * y.derivative(k) - y.value() * x.derivative(k)) / r2;
   return r;
 }
 template <class T, int N, class C>
-requires DualConstant<C, T>
+  requires DualConstant<C, T>
 [[nodiscard]] Dual<T, N> atan2(const Dual<T, N>& y, const C& x) { return atan2(y, Dual<T, N>(x)); }
 template <class T, int N, class C>
-requires DualConstant<C, T>
+  requires DualConstant<C, T>
 [[nodiscard]] Dual<T, N> atan2(const C& y, const Dual<T, N>& x) { return atan2(Dual<T, N>(y), x); }
 template <class T, int N>
 [[nodiscard]] Dual<T, N> sinh(const Dual<T, N>& a) {
@@ -309,12 +290,10 @@ template <class T, int N>
   return a.value() < T(0) ? -a : a;
 }
 template <class T, int N>
-[[nodiscard]] Dual<T, N> abs2(const Dual<T, N>& a) {
-  return a * a;
-}
+[[nodiscard]] Dual<T, N> abs2(const Dual<T, N>& a) { return a * a; }
 /// a^p for a constant exponent.
 template <class T, int N, class C>
-requires DualConstant<C, T>
+  requires DualConstant<C, T>
 [[nodiscard]] Dual<T, N> pow(const Dual<T, N>& a, const C& p) {
   using std::pow;
   const T pp(p);
@@ -326,8 +305,10 @@ template <class T, int N>
   return exp(b * log(a));
 }
 template <class T, int N, class C>
-requires DualConstant<C, T>
-[[nodiscard]] Dual<T, N> pow(const C& a, const Dual<T, N>& b) { return exp(b * log(Dual<T, N>(a))); }
+  requires DualConstant<C, T>
+[[nodiscard]] Dual<T, N> pow(const C& a, const Dual<T, N>& b) {
+  return exp(b * log(Dual<T, N>(a)));
+}
 template <class T, int N>
 [[nodiscard]] bool isfinite(const Dual<T, N>& a) {
   using std::isfinite;
@@ -348,17 +329,11 @@ template <class T, int N>
 }
 // Real scalars for Eigen's generic code.
 template <class T, int N>
-[[nodiscard]] constexpr const Dual<T, N>& conj(const Dual<T, N>& a) {
-  return a;
-}
+[[nodiscard]] constexpr const Dual<T, N>& conj(const Dual<T, N>& a) { return a; }
 template <class T, int N>
-[[nodiscard]] constexpr const Dual<T, N>& real(const Dual<T, N>& a) {
-  return a;
-}
+[[nodiscard]] constexpr const Dual<T, N>& real(const Dual<T, N>& a) { return a; }
 template <class T, int N>
-[[nodiscard]] constexpr Dual<T, N> imag(const Dual<T, N>&) {
-  return Dual<T, N>(0);
-}
+[[nodiscard]] constexpr Dual<T, N> imag(const Dual<T, N>&) { return Dual<T, N>(0); }
 
 }  // namespace ctrlkit::ad
 
