@@ -174,10 +174,8 @@ TEST(LieDerivatives, AgreeWithCentralFiniteDifferencesOnRandomSmoothModels) {
 }
 
 TEST(LieDerivatives, DecouplingAgreesWithMixedDerivativesOnRandomModels) {
-  // Two code paths (input as a dual along the controlled flow vs duals seeded along g_j): with
-  // r_i = K the hot path equals L_g L_f^{K-1} h only if lower orders vanish identically, which
-  // RandomSmooth does not satisfy; so compare at K = 1, where A = L_g h and b = L_f h hold always,
-  // and compare the L_f^k h part at K = 3 (values do not depend on the relative degree).
+  // Two code paths (the hot path's truncated sweep vs the full dual sweep): A, b and L_f^k h agree for
+  // any r, here r = (1, 1) and r = (3, 3) on a model whose relative degree is 1.
   for (std::uint64_t seed : {4u, 5u}) {
     const RandomSmooth m = random_smooth(seed);
     auto gen = ctrlkit::testing::rng(200 + seed);
@@ -187,6 +185,7 @@ TEST(LieDerivatives, DecouplingAgreesWithMixedDerivativesOnRandomModels) {
     EXPECT_TRUE(ctrlkit::testing::near(D1.A, G.along[0], tol::exact));
     EXPECT_TRUE(ctrlkit::testing::near(D1.b, G.lie.col(1), tol::exact));
     const auto D3 = ad::decoupling<3>(m, x);
+    EXPECT_TRUE(ctrlkit::testing::near_rel(D3.A, G.along[2], tol::exact));
     EXPECT_TRUE(ctrlkit::testing::near_rel(D3.lie, G.lie.leftCols<3>(), tol::exact));
     EXPECT_TRUE(ctrlkit::testing::near_rel(D3.b, G.lie.col(3), tol::exact));
     EXPECT_GT(D3.input_leakage, 1e-3);  // r = (3, 3) is not this model's relative degree: flagged
@@ -244,6 +243,43 @@ TEST(LieDerivatives, DynamicSizeModelsGiveTheFixedSizeResults) {
   EXPECT_EQ(Dd.b(0), Df.b(0));
   EXPECT_THROW((void)ad::lie_derivatives<2>(dyn, Eigen::VectorXd(Eigen::VectorXd::Zero(3))),
                ctrlkit::invalid_argument);
+}
+
+// x' = A x + B u, y = C x: L_f^k h = C A^k x and L_g L_f^k h = C A^k B.
+struct LinearSystem {
+  static constexpr int state_dim = 3, input_dim = 1, output_dim = 1;
+  Eigen::Matrix3d A;
+  Eigen::Vector3d B;
+  Eigen::RowVector3d C;
+  template <class S>
+  Vector<S, 3> drift(const Vector<S, 3>& x) const {
+    return A.cast<S>() * x;
+  }
+  template <class S>
+  Matrix<S, 3, 1> input_matrix(const Vector<S, 3>& /*x*/) const {
+    return B.cast<S>();
+  }
+  template <class S>
+  Vector<S, 1> output(const Vector<S, 3>& x) const {
+    return C.cast<S>() * x;
+  }
+};
+
+TEST(LieDerivatives, LinearSystemToOrderSixMatchesMatrixPowers) {
+  LinearSystem sys;
+  sys.A << -0.5, 1.0, 0.2, -1.1, 0.3, 0.4, 0.6, -0.7, -0.2;
+  sys.B << 0.3, -1.0, 0.8;
+  sys.C << 1.0, 0.5, -0.4;
+  const Eigen::Vector3d x(0.9, -0.3, 1.4);
+  const auto L = ad::lie_derivatives<6>(sys, x);
+  const auto G = ad::input_lie_derivatives<6>(sys, x);
+  Eigen::Matrix3d Ak = Eigen::Matrix3d::Identity();
+  for (int k = 0; k <= 6; ++k) {
+    // |C A^k x| stays O(1) here; Taylor recurrences vs matrix products, k roundings: 10 tol::exact.
+    EXPECT_NEAR(L(0, k), (sys.C * Ak * x)(0), tol::exact * 10) << "k = " << k;
+    EXPECT_NEAR(G.along[k](0, 0), (sys.C * Ak * sys.B)(0), tol::exact * 10) << "k = " << k;
+    Ak = sys.A * Ak;
+  }
 }
 
 TEST(LieDerivatives, RejectBadArgumentsWithAMessage) {
