@@ -92,7 +92,7 @@ class FirstOrder {
   static constexpr StateLayout layout = Layout;
 
   /// The first-order form of `model`.
-  explicit FirstOrder(Model model = {}) : model_(std::move(model)) {}
+  explicit FirstOrder(Model model = Model()) : model_(std::move(model)) {}
 
   /// The underlying mechanical model.
   [[nodiscard]] const Model& model() const { return model_; }
@@ -122,7 +122,8 @@ class FirstOrder {
   template <Scalar S>
   [[nodiscard]] Vector<S, state_dim> drift(const Vector<S, state_dim>& x) const {
     const Vector<S, dof> q = positions(x), qd = velocities(x);
-    const Vector<S, dof> qdd = forward_dynamics(model_, q, qd, Vector<S, input_dim>::Constant(S(0)));
+    const Vector<S, input_dim> u = Vector<S, input_dim>::Constant(S(0));
+    const Vector<S, dof> qdd = forward_dynamics(model_, q, qd, u);
     return state(qd, qdd);
   }
 

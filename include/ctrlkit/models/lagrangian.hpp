@@ -70,7 +70,7 @@ class LagrangianSystem {
   static constexpr int input_dim = E::input_dim;
 
   /// The system with energies `energies`.
-  explicit LagrangianSystem(E energies = {}) : energies_(std::move(energies)) {}
+  explicit LagrangianSystem(E energies = E()) : energies_(std::move(energies)) {}
 
   /// The energies this system was built from.
   [[nodiscard]] const E& energies() const { return energies_; }
