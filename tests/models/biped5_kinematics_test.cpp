@@ -3,8 +3,8 @@
 // paper's intermediate formulas (A14), (A16), (A20) and (A67) listed in the reference notes.
 #include <cmath>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <ctrlkit/models/biped5.hpp>
 #include <ctrlkit/models/biped5_kinematics.hpp>
@@ -55,7 +55,8 @@ TEST(Biped5Kinematics, CentresOfMassLieOnTheirLinks) {
         EXPECT_NEAR((c.col(2) - a).norm(), d[2], 1e-15);
         EXPECT_NEAR((c.col(2) - a).dot(b - a), d[2] * len[2], 1e-15);
       } else {
-        EXPECT_TRUE(ctrlkit::testing::near(c.col(i), (a + d[i] / len[i] * (b - a)).eval(), 1e-15)) << "link " << i + 1;
+        EXPECT_TRUE(ctrlkit::testing::near(c.col(i), (a + d[i] / len[i] * (b - a)).eval(), 1e-15))
+            << "link " << i + 1;
       }
     }
   }
@@ -83,8 +84,8 @@ TEST(Biped5PaperTypos, GravityFormulasA14A16AreDerivativesWrtTheta3AndTheta5) {
   Vector<D, 5> qa;
   for (int i = 0; i < 5; ++i) qa(i) = D(q(i), i);
   const D v = e.potential(qa);
-  EXPECT_NEAR(v.derivative(2), -p.g * std::sin(q(2)) * p.m3 * p.d3, 1e-13);               // (A14)
-  EXPECT_NEAR(v.derivative(4), p.g * std::sin(q(4)) * p.m5 * (p.l5 - p.d5), 1e-13);       // (A16)
+  EXPECT_NEAR(v.derivative(2), -p.g * std::sin(q(2)) * p.m3 * p.d3, 1e-13);          // (A14)
+  EXPECT_NEAR(v.derivative(4), p.g * std::sin(q(4)) * p.m5 * (p.l5 - p.d5), 1e-13);  // (A16)
 }
 
 // Kinetic energy of link i alone, from the c.o.m. velocities (AD of (A1)–(A10) along q').
@@ -109,15 +110,17 @@ TEST(Biped5PaperTypos, KineticEnergiesK4K5AsPrintedDifferFromKinematics) {
   const double l4c = p.l4 - p.d4, l5c = p.l5 - p.d5;
   auto k4 = [&](double l2_sq, double c24) {
     return 0.5 * (p.m4 * l4c * l4c + p.i4) * w(3) * w(3) +
-           0.5 * p.m4 * (p.l1 * p.l1 * w(0) * w(0) + l2_sq * w(1) * w(1) + 2 * p.l1 * p.l2 * c12 * w(0) * w(1) +
-                         2 * p.l1 * l4c * c14 * w(0) * w(3) + 2 * p.l2 * l4c * c24 * w(1) * w(3));
+           0.5 * p.m4 *
+               (p.l1 * p.l1 * w(0) * w(0) + l2_sq * w(1) * w(1) + 2 * p.l1 * p.l2 * c12 * w(0) * w(1) +
+                2 * p.l1 * l4c * c14 * w(0) * w(3) + 2 * p.l2 * l4c * c24 * w(1) * w(3));
   };
   auto k5 = [&](double l2_sq, double l4_sq) {
     return 0.5 * (p.m5 * l5c * l5c + p.i5) * w(4) * w(4) +
-           0.5 * p.m5 * (p.l1 * p.l1 * w(0) * w(0) + l2_sq * w(1) * w(1) + l4_sq * w(3) * w(3) +
-                         2 * p.l1 * p.l2 * c12 * w(0) * w(1) + 2 * p.l1 * p.l4 * c14 * w(0) * w(3) +
-                         2 * p.l2 * p.l4 * c24p * w(1) * w(3) + 2 * p.l1 * l5c * c15 * w(0) * w(4) +
-                         2 * p.l2 * l5c * c25 * w(1) * w(4) + 2 * p.l4 * l5c * c45 * w(3) * w(4));
+           0.5 * p.m5 *
+               (p.l1 * p.l1 * w(0) * w(0) + l2_sq * w(1) * w(1) + l4_sq * w(3) * w(3) +
+                2 * p.l1 * p.l2 * c12 * w(0) * w(1) + 2 * p.l1 * p.l4 * c14 * w(0) * w(3) +
+                2 * p.l2 * p.l4 * c24p * w(1) * w(3) + 2 * p.l1 * l5c * c15 * w(0) * w(4) +
+                2 * p.l2 * l5c * c25 * w(1) * w(4) + 2 * p.l4 * l5c * c45 * w(3) * w(4));
   };
   const double t4 = link_kinetic_energy(p, q, w, 3), t5 = link_kinetic_energy(p, q, w, 4);
   EXPECT_NEAR(k4(p.l2 * p.l2, c24p), t4, 1e-13);  // corrected

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <ctrlkit/models/biped5.hpp>
 #include <ctrlkit/models/biped5_kinematics.hpp>
@@ -40,15 +40,32 @@ static_assert(ctrlkit::LagrangianModelFor<Biped5, Dual<double, 10>>);
 constexpr double ref_tol = 1e-12;
 
 Vec5 v5(const double (&a)[5]) { return Eigen::Map<const Vec5>(a); }
-Mat5 m5(const double (&a)[5][5]) { return Eigen::Map<const Eigen::Matrix<double, 5, 5, Eigen::RowMajor>>(&a[0][0]); }
+Mat5 m5(const double (&a)[5][5]) {
+  return Eigen::Map<const Eigen::Matrix<double, 5, 5, Eigen::RowMajor>>(&a[0][0]);
+}
 
 TEST(Biped5, ParametersDefaultToThePapersValues) {
   const ctrlkit::models::Biped5Params p;
   const ref::Params r;
-  EXPECT_EQ(p.m1, r.M1); EXPECT_EQ(p.m2, r.M2); EXPECT_EQ(p.m3, r.M3); EXPECT_EQ(p.m4, r.M4); EXPECT_EQ(p.m5, r.M5);
-  EXPECT_EQ(p.l1, r.L1); EXPECT_EQ(p.l2, r.L2); EXPECT_EQ(p.l4, r.L4); EXPECT_EQ(p.l5, r.L5);
-  EXPECT_EQ(p.d1, r.D1); EXPECT_EQ(p.d2, r.D2); EXPECT_EQ(p.d3, r.D3); EXPECT_EQ(p.d4, r.D4); EXPECT_EQ(p.d5, r.D5);
-  EXPECT_EQ(p.i1, r.I1); EXPECT_EQ(p.i2, r.I2); EXPECT_EQ(p.i3, r.I3); EXPECT_EQ(p.i4, r.I4); EXPECT_EQ(p.i5, r.I5);
+  EXPECT_EQ(p.m1, r.M1);
+  EXPECT_EQ(p.m2, r.M2);
+  EXPECT_EQ(p.m3, r.M3);
+  EXPECT_EQ(p.m4, r.M4);
+  EXPECT_EQ(p.m5, r.M5);
+  EXPECT_EQ(p.l1, r.L1);
+  EXPECT_EQ(p.l2, r.L2);
+  EXPECT_EQ(p.l4, r.L4);
+  EXPECT_EQ(p.l5, r.L5);
+  EXPECT_EQ(p.d1, r.D1);
+  EXPECT_EQ(p.d2, r.D2);
+  EXPECT_EQ(p.d3, r.D3);
+  EXPECT_EQ(p.d4, r.D4);
+  EXPECT_EQ(p.d5, r.D5);
+  EXPECT_EQ(p.i1, r.I1);
+  EXPECT_EQ(p.i2, r.I2);
+  EXPECT_EQ(p.i3, r.I3);
+  EXPECT_EQ(p.i4, r.I4);
+  EXPECT_EQ(p.i5, r.I5);
   EXPECT_EQ(p.g, r.G);
 }
 
@@ -58,13 +75,24 @@ TEST(Biped5, CoefficientsMatchReference) {
   const ref::Coefficients r;
   // Products of the exact decimal parameters: a few ulps of values up to 350.
   const double t = 1e-13;
-  EXPECT_NEAR(c.d11, r.d11, t); EXPECT_NEAR(c.d22, r.d22, t); EXPECT_NEAR(c.d33, r.d33, t);
-  EXPECT_NEAR(c.d44, r.d44, t); EXPECT_NEAR(c.d55, r.d55, t);
-  EXPECT_NEAR(c.a12, r.a12, t); EXPECT_NEAR(c.a13, r.a13, t); EXPECT_NEAR(c.a14, r.a14, t);
-  EXPECT_NEAR(c.a15, r.a15, t); EXPECT_NEAR(c.a23, r.a23, t); EXPECT_NEAR(c.a24, r.a24, t);
-  EXPECT_NEAR(c.a25, r.a25, t); EXPECT_NEAR(c.a45, r.a45, t);
-  EXPECT_NEAR(c.g1, r.g1, 1e-12); EXPECT_NEAR(c.g2, r.g2, 1e-12); EXPECT_NEAR(c.g3, r.g3, 1e-12);
-  EXPECT_NEAR(c.g4, r.g4, 1e-12); EXPECT_NEAR(c.g5, r.g5, 1e-12);
+  EXPECT_NEAR(c.d11, r.d11, t);
+  EXPECT_NEAR(c.d22, r.d22, t);
+  EXPECT_NEAR(c.d33, r.d33, t);
+  EXPECT_NEAR(c.d44, r.d44, t);
+  EXPECT_NEAR(c.d55, r.d55, t);
+  EXPECT_NEAR(c.a12, r.a12, t);
+  EXPECT_NEAR(c.a13, r.a13, t);
+  EXPECT_NEAR(c.a14, r.a14, t);
+  EXPECT_NEAR(c.a15, r.a15, t);
+  EXPECT_NEAR(c.a23, r.a23, t);
+  EXPECT_NEAR(c.a24, r.a24, t);
+  EXPECT_NEAR(c.a25, r.a25, t);
+  EXPECT_NEAR(c.a45, r.a45, t);
+  EXPECT_NEAR(c.g1, r.g1, 1e-12);
+  EXPECT_NEAR(c.g2, r.g2, 1e-12);
+  EXPECT_NEAR(c.g3, r.g3, 1e-12);
+  EXPECT_NEAR(c.g4, r.g4, 1e-12);
+  EXPECT_NEAR(c.g5, r.g5, 1e-12);
 }
 
 TEST(Biped5, ClosedFormMatchesReferenceStates) {
@@ -78,7 +106,8 @@ TEST(Biped5, ClosedFormMatchesReferenceStates) {
     EXPECT_TRUE(near_rel(ctrlkit::models::forward_dynamics(biped, q, qd, tau), v5(c.qdd), ref_tol));
     EXPECT_NEAR(biped.mass_matrix(q).determinant(), c.det_D, ref_tol * c.det_D);
     EXPECT_TRUE(near_rel(biped.mass_matrix(q).inverse().eval(), m5(c.D_inv), ref_tol));
-    EXPECT_TRUE(near_rel(ctrlkit::models::forward_dynamics(biped, q, qd, Vec5::Zero().eval()), v5(c.Lf2h), ref_tol));
+    EXPECT_TRUE(
+        near_rel(ctrlkit::models::forward_dynamics(biped, q, qd, Vec5::Zero().eval()), v5(c.Lf2h), ref_tol));
   }
 }
 
@@ -101,8 +130,8 @@ TEST(Biped5, PrintedA84TypoDiffersFromCorrectedH5) {
     const Vec5 q = v5(c.q), qd = v5(c.qd);
     const Mat5 Hjj = biped.velocity_coefficients(q);
     // (A84) as printed: H5 = H511 θ1'² + H533 θ2'² + H533 θ3'² + H544 θ4'²
-    const double h5_printed = Hjj(4, 0) * qd(0) * qd(0) + Hjj(4, 2) * qd(1) * qd(1) + Hjj(4, 2) * qd(2) * qd(2) +
-                              Hjj(4, 3) * qd(3) * qd(3);
+    const double h5_printed = Hjj(4, 0) * qd(0) * qd(0) + Hjj(4, 2) * qd(1) * qd(1) +
+                              Hjj(4, 2) * qd(2) * qd(2) + Hjj(4, 3) * qd(3) * qd(3);
     EXPECT_NEAR(h5_printed, c.H_a84_literal[4], ref_tol * std::max(1.0, std::abs(c.H_a84_literal[4])));
     const Vec5 H = biped.velocity_terms(q, qd);
     // The two differ by H522 θ2'² (2.5e-4 to 0.15 at the reference states), far above the 1e-12
@@ -159,7 +188,8 @@ TEST(Biped5, EvaluatesWithDualScalar) {
   const auto bias = biped.bias_forces(qa, qa);
   const double h = ctrlkit::testing::tol::fd_step;
   const Vec5 fd = (biped.bias_forces((q + h * dir).eval(), (q + h * dir).eval()) -
-                   biped.bias_forces((q - h * dir).eval(), (q - h * dir).eval())) / (2 * h);
+                   biped.bias_forces((q - h * dir).eval(), (q - h * dir).eval())) /
+                  (2 * h);
   for (int i = 0; i < 5; ++i) {
     EXPECT_DOUBLE_EQ(bias(i).value(), biped.bias_forces(q, q)(i));
     // Central differences: truncation h² f''' ~ 1e-10 and rounding eps |f| / h ~ 1e-8 for |f| ~ 100.

@@ -3,8 +3,8 @@
 // biped's drift / decoupling matrix against the reference.
 #include <cmath>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <ctrlkit/models/biped5.hpp>
 #include <ctrlkit/models/biped5_kinematics.hpp>
@@ -33,7 +33,8 @@ using PaperBiped = FirstOrder<Biped5, StateLayout::interleaved>;
 
 static_assert(ctrlkit::ControlAffineSystem<BlockBiped>);
 static_assert(ctrlkit::ControlAffineSystem<PaperBiped>);
-static_assert(ctrlkit::ControlAffineSystem<FirstOrder<ctrlkit::models::LagrangianSystem<ctrlkit::models::Biped5Energies>>>);
+static_assert(ctrlkit::ControlAffineSystem<
+              FirstOrder<ctrlkit::models::LagrangianSystem<ctrlkit::models::Biped5Energies>>>);
 static_assert(ctrlkit::ControlAffineSystem<FirstOrder<ctrlkit::models::TwoLinkArm>>);
 static_assert(ctrlkit::ControlAffineModelFor<BlockBiped, Dual<double, 10>>);
 static_assert(BlockBiped::state_dim == 10 && BlockBiped::input_dim == 5 && BlockBiped::output_dim == 5);
@@ -52,7 +53,8 @@ TEST(FirstOrder, InterleaveAndDeinterleaveAreInverse) {
 TEST(FirstOrder, InterleavedStateMatchesPapersOrdering) {
   for (const ref::Case& c : ref::cases) {
     const Vec5 q = Eigen::Map<const Vec5>(c.q), qd = Eigen::Map<const Vec5>(c.qd);
-    EXPECT_TRUE(ctrlkit::testing::near(PaperBiped::state(q, qd), Eigen::Map<const Vec10>(c.x_interleaved), 0.0));
+    EXPECT_TRUE(
+        ctrlkit::testing::near(PaperBiped::state(q, qd), Eigen::Map<const Vec10>(c.x_interleaved), 0.0));
     EXPECT_TRUE(ctrlkit::testing::near(PaperBiped::positions(PaperBiped::state(q, qd)), q, 0.0));
     EXPECT_TRUE(ctrlkit::testing::near(BlockBiped::velocities(BlockBiped::state(q, qd)), qd, 0.0));
   }
@@ -79,7 +81,8 @@ TEST(FirstOrder, BipedDriftAndInputMatrixMatchReference) {
     const Vec10 xb = BlockBiped::state(q, qd);
     EXPECT_TRUE(ctrlkit::testing::near(ctrlkit::models::interleave(block.drift(xb)), f, 0.0));
     Matrix<double, 10, 5> gb_interleaved;
-    for (int j = 0; j < 5; ++j) gb_interleaved.col(j) = ctrlkit::models::interleave(Vec10(block.input_matrix(xb).col(j)));
+    for (int j = 0; j < 5; ++j)
+      gb_interleaved.col(j) = ctrlkit::models::interleave(Vec10(block.input_matrix(xb).col(j)));
     EXPECT_TRUE(ctrlkit::testing::near(gb_interleaved, g, 0.0));
     EXPECT_TRUE(ctrlkit::testing::near(block.output(xb), paper.output(xi), 0.0));
   }

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <ctrlkit/models/biped5.hpp>
 #include <ctrlkit/models/biped5_kinematics.hpp>
@@ -48,7 +48,8 @@ std::array<Matrix<double, Model::dof, Model::dof>, Model::dof> mass_matrix_parti
 // The Coriolis matrix from the Christoffel symbols of the first kind:
 // C_kj = Σ_i c_ijk q'_i, c_ijk = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k).
 template <class Model>
-Matrix<double, Model::dof, Model::dof> christoffel_coriolis(const Model& model, const Vector<double, Model::dof>& q,
+Matrix<double, Model::dof, Model::dof> christoffel_coriolis(const Model& model,
+                                                            const Vector<double, Model::dof>& q,
                                                             const Vector<double, Model::dof>& qd) {
   constexpr int n = Model::dof;
   const auto dM = mass_matrix_partials(model, q);
@@ -61,7 +62,8 @@ Matrix<double, Model::dof, Model::dof> christoffel_coriolis(const Model& model, 
 
 // M'(q, q') = d/dt M(q(t)) = derivative of M along the direction q', by a one-direction dual.
 template <class Model>
-Matrix<double, Model::dof, Model::dof> mass_matrix_rate(const Model& model, const Vector<double, Model::dof>& q,
+Matrix<double, Model::dof, Model::dof> mass_matrix_rate(const Model& model,
+                                                        const Vector<double, Model::dof>& q,
                                                         const Vector<double, Model::dof>& qd) {
   constexpr int n = Model::dof;
   Vector<Dual<double>, n> qa;
@@ -149,7 +151,9 @@ EnergyDrift rk4_energy_drift(const Model& model, const Energies& energies, Vecto
   constexpr int n = Model::dof;
   using Vec = Vector<double, n>;
   const Vector<double, Model::input_dim> u = Vector<double, Model::input_dim>::Zero();
-  auto acc = [&](const Vec& qq, const Vec& vv) { return ctrlkit::models::forward_dynamics(model, qq, vv, u); };
+  auto acc = [&](const Vec& qq, const Vec& vv) {
+    return ctrlkit::models::forward_dynamics(model, qq, vv, u);
+  };
   const double e0 = energies.total_energy(q, qd);
   EnergyDrift r;
   const int steps = static_cast<int>(std::lround(t_end / h));
@@ -181,7 +185,8 @@ TEST(Biped5Energy, ConservedWithoutTorquesOverFiveSeconds) {
   const LagrangianSystem<Biped5Energies> energies;
   const Vector<double, 5> q0(M_PI + 0.3, M_PI - 0.2, M_PI + 0.1, 0.2, -0.1), qd0(0.5, -0.4, 0.3, 1.0, -0.8);
   const EnergyDrift fine = rk4_energy_drift(biped, energies, q0, qd0, 5.0, 2.5e-4);
-  EXPECT_LT(fine.drift / fine.max_kinetic, 1e-8) << "drift " << fine.drift << " J, max T " << fine.max_kinetic;
+  EXPECT_LT(fine.drift / fine.max_kinetic, 1e-8)
+      << "drift " << fine.drift << " J, max T " << fine.max_kinetic;
   const EnergyDrift coarse = rk4_energy_drift(biped, energies, q0, qd0, 5.0, 5e-4);
   EXPECT_GT(coarse.drift / fine.drift, 8.0) << "coarse " << coarse.drift << ", fine " << fine.drift;
 }
@@ -201,7 +206,8 @@ TEST(TwoLinkArmEnergy, FrictionDissipatesAtRateMinusQdTransposeBQd) {
   const TwoLinkArm arm(ctrlkit::models::TwoLinkArmEnergies{p});
   const Vector<double, 2> q(0.3, 1.2), qd(1.0, -2.0);
   // dE/dt = ∂E/∂q q' + ∂E/∂q' q'' = q'ᵀ Q = −(b1 q1'² + b2 q2'²), with q'' from forward dynamics.
-  const Vector<double, 2> qdd = ctrlkit::models::forward_dynamics(arm, q, qd, Vector<double, 2>::Zero().eval());
+  const Vector<double, 2> qdd =
+      ctrlkit::models::forward_dynamics(arm, q, qd, Vector<double, 2>::Zero().eval());
   Vector<Dual<double>, 2> qa, qda;
   for (int i = 0; i < 2; ++i) {
     qa(i) = Dual<double>(q(i)), qa(i).derivative(0) = qd(i);
@@ -270,7 +276,8 @@ TEST(LagrangianSystem, ForwardDynamicsRejectsIndefiniteMassMatrix) {
     (void)ctrlkit::models::forward_dynamics(bad, z, z, z);
     FAIL() << "expected ctrlkit::invalid_argument";
   } catch (const ctrlkit::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("ctrlkit::models::forward_dynamics: the mass matrix is not positive definite"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "ctrlkit::models::forward_dynamics: the mass matrix is not positive definite"),
               std::string::npos);
   }
 }

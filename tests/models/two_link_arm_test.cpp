@@ -3,8 +3,8 @@
 // (Spong, Hutchinson & Vidyasagar, Robot Modeling and Control, the planar elbow manipulator).
 #include <cmath>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <ctrlkit/models/concepts.hpp>
 #include <ctrlkit/models/lagrangian.hpp>
@@ -40,7 +40,8 @@ Vec2 textbook_bias(const TwoLinkArmParams& p, const Vec2& q, const Vec2& qd) {
   const double hh = -p.m2 * p.l1 * p.lc2 * std::sin(q(1));
   const double c1 = std::cos(q(0)), c12 = std::cos(q(0) + q(1));
   const Vec2 coriolis(2 * hh * qd(0) * qd(1) + hh * qd(1) * qd(1), -hh * qd(0) * qd(0));
-  const Vec2 gravity((p.m1 * p.lc1 + p.m2 * p.l1) * p.g * c1 + p.m2 * p.lc2 * p.g * c12, p.m2 * p.lc2 * p.g * c12);
+  const Vec2 gravity((p.m1 * p.lc1 + p.m2 * p.l1) * p.g * c1 + p.m2 * p.lc2 * p.g * c12,
+                     p.m2 * p.lc2 * p.g * c12);
   const Vec2 friction(p.b1 * qd(0), p.b2 * qd(1));
   return coriolis + gravity + friction;
 }
@@ -58,7 +59,8 @@ TEST(TwoLinkArm, MatchesTextbookClosedForm) {
     EXPECT_TRUE(ctrlkit::testing::near_rel(arm.mass_matrix(q), textbook_mass(p, q), 1e-12));
     EXPECT_TRUE(ctrlkit::testing::near_rel(arm.bias_forces(q, qd), textbook_bias(p, q, qd), 1e-12));
     const Vec2 expected = textbook_mass(p, q).llt().solve(tau - textbook_bias(p, q, qd));
-    EXPECT_TRUE(ctrlkit::testing::near_rel(ctrlkit::models::forward_dynamics(arm, q, qd, tau), expected, 1e-12));
+    EXPECT_TRUE(
+        ctrlkit::testing::near_rel(ctrlkit::models::forward_dynamics(arm, q, qd, tau), expected, 1e-12));
   }
 }
 

@@ -18,46 +18,77 @@ namespace ctrlkit::models {
 /// (Section 2 and Appendix A). Link 1: stance shank, 2: stance thigh, 3: torso, 4: swing thigh,
 /// 5: swing shank. `d_i` is the distance of link i's centre of mass from its lower joint (so links
 /// 4 and 5, which hang below the hip, have theirs at `l_i − d_i` from their upper joint).
+/// The paper gives no torso length `l3`: it enters neither the dynamics nor the centre-of-mass
+/// positions, only the drawn head point of the kinematics (default 2 `d3`).
 struct Biped5Params {
-  double m1 = 4.55, m2 = 7.63, m3 = 49.0, m4 = 7.63, m5 = 4.55;  ///< link masses [kg]
-  /// Link lengths [m]. The paper gives no torso length `l3`; it enters neither the dynamics nor the
-  /// centre-of-mass positions, only the drawn head point of the kinematics (default 2 `d3`).
-  double l1 = 0.502, l2 = 0.431, l3 = 0.56, l4 = 0.431, l5 = 0.502;
-  double d1 = 0.247, d2 = 0.247, d3 = 0.280, d4 = 0.247, d5 = 0.247;  ///< centre-of-mass distances [m]
-  double i1 = 0.105, i2 = 0.089, i3 = 2.350, i4 = 0.089, i5 = 0.105;  ///< inertias about the c.o.m. [kg m²]
-  double g = 9.8;                                                       ///< gravity [m/s²]
+  double m1 = 4.55;   ///< mass of link 1 [kg]
+  double m2 = 7.63;   ///< mass of link 2 [kg]
+  double m3 = 49.0;   ///< mass of link 3 [kg]
+  double m4 = 7.63;   ///< mass of link 4 [kg]
+  double m5 = 4.55;   ///< mass of link 5 [kg]
+  double l1 = 0.502;  ///< length of link 1 [m]
+  double l2 = 0.431;  ///< length of link 2 [m]
+  double l3 =
+      0.56;  ///< torso length [m]: not in the paper and used only for the head point of the kinematics
+  double l4 = 0.431;  ///< length of link 4 [m]
+  double l5 = 0.502;  ///< length of link 5 [m]
+  double d1 = 0.247;  ///< distance of link 1's centre of mass from its lower joint [m]
+  double d2 = 0.247;  ///< distance of link 2's centre of mass from its lower joint [m]
+  double d3 = 0.28;   ///< distance of link 3's centre of mass from its lower joint [m]
+  double d4 = 0.247;  ///< distance of link 4's centre of mass from its lower joint [m]
+  double d5 = 0.247;  ///< distance of link 5's centre of mass from its lower joint [m]
+  double i1 = 0.105;  ///< moment of inertia of link 1 about its centre of mass [kg m²]
+  double i2 = 0.089;  ///< moment of inertia of link 2 about its centre of mass [kg m²]
+  double i3 = 2.35;   ///< moment of inertia of link 3 about its centre of mass [kg m²]
+  double i4 = 0.089;  ///< moment of inertia of link 4 about its centre of mass [kg m²]
+  double i5 = 0.105;  ///< moment of inertia of link 5 about its centre of mass [kg m²]
+  double g = 9.8;     ///< acceleration of gravity [m/s²]
 };
 
 /// The constant coefficients of the closed form: `D_ii = dii`, `D_ij = aij cos(θi ∓ θj)`,
 /// `G_i = gi sin θi` (Appendix A, (A12)–(A16), (A24)–(A72)).
 struct Biped5Coefficients {
-  double d11 = 0, d22 = 0, d33 = 0, d44 = 0, d55 = 0;  ///< constant diagonal of D [kg m²]
-  double a12 = 0, a13 = 0, a14 = 0, a15 = 0;           ///< off-diagonal amplitudes, row 1 [kg m²]
-  double a23 = 0, a24 = 0, a25 = 0, a45 = 0;           ///< off-diagonal amplitudes, rows 2, 4 [kg m²]
-  double g1 = 0, g2 = 0, g3 = 0, g4 = 0, g5 = 0;       ///< gravity amplitudes [N m]
+  double d11 = 0;  ///< D11 [kg m²]
+  double d22 = 0;  ///< D22 [kg m²]
+  double d33 = 0;  ///< D33 [kg m²]
+  double d44 = 0;  ///< D44 [kg m²]
+  double d55 = 0;  ///< D55 [kg m²]
+  double a12 = 0;  ///< amplitude of D12 [kg m²]
+  double a13 = 0;  ///< amplitude of D13 [kg m²]
+  double a14 = 0;  ///< amplitude of D14 [kg m²]
+  double a15 = 0;  ///< amplitude of D15 [kg m²]
+  double a23 = 0;  ///< amplitude of D23 [kg m²]
+  double a24 = 0;  ///< amplitude of D24 [kg m²]
+  double a25 = 0;  ///< amplitude of D25 [kg m²]
+  double a45 = 0;  ///< amplitude of D45 [kg m²]
+  double g1 = 0;   ///< amplitude of G1 [N m]
+  double g2 = 0;   ///< amplitude of G2 [N m]
+  double g3 = 0;   ///< amplitude of G3 [N m]
+  double g4 = 0;   ///< amplitude of G4 [N m]
+  double g5 = 0;   ///< amplitude of G5 [N m]
 
   /// The coefficients of the biped with parameters `p`.
   [[nodiscard]] static constexpr Biped5Coefficients from(const Biped5Params& p) {
     const double l4c = p.l4 - p.d4, l5c = p.l5 - p.d5;  // c.o.m. of links 4, 5 below their upper joint
     Biped5Coefficients c{};
     c.d11 = p.i1 + p.m1 * p.d1 * p.d1 + (p.m2 + p.m3 + p.m4 + p.m5) * p.l1 * p.l1;  // (A24)
-    c.d22 = p.i2 + p.m2 * p.d2 * p.d2 + (p.m3 + p.m4 + p.m5) * p.l2 * p.l2;          // (A36)
-    c.d33 = p.i3 + p.m3 * p.d3 * p.d3;                                                // (A48)
-    c.d44 = p.i4 + p.m4 * l4c * l4c + p.m5 * p.l4 * p.l4;                             // (A60)
-    c.d55 = p.i5 + p.m5 * l5c * l5c;                                                  // (A72)
-    c.a12 = p.m2 * p.d2 * p.l1 + (p.m3 + p.m4 + p.m5) * p.l1 * p.l2;                  // (A25)
-    c.a13 = p.m3 * p.l1 * p.d3;                                                       // (A26)
-    c.a14 = p.m4 * p.l1 * l4c + p.m5 * p.l1 * p.l4;                                   // (A27)
-    c.a15 = p.m5 * p.l1 * l5c;                                                        // (A28)
-    c.a23 = p.m3 * p.l2 * p.d3;                                                       // (A37)
-    c.a24 = p.m4 * p.l2 * l4c + p.m5 * p.l2 * p.l4;                                   // (A38)
-    c.a25 = p.m5 * p.l2 * l5c;                                                        // (A39)
-    c.a45 = p.m5 * p.l4 * l5c;                                                        // (A61)
-    c.g1 = -p.g * (p.m1 * p.d1 + (p.m2 + p.m3 + p.m4 + p.m5) * p.l1);                // (A12)
-    c.g2 = -p.g * (p.m2 * p.d2 + (p.m3 + p.m4 + p.m5) * p.l2);                        // (A13)
-    c.g3 = -p.g * p.m3 * p.d3;                                                        // (A14)
-    c.g4 = p.g * (p.m4 * l4c + p.m5 * p.l4);                                          // (A15)
-    c.g5 = p.g * p.m5 * l5c;                                                          // (A16)
+    c.d22 = p.i2 + p.m2 * p.d2 * p.d2 + (p.m3 + p.m4 + p.m5) * p.l2 * p.l2;         // (A36)
+    c.d33 = p.i3 + p.m3 * p.d3 * p.d3;                                              // (A48)
+    c.d44 = p.i4 + p.m4 * l4c * l4c + p.m5 * p.l4 * p.l4;                           // (A60)
+    c.d55 = p.i5 + p.m5 * l5c * l5c;                                                // (A72)
+    c.a12 = p.m2 * p.d2 * p.l1 + (p.m3 + p.m4 + p.m5) * p.l1 * p.l2;                // (A25)
+    c.a13 = p.m3 * p.l1 * p.d3;                                                     // (A26)
+    c.a14 = p.m4 * p.l1 * l4c + p.m5 * p.l1 * p.l4;                                 // (A27)
+    c.a15 = p.m5 * p.l1 * l5c;                                                      // (A28)
+    c.a23 = p.m3 * p.l2 * p.d3;                                                     // (A37)
+    c.a24 = p.m4 * p.l2 * l4c + p.m5 * p.l2 * p.l4;                                 // (A38)
+    c.a25 = p.m5 * p.l2 * l5c;                                                      // (A39)
+    c.a45 = p.m5 * p.l4 * l5c;                                                      // (A61)
+    c.g1 = -p.g * (p.m1 * p.d1 + (p.m2 + p.m3 + p.m4 + p.m5) * p.l1);               // (A12)
+    c.g2 = -p.g * (p.m2 * p.d2 + (p.m3 + p.m4 + p.m5) * p.l2);                      // (A13)
+    c.g3 = -p.g * p.m3 * p.d3;                                                      // (A14)
+    c.g4 = p.g * (p.m4 * l4c + p.m5 * p.l4);                                        // (A15)
+    c.g5 = p.g * p.m5 * l5c;                                                        // (A16)
     return c;
   }
 };
@@ -89,7 +120,9 @@ struct Biped5Trig {
 }  // namespace detail
 
 /// Five-link planar biped (FLHBR), paper Appendix A, in closed form:
-/// \f[ D(q) q'' + H(q, q') + G(q) = \tau. \f]
+///
+///     D(q) q'' + H(q, q') + G(q) = tau.
+///
 /// q = (θ1, …, θ5) are absolute link angles [rad]: links 1–3 from the upward vertical, links 4–5
 /// (swing leg, hanging below the hip) from the downward vertical, all positive towards +x.
 /// u = tau, the five generalized torques [N·m] (B = I). Satisfies `LagrangianModel`; the

@@ -26,14 +26,14 @@ template <Scalar S>
   const S c1 = cos(q(0)), c2 = cos(q(1)), c3 = cos(q(2)), c4 = cos(q(3)), c5 = cos(q(4));
   const S hx = p.l1 * s1 + p.l2 * s2, hy = p.l1 * c1 + p.l2 * c2;  // the hip
   Matrix<S, 2, 5> c;
-  c(0, 0) = p.d1 * s1;  // (A1)
-  c(1, 0) = p.d1 * c1;  // (A2)
-  c(0, 1) = p.l1 * s1 + p.d2 * s2;  // (A3)
-  c(1, 1) = p.l1 * c1 + p.d2 * c2;  // (A4)
-  c(0, 2) = hx + p.d3 * s3;  // (A5)
-  c(1, 2) = hy + p.d3 * c3;  // (A6)
-  c(0, 3) = hx + (p.l4 - p.d4) * s4;  // (A7)
-  c(1, 3) = hy - (p.l4 - p.d4) * c4;  // (A8): link 4 hangs below the hip
+  c(0, 0) = p.d1 * s1;                            // (A1)
+  c(1, 0) = p.d1 * c1;                            // (A2)
+  c(0, 1) = p.l1 * s1 + p.d2 * s2;                // (A3)
+  c(1, 1) = p.l1 * c1 + p.d2 * c2;                // (A4)
+  c(0, 2) = hx + p.d3 * s3;                       // (A5)
+  c(1, 2) = hy + p.d3 * c3;                       // (A6)
+  c(0, 3) = hx + (p.l4 - p.d4) * s4;              // (A7)
+  c(1, 3) = hy - (p.l4 - p.d4) * c4;              // (A8): link 4 hangs below the hip
   c(0, 4) = hx + p.l4 * s4 + (p.l5 - p.d5) * s5;  // (A9)
   c(1, 4) = hy - p.l4 * c4 - (p.l5 - p.d5) * c5;  // (A10)
   return c;

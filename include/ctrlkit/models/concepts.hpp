@@ -32,8 +32,8 @@ concept HasStaticDims = requires {
 /// };
 /// \endcode
 template <class M>
-concept ControlAffineModel =
-    detail::HasStaticDims<M> && ControlAffineModelFor<M, double> && ControlAffineModelFor<M, ad::Dual<double>>;
+concept ControlAffineModel = detail::HasStaticDims<M> && ControlAffineModelFor<M, double> &&
+    ControlAffineModelFor<M, ad::Dual<double>>;
 
 /// A control-affine model with an output map `y = h(x)` and a static `output_dim`.
 template <class M>
@@ -52,6 +52,7 @@ template <class M>
 concept LagrangianModel = requires {
   { M::dof } -> std::convertible_to<int>;
   { M::input_dim } -> std::convertible_to<int>;
-} && LagrangianModelFor<M, double> && LagrangianModelFor<M, ad::Dual<double>>;
+}
+&&LagrangianModelFor<M, double>&& LagrangianModelFor<M, ad::Dual<double>>;
 
 }  // namespace ctrlkit

@@ -71,8 +71,9 @@ template <class S, int M>
 }
 
 /// A `LagrangianModel` as an input-affine system with output y = q:
-/// \f[ x' = f(x) + g(x) u,\quad f = \begin{bmatrix} q' \\ -M(q)^{-1}\,\mathrm{bias}(q, q') \end{bmatrix},
-///     \quad g = \begin{bmatrix} 0 \\ M(q)^{-1} B \end{bmatrix},\quad h(x) = q, \f]
+///
+///     x' = f(x) + g(x) u,   f(x) = (q', −M(q)⁻¹ bias(q, q')),   g(x) = (0, M(q)⁻¹ B),   y = h(x) = q,
+///
 /// with the rows placed according to `Layout`. Satisfies `ControlAffineSystem` (every member is
 /// a template on the scalar, so Lie derivatives of f, g, h run through the model).
 /// The relative degree of each output q_i is 2 and the decoupling matrix L_g L_f h is M⁻¹ B.

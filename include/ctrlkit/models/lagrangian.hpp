@@ -32,7 +32,8 @@ template <class E>
 concept LagrangianEnergies = requires {
   { E::dof } -> std::convertible_to<int>;
   { E::input_dim } -> std::convertible_to<int>;
-} && requires(const E& e, const Vector<double, E::dof>& q, const Vector<ad::Dual<double>, E::dof>& qa) {
+}
+&&requires(const E& e, const Vector<double, E::dof>& q, const Vector<ad::Dual<double>, E::dof>& qa) {
   { e.kinetic(q, q) } -> std::convertible_to<double>;
   { e.potential(q) } -> std::convertible_to<double>;
   { e.kinetic(qa, qa) } -> std::convertible_to<ad::Dual<double>>;
@@ -51,7 +52,9 @@ concept HasInputMap = requires(const E& e) {
 }  // namespace detail
 
 /// A mechanical system derived from its energies by automatic differentiation (Euler–Lagrange):
-/// \f[ M(q) q'' + h(q, q') + G(q) = B u + Q(q, q'), \f]
+///
+///     M(q) q'' + h(q, q') + G(q) = B u + Q(q, q'),
+///
 /// with `M = ∂²T/∂q'²`, `h = (∂²T/∂q'∂q) q' − ∂T/∂q` (Coriolis and centrifugal terms),
 /// `G = ∂V/∂q`. Every member is a template on the scalar `S`, so the derived model can itself be
 /// differentiated (for example with `S = ad::Dual<double, N>` by a controller).
@@ -143,8 +146,10 @@ class LagrangianSystem {
   /// `generalized_force`).
   template <Scalar S>
   [[nodiscard]] Vector<S, dof> generalized_force(const Vector<S, dof>& q, const Vector<S, dof>& qd) const {
-    if constexpr (detail::HasGeneralizedForce<E>) return energies_.generalized_force(q, qd);
-    else return Vector<S, dof>::Constant(S(0));
+    if constexpr (detail::HasGeneralizedForce<E>)
+      return energies_.generalized_force(q, qd);
+    else
+      return Vector<S, dof>::Constant(S(0));
   }
 
   /// All forces on the left-hand side except inertia: h(q, q') + G(q) − Q(q, q').
@@ -172,7 +177,10 @@ class LagrangianSystem {
 
 /// Forward dynamics of any `LagrangianModel`: q'' = M(q)⁻¹ (B u − bias(q, q')), by a Cholesky
 /// solve with M (never an explicit inverse).
-/// \param q positions, \param qd velocities, \param u inputs (`input_dim`).
+/// \param model the mechanical model
+/// \param q positions (`dof`)
+/// \param qd velocities (`dof`)
+/// \param u inputs (`input_dim`)
 /// \return the accelerations q'' (`dof`).
 /// \throws ctrlkit::invalid_argument if q, q' or u is not finite, or M(q) is not positive definite.
 template <LagrangianModel Model, Scalar S>
@@ -181,8 +189,8 @@ template <LagrangianModel Model, Scalar S>
                                                      const Vector<S, Model::input_dim>& u) {
   constexpr const char* func = "ctrlkit::models::forward_dynamics";
   bool finite = true;
-  for (int i = 0; i < Model::dof; ++i) finite = finite && std::isfinite(ad::scalar_value(q(i))) &&
-                                                std::isfinite(ad::scalar_value(qd(i)));
+  for (int i = 0; i < Model::dof; ++i)
+    finite = finite && std::isfinite(ad::scalar_value(q(i))) && std::isfinite(ad::scalar_value(qd(i)));
   for (int i = 0; i < Model::input_dim; ++i) finite = finite && std::isfinite(ad::scalar_value(u(i)));
   CTRLKIT_REQUIRE(finite, func, "q, qd and u must be finite");
   const Matrix<S, Model::dof, Model::dof> M = model.mass_matrix(q);
@@ -194,6 +202,10 @@ template <LagrangianModel Model, Scalar S>
 
 /// Inverse dynamics of any `LagrangianModel`: the generalized input forces
 /// B u = M(q) q'' + bias(q, q') that produce the accelerations `qdd` (for B = I, the torques u).
+/// \param model the mechanical model
+/// \param q positions (`dof`)
+/// \param qd velocities (`dof`)
+/// \param qdd accelerations (`dof`)
 /// \return `dof` generalized forces [N·m for revolute joints].
 template <LagrangianModel Model, Scalar S>
 [[nodiscard]] Vector<S, Model::dof> inverse_dynamics(const Model& model, const Vector<S, Model::dof>& q,

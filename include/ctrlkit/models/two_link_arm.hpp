@@ -17,12 +17,17 @@ namespace ctrlkit::models {
 
 /// Parameters of the two-link arm [SI units]. The defaults are an arbitrary, physically plausible arm.
 struct TwoLinkArmParams {
-  double m1 = 1.0, m2 = 0.8;      ///< link masses [kg]
-  double l1 = 0.5, l2 = 0.4;      ///< link lengths [m]
-  double lc1 = 0.25, lc2 = 0.2;   ///< distances of the centres of mass from the proximal joints [m]
-  double i1 = 0.02, i2 = 0.011;   ///< inertias about the centres of mass [kg m²]
-  double b1 = 0.0, b2 = 0.0;      ///< viscous joint friction [N m s/rad]
-  double g = 9.81;                ///< gravity [m/s²], along −y
+  double m1 = 1.0;    ///< mass of link 1 [kg]
+  double m2 = 0.8;    ///< mass of link 2 [kg]
+  double l1 = 0.5;    ///< length of link 1 [m]
+  double l2 = 0.4;    ///< length of link 2 [m]
+  double lc1 = 0.25;  ///< distance of link 1's centre of mass from the shoulder [m]
+  double lc2 = 0.2;   ///< distance of link 2's centre of mass from the elbow [m]
+  double i1 = 0.02;   ///< inertia of link 1 about its centre of mass [kg m²]
+  double i2 = 0.011;  ///< inertia of link 2 about its centre of mass [kg m²]
+  double b1 = 0.0;    ///< viscous friction of the shoulder [N m s/rad]
+  double b2 = 0.0;    ///< viscous friction of the elbow [N m s/rad]
+  double g = 9.81;    ///< acceleration of gravity, along −y [m/s²]
 };
 
 /// Energies of the two-link arm. q1 is the angle of link 1 from the x axis, q2 the angle of link 2
@@ -58,8 +63,10 @@ struct TwoLinkArmEnergies {
       qt(i).derivative(0) = qd(i);
     }
     const Matrix<D, 2, 2> c = com_positions(qt);
-    const S v1 = c(0, 0).derivative(0) * c(0, 0).derivative(0) + c(1, 0).derivative(0) * c(1, 0).derivative(0);
-    const S v2 = c(0, 1).derivative(0) * c(0, 1).derivative(0) + c(1, 1).derivative(0) * c(1, 1).derivative(0);
+    const S v1 =
+        c(0, 0).derivative(0) * c(0, 0).derivative(0) + c(1, 0).derivative(0) * c(1, 0).derivative(0);
+    const S v2 =
+        c(0, 1).derivative(0) * c(0, 1).derivative(0) + c(1, 1).derivative(0) * c(1, 1).derivative(0);
     const S w2 = qd(0) + qd(1);
     return 0.5 * params.m1 * v1 + 0.5 * params.m2 * v2 + 0.5 * params.i1 * qd(0) * qd(0) +
            0.5 * params.i2 * w2 * w2;
