@@ -11,6 +11,7 @@
 #include <ctrlkit/core/math.hpp>
 #include <ctrlkit/core/types.hpp>
 #include <ctrlkit/models/concepts.hpp>
+#include <ctrlkit/models/detail/biped5_trig.hpp>
 
 namespace ctrlkit::models {
 
@@ -93,32 +94,6 @@ struct Biped5Coefficients {
   }
 };
 
-namespace detail {
-/// sin/cos of the link angles and of the eight angle combinations the closed form uses, by the
-/// addition theorems (five sin/cos pairs instead of thirteen).
-template <class S>
-struct Biped5Trig {
-  S s[5], c[5];
-  S c12, s12, c13, s13, c23, s23, c14, s14, c15, s15, c24, s24, c25, s25, c45, s45;
-  explicit Biped5Trig(const Vector<S, 5>& q) {
-    using math::cos, math::sin;
-    for (int i = 0; i < 5; ++i) {
-      s[i] = sin(q(i));
-      c[i] = cos(q(i));
-    }
-    // differences θi − θj for the pairs within {1, 2, 3} and (4, 5); sums θi + θj across the hip
-    c12 = c[0] * c[1] + s[0] * s[1], s12 = s[0] * c[1] - c[0] * s[1];
-    c13 = c[0] * c[2] + s[0] * s[2], s13 = s[0] * c[2] - c[0] * s[2];
-    c23 = c[1] * c[2] + s[1] * s[2], s23 = s[1] * c[2] - c[1] * s[2];
-    c45 = c[3] * c[4] + s[3] * s[4], s45 = s[3] * c[4] - c[3] * s[4];
-    c14 = c[0] * c[3] - s[0] * s[3], s14 = s[0] * c[3] + c[0] * s[3];
-    c15 = c[0] * c[4] - s[0] * s[4], s15 = s[0] * c[4] + c[0] * s[4];
-    c24 = c[1] * c[3] - s[1] * s[3], s24 = s[1] * c[3] + c[1] * s[3];
-    c25 = c[1] * c[4] - s[1] * s[4], s25 = s[1] * c[4] + c[1] * s[4];
-  }
-};
-}  // namespace detail
-
 /// Five-link planar biped (FLHBR), paper Appendix A, in closed form:
 ///
 ///     D(q) q'' + H(q, q') + G(q) = tau.
@@ -145,7 +120,7 @@ class Biped5 {
   /// Mass matrix D(q), (A24)–(A72) and (A78): symmetric positive definite, D34 = D35 = 0.
   template <Scalar S>
   [[nodiscard]] Matrix<S, dof, dof> mass_matrix(const Vector<S, dof>& q) const {
-    return mass_matrix_from(detail::Biped5Trig<S>(q));
+    return mass_matrix_from(ctrlkit::detail::Biped5Trig<S>(q));
   }
 
   /// The coefficients H_ijj = ∂D_ij/∂θj of (A29)–(A76), as a matrix (row i, column j; zero
@@ -153,26 +128,26 @@ class Biped5 {
   /// products θi' θj' cancel because D_ij depends on θi and θj only and D_ii is constant.
   template <Scalar S>
   [[nodiscard]] Matrix<S, dof, dof> velocity_coefficients(const Vector<S, dof>& q) const {
-    return velocity_coefficients_from(detail::Biped5Trig<S>(q));
+    return velocity_coefficients_from(ctrlkit::detail::Biped5Trig<S>(q));
   }
 
   /// Coriolis and centrifugal terms H(q, q'), (A79)–(A84) with the (A84) typo corrected
   /// (H5 uses H522 for θ2'²).
   template <Scalar S>
   [[nodiscard]] Vector<S, dof> velocity_terms(const Vector<S, dof>& q, const Vector<S, dof>& qd) const {
-    return velocity_terms_from(detail::Biped5Trig<S>(q), qd);
+    return velocity_terms_from(ctrlkit::detail::Biped5Trig<S>(q), qd);
   }
 
   /// Gravity terms G(q) = ∂V/∂q, (A12)–(A16).
   template <Scalar S>
   [[nodiscard]] Vector<S, dof> gravity(const Vector<S, dof>& q) const {
-    return gravity_from(detail::Biped5Trig<S>(q));
+    return gravity_from(ctrlkit::detail::Biped5Trig<S>(q));
   }
 
   /// H(q, q') + G(q).
   template <Scalar S>
   [[nodiscard]] Vector<S, dof> bias_forces(const Vector<S, dof>& q, const Vector<S, dof>& qd) const {
-    const detail::Biped5Trig<S> t(q);
+    const ctrlkit::detail::Biped5Trig<S> t(q);
     return velocity_terms_from(t, qd) + gravity_from(t);
   }
 
@@ -183,7 +158,7 @@ class Biped5 {
 
  private:
   template <class S>
-  Matrix<S, dof, dof> mass_matrix_from(const detail::Biped5Trig<S>& t) const {
+  Matrix<S, dof, dof> mass_matrix_from(const ctrlkit::detail::Biped5Trig<S>& t) const {
     const Biped5Coefficients& k = coeff_;
     Matrix<S, dof, dof> D;
     const S d12 = k.a12 * t.c12, d13 = k.a13 * t.c13, d14 = k.a14 * t.c14, d15 = k.a15 * t.c15;
@@ -198,7 +173,7 @@ class Biped5 {
   }
 
   template <class S>
-  Matrix<S, dof, dof> velocity_coefficients_from(const detail::Biped5Trig<S>& t) const {
+  Matrix<S, dof, dof> velocity_coefficients_from(const ctrlkit::detail::Biped5Trig<S>& t) const {
     const Biped5Coefficients& k = coeff_;
     // ∂/∂θj of aij cos(θi − θj) is +aij sin(θi − θj), of aij cos(θi + θj) is −aij sin(θi + θj).
     const S h12 = k.a12 * t.s12, h13 = k.a13 * t.s13, h23 = k.a23 * t.s23, h45 = k.a45 * t.s45;
@@ -214,13 +189,14 @@ class Biped5 {
   }
 
   template <class S>
-  Vector<S, dof> velocity_terms_from(const detail::Biped5Trig<S>& t, const Vector<S, dof>& qd) const {
+  Vector<S, dof> velocity_terms_from(const ctrlkit::detail::Biped5Trig<S>& t,
+                                     const Vector<S, dof>& qd) const {
     const Vector<S, dof> w = qd.cwiseProduct(qd);
     return velocity_coefficients_from(t) * w;
   }
 
   template <class S>
-  Vector<S, dof> gravity_from(const detail::Biped5Trig<S>& t) const {
+  Vector<S, dof> gravity_from(const ctrlkit::detail::Biped5Trig<S>& t) const {
     const Biped5Coefficients& k = coeff_;
     Vector<S, dof> G;
     G << k.g1 * t.s[0], k.g2 * t.s[1], k.g3 * t.s[2], k.g4 * t.s[3], k.g5 * t.s[4];

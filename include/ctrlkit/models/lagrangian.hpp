@@ -19,6 +19,7 @@
 #include <ctrlkit/core/math.hpp>
 #include <ctrlkit/core/types.hpp>
 #include <ctrlkit/models/concepts.hpp>
+#include <ctrlkit/models/detail/lagrangian_traits.hpp>
 
 namespace ctrlkit::models {
 
@@ -39,17 +40,6 @@ concept LagrangianEnergies = requires {
   { e.kinetic(qa, qa) } -> std::convertible_to<ad::Dual<double>>;
   { e.potential(qa) } -> std::convertible_to<ad::Dual<double>>;
 };
-
-namespace detail {
-template <class E>
-concept HasGeneralizedForce = requires(const E& e, const Vector<double, E::dof>& q) {
-  { e.generalized_force(q, q) } -> std::convertible_to<Vector<double, E::dof>>;
-};
-template <class E>
-concept HasInputMap = requires(const E& e) {
-  { e.input_map() } -> std::convertible_to<Matrix<double, E::dof, E::input_dim>>;
-};
-}  // namespace detail
 
 /// A mechanical system derived from its energies by automatic differentiation (Euler–Lagrange):
 ///
@@ -146,7 +136,7 @@ class LagrangianSystem {
   /// `generalized_force`).
   template <Scalar S>
   [[nodiscard]] Vector<S, dof> generalized_force(const Vector<S, dof>& q, const Vector<S, dof>& qd) const {
-    if constexpr (detail::HasGeneralizedForce<E>)
+    if constexpr (ctrlkit::detail::HasGeneralizedForce<E>)
       return energies_.generalized_force(q, qd);
     else
       return Vector<S, dof>::Constant(S(0));
@@ -156,13 +146,13 @@ class LagrangianSystem {
   template <Scalar S>
   [[nodiscard]] Vector<S, dof> bias_forces(const Vector<S, dof>& q, const Vector<S, dof>& qd) const {
     Vector<S, dof> b = velocity_terms(q, qd) + gravity(q);
-    if constexpr (detail::HasGeneralizedForce<E>) b -= energies_.generalized_force(q, qd);
+    if constexpr (ctrlkit::detail::HasGeneralizedForce<E>) b -= energies_.generalized_force(q, qd);
     return b;
   }
 
   /// The input map B (`dof` x `input_dim`): the energies' `input_map()`, or the identity.
   [[nodiscard]] Matrix<double, dof, input_dim> input_map() const {
-    if constexpr (detail::HasInputMap<E>) {
+    if constexpr (ctrlkit::detail::HasInputMap<E>) {
       return energies_.input_map();
     } else {
       static_assert(dof == input_dim,

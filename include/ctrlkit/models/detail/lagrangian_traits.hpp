@@ -1,0 +1,21 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+// Internal to ctrlkit/models/lagrangian.hpp: detection of the optional members of user energies.
+
+#include <concepts>
+
+#include <Eigen/Core>
+
+#include <ctrlkit/core/types.hpp>
+
+namespace ctrlkit::detail {
+template <class E>
+concept HasGeneralizedForce = requires(const E& e, const Vector<double, E::dof>& q) {
+  { e.generalized_force(q, q) } -> std::convertible_to<Vector<double, E::dof>>;
+};
+template <class E>
+concept HasInputMap = requires(const E& e) {
+  { e.input_map() } -> std::convertible_to<Matrix<double, E::dof, E::input_dim>>;
+};
+}  // namespace ctrlkit::detail
