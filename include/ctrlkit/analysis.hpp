@@ -8,3 +8,4 @@
 #include <ctrlkit/analysis/lyapunov.hpp>
 #include <ctrlkit/analysis/stability.hpp>
 #include <ctrlkit/analysis/transient_metrics.hpp>
+#include <ctrlkit/analysis/convergence_certificate.hpp>
