@@ -2,6 +2,13 @@
 // Lyapunov solvers against the cost of one real Schur decomposition of the same matrix (the
 // O(n³) step Bartels–Stewart starts with). Report the ratio BM_Lyapunov_* / BM_RealSchur_Decompose
 // per n; see docs/performance.md.
+// GCC 12 at -O3 -march=native on AVX-512 machines reports -Wmaybe-uninitialized inside Eigen
+// 3.4's GEMM packing (gemm_pack_lhs, avx512fintrin.h), a false positive in third-party code that
+// -Werror turns into a build failure; it is silenced for this benchmark only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 #include <random>
 
 #include <benchmark/benchmark.h>
