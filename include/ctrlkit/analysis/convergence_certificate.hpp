@@ -76,6 +76,7 @@ struct CertificateDesign {
 /// Theorem 1 adds the zero dynamics: P becomes the 2x2 matrix [[P11, P12], [P12, P22]] of
 /// (155)-(158) with P22 the P above, α_s = λ_min(P)/2 (159), S1 = (m + 1) c w̄², S2 = Q_min =
 /// min{Δ_n1, (k/2) λ*_min} (162), Q_max = max{Δ_n2, (k/2) λ*_max} (166).
+/// There, radius and bounds refer to the whole transformed state ‖(T_n, ē)‖.
 /// The theorem's condition: P ≻ 0 (168) and S S2 > 1.
 /// When S <= 0 no decay is certified: rate, output_rate are 0 and radius, ultimate_bound +inf.
 struct ConvergenceCertificate {
