@@ -121,6 +121,17 @@ TEST(SimulateClosedLoop, LinearStateFeedbackMatchesMatrixExponential) {
   }
 }
 
+TEST(SimulateClosedLoop, AdJacobianPassesThroughModelAndController) {
+  const LinearPlant plant;
+  const StateFeedback u;
+  const sim::NoDisturbance w;
+  const sim::detail::StaticLoopRhs<LinearPlant, StateFeedback, sim::NoDisturbance> rhs{plant, u, w};
+  static_assert(sim::ad_differentiable<decltype(rhs), 2>);
+  const Eigen::Matrix2d J = sim::rhs_jacobian<2>(rhs, 0.0, Eigen::Vector2d(0.3, -0.2));
+  EXPECT_TRUE(
+      ctrlkit::testing::near(J, Eigen::Matrix2d(plant.A - plant.B * u.K), ctrlkit::testing::tol::exact));
+}
+
 TEST(SimulateClosedLoop, SinusoidalDisturbanceMatchesAugmentedExponential) {
   const LinearPlant plant;
   const StateFeedback u;

@@ -305,6 +305,22 @@ TEST(Integrate, ExceptionFromAdJacobianIsRethrown) {
                std::logic_error);
 }
 
+TEST(CvodeIntegrator, ReinitRestartsAndAccumulatesStatistics) {
+  const LinearRhs<2> f{(Matrix<double, 2, 2>() << 0.0, 1.0, -4.0, -0.4).finished()};
+  const Eigen::Vector2d x0(1.0, 0.0);
+  ctrlkit::simulation::CvodeIntegrator<2, LinearRhs<2>> cv(f, 0.0, x0, tight());
+  EXPECT_TRUE(cv.jacobian_by_ad());
+  ASSERT_GE(cv.advance(1.0, 1.0), 0);
+  EXPECT_EQ(cv.time(), 1.0);
+  const long steps_first = cv.statistics().steps;
+  cv.reinit(1.0, cv.state());
+  ASSERT_GE(cv.advance(2.0, 2.0), 0);
+  EXPECT_EQ(cv.time(), 2.0);
+  EXPECT_GT(cv.statistics().steps, steps_first);
+  EXPECT_EQ(cv.statistics().restarts, 1);
+  EXPECT_TRUE(ctrlkit::testing::near(cv.state(), Eigen::Vector2d((f.A * 2.0).exp() * x0), 1e-8));
+}
+
 TEST(Integrate, RejectsBadArguments) {
   const auto f = [](double, const auto& x) { return (-1.0 * x).eval(); };
   const Vector<double, 1> x0(1.0);
