@@ -41,6 +41,7 @@ function(ctrlkit_add_example name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${lib})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
   target_compile_options(${name} PRIVATE ${CTRLKIT_WARNINGS})
   target_compile_definitions(${name} PRIVATE CTRLKIT_DATA_DIR="${CTRLKIT_DATA_DIR}"
                                              CTRLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,3 +7,7 @@
 #include <ctrlkit/core.hpp>
 #include <ctrlkit/control/relative_degree.hpp>
 #include <ctrlkit/control/pid.hpp>
+#include <ctrlkit/control/reference.hpp>
+#include <ctrlkit/control/tracking_gains.hpp>
+#include <ctrlkit/control/feedback_linearization.hpp>
+#include <ctrlkit/control/computed_torque.hpp>

@@ -12,3 +12,4 @@
 #include <ctrlkit/models/biped5.hpp>
 #include <ctrlkit/models/biped5_kinematics.hpp>
 #include <ctrlkit/models/two_link_arm.hpp>
+#include <ctrlkit/models/additive_disturbance.hpp>

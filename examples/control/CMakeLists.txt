@@ -1,0 +1,1 @@
+ctrlkit_add_example(biped_fl SOURCES biped_fl.cpp SIMULATION DEMO ARGS --repeats 3 --no-plot)
