@@ -64,8 +64,11 @@ class FeedbackLinearization {
   static_assert(K >= 1 && K <= max_reference_order,
                 "ctrlkit::control::FeedbackLinearization: K out of range");
 
+  /// \param model the model (f, g, h), used for A(x), b(x) and the L_f^k h.
   /// \param relative_degree r_i of each output (find it with `control::relative_degree`).
   /// \param gains alpha^i of length r_i for each output, and eps.
+  /// \param reference y_d and its derivatives.
+  /// \param options singular-decoupling policy and actuator limits.
   /// \throws invalid_argument if sizes disagree, some r_i is outside 1..K, or a gain vector has length !=
   /// r_i.
   FeedbackLinearization(Model model, const Eigen::Matrix<int, Model::output_dim, 1>& relative_degree,

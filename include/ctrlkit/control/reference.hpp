@@ -63,7 +63,10 @@ class ConstantReference {
 template <int P>
 class SinusoidReference {
  public:
-  /// \param amplitude, omega [rad/s], phase [rad], offset: one entry per output, equal sizes.
+  /// \param amplitude one entry per output.
+  /// \param omega angular frequencies [rad/s], same size.
+  /// \param phase phases [rad], same size.
+  /// \param offset offsets, same size.
   /// \throws invalid_argument on mismatched sizes.
   SinusoidReference(const Vector<double, P>& amplitude, const Vector<double, P>& omega,
                     const Vector<double, P>& phase, const Vector<double, P>& offset)
