@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <ctrlkit/analysis/stability.hpp>
 #include <ctrlkit/control/reference.hpp>
 #include <ctrlkit/control/tracking_gains.hpp>
 
@@ -64,7 +65,7 @@ TEST(ConstantReference, DerivativesAreZero) {
 TEST(TrackingGains, PaperGainsGiveThePapersClosedLoopPoles) {
   // s^2 + (1000/eps) s + 1000/eps^2 at eps = 0.1: poles -10.01 and -9990 (PAPER-NOTES).
   const Eigen::Vector2d alpha(1000, 1000);
-  const auto roots = TrackingGains::polynomial_roots(alpha);
+  const auto roots = ctrlkit::analysis::poles_from_gains(alpha);
   const double eps = 0.1;
   const double disc = std::sqrt(1000.0 * 1000.0 - 4 * 1000.0);
   EXPECT_NEAR(std::min(roots(0).real(), roots(1).real()) / eps, (-1000 - disc) / 2 / eps, 1e-9);

@@ -4,12 +4,13 @@
 /// \file
 /// Epsilon-scaled tracking gains of the feedback-linearizing controller, paper (87)-(88).
 
+#include <cmath>
 #include <complex>
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 
+#include <ctrlkit/analysis/stability.hpp>
 #include <ctrlkit/control/reference.hpp>
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/types.hpp>
@@ -36,7 +37,7 @@ class TrackingGains {
       CTRLKIT_REQUIRE(a.size() >= 1 && a.size() <= max_reference_order, f, "alpha[", i, "]: expected 1..",
                       max_reference_order, " coefficients, got ", a.size());
       CTRLKIT_REQUIRE(a.allFinite(), f, "alpha[", i, "]: expected finite coefficients");
-      const Eigen::VectorXcd roots = polynomial_roots(a);
+      const Eigen::VectorXcd roots = analysis::poles_from_gains(a);
       CTRLKIT_REQUIRE((roots.real().array() < 0).all(), f, "alpha[", i,
                       "]: expected a Hurwitz polynomial s^r + alpha_r s^(r-1) + ... + alpha_1, got roots ",
                       roots.transpose());
@@ -49,25 +50,11 @@ class TrackingGains {
   }
 
   /// Gains placing the error poles of output i at `poles[i]` (for eps = 1; they scale as 1/eps).
-  /// Complex poles must come in conjugate pairs.
   /// \throws invalid_argument if a pole set is not closed under conjugation or not in the open left
-  /// half-plane.
+  ///         half-plane (see `analysis::gains_from_poles`).
   [[nodiscard]] static TrackingGains from_poles(const std::vector<Eigen::VectorXcd>& poles, double eps) {
     std::vector<Eigen::VectorXd> alpha;
-    for (std::size_t i = 0; i < poles.size(); ++i) {
-      const Eigen::Index r = poles[i].size();
-      Eigen::VectorXcd c = Eigen::VectorXcd::Zero(r + 1);  // monic polynomial, c(k) multiplies s^k
-      c(0) = 1;
-      for (Eigen::Index k = 0; k < r; ++k) {  // multiply by (s - p_k)
-        for (Eigen::Index j = k + 1; j > 0; --j) c(j) = c(j - 1) - poles[i](k) * c(j);
-        c(0) = -poles[i](k) * c(0);
-      }
-      // c now holds coefficients lowest power first, c(r) = 1.
-      CTRLKIT_REQUIRE(c.imag().cwiseAbs().maxCoeff() <= 1e-9 * (1 + c.real().cwiseAbs().maxCoeff()),
-                      "ctrlkit::control::TrackingGains::from_poles", "poles[", i,
-                      "]: expected complex poles in conjugate pairs");
-      alpha.push_back(c.head(r).real());
-    }
+    for (const auto& p : poles) alpha.push_back(analysis::gains_from_poles(p));
     return TrackingGains(std::move(alpha), eps);
   }
 
@@ -81,15 +68,6 @@ class TrackingGains {
   [[nodiscard]] const Eigen::VectorXd& alpha(int i) const { return alpha_[static_cast<std::size_t>(i)]; }
   /// eps.
   [[nodiscard]] double eps() const { return eps_; }
-
-  /// Roots of s^r + alpha_r s^(r-1) + ... + alpha_1 (eps = 1), the eigenvalues of A_L.
-  [[nodiscard]] static Eigen::VectorXcd polynomial_roots(const Eigen::VectorXd& alpha) {
-    const Eigen::Index r = alpha.size();
-    Eigen::MatrixXd AL = Eigen::MatrixXd::Zero(r, r);
-    AL.topRightCorner(r - 1, r - 1).setIdentity();
-    AL.row(r - 1) = -alpha.transpose();
-    return AL.eigenvalues();
-  }
 
   /// Virtual input of output i, (87): `lie(k)` = L_f^k h_i(x) for k < r_i, `ref` row i = y_d,i and its
   /// derivatives up to r_i. Templated so that AD scalars can pass through the state-dependent part.
