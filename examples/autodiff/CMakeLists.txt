@@ -1,1 +1,1 @@
-ctrlkit_add_example(lie_flexible_joint SOURCES lie_flexible_joint.cpp DEMO)
+ctrlkit_add_example(lie_flexible_joint SOURCES lie_flexible_joint.cpp)

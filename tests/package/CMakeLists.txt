@@ -61,3 +61,8 @@ add_test(NAME package.missing_component_fails_cleanly
          COMMAND ${CMAKE_COMMAND} -DPREFIX=${prefix} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_component_error.cmake)
 set_tests_properties(package.missing_component_fails_cleanly PROPERTIES
                      FIXTURES_REQUIRED ctrlkit_installed LABELS package)
+
+# The README's example is the compiled examples/control/quickstart.cpp, character for character.
+add_test(NAME package.readme_example_in_sync
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_in_sync.cmake)
+set_tests_properties(package.readme_example_in_sync PROPERTIES LABELS package)
