@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// The LQ factorisation at the core of subspace identification: the lower-triangular L with
+/// `H / sqrt(j) = L Qᵀ` for the block Hankel matrix H ordered `[U_f; U_p; Y_p; Y_f]`.
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
+#include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/identification/subspace/hankel_correlation.hpp>
+
+namespace ctrlkit::identification {
+
+/// How the triangular factor is computed.
+enum class Factorization {
+  automatic,  ///< Cholesky of the streamed correlation; QR when Cholesky loses accuracy.
+  cholesky,   ///< Cholesky only (the QR fallback is still used if Cholesky breaks down).
+  qr,         ///< Householder QR of the explicit Hankel matrix (memory O(N s d)).
+};
+
+/// The triangular factor of the block Hankel matrix of `w_k = [u_k; y_k]` with 2s block rows.
+/// Rows (and columns) of `L` are ordered `[U_f; U_p; Y_p; Y_f]`: U_f = inputs at samples s..2s-1,
+/// U_p = inputs at 0..s-1, Y_p = outputs at 0..s-1, Y_f = outputs at s..2s-1, each block sample-major
+/// (sample, then channel). `L Lᵀ = H Hᵀ / j`.
+struct HankelFactor {
+  Eigen::MatrixXd L;            ///< 2s(m+p) square, lower triangular.
+  Eigen::Index inputs = 0;      ///< m
+  Eigen::Index outputs = 0;     ///< p
+  Eigen::Index block_rows = 0;  ///< s
+  Eigen::Index columns = 0;     ///< j = N - 2s + 1
+  bool used_qr = false;         ///< true when the QR (fallback) path produced L
+  double min_pivot = 0.0;       ///< min_i L_ii² / (H Hᵀ/j)_ii of the Cholesky attempt (0 if it broke down)
+};
+
+namespace detail {
+
+/// Position in sample order (`a d + c`, w = [u; y]) of each row of the `[U_f; U_p; Y_p; Y_f]` ordering.
+inline std::vector<Eigen::Index> factor_row_order(Eigen::Index m, Eigen::Index p, Eigen::Index s) {
+  const Eigen::Index d = m + p;
+  std::vector<Eigen::Index> perm;
+  perm.reserve(static_cast<std::size_t>(2 * s * d));
+  for (Eigen::Index i = 0; i < s; ++i)
+    for (Eigen::Index c = 0; c < m; ++c) perm.push_back((s + i) * d + c);
+  for (Eigen::Index i = 0; i < s; ++i)
+    for (Eigen::Index c = 0; c < m; ++c) perm.push_back(i * d + c);
+  for (Eigen::Index i = 0; i < s; ++i)
+    for (Eigen::Index c = 0; c < p; ++c) perm.push_back(i * d + m + c);
+  for (Eigen::Index i = 0; i < s; ++i)
+    for (Eigen::Index c = 0; c < p; ++c) perm.push_back((s + i) * d + m + c);
+  return perm;
+}
+
+/// Cholesky of the permuted correlation; returns false (and min_pivot) when it breaks down or
+/// a normalised pivot L_ii² / R_ii falls below `tol`.
+inline bool cholesky_factor(const Eigen::MatrixXd& r, double tol, Eigen::MatrixXd& l, double& min_pivot) {
+  const Eigen::LLT<Eigen::MatrixXd> llt(r);
+  min_pivot = 0.0;
+  if (llt.info() != Eigen::Success) return false;
+  l = llt.matrixL();
+  min_pivot = 1.0;
+  for (Eigen::Index i = 0; i < r.rows(); ++i)
+    min_pivot = std::min(min_pivot, r(i, i) > 0.0 ? l(i, i) * l(i, i) / r(i, i) : 0.0);
+  return l.allFinite() && min_pivot >= tol;
+}
+
+/// Lower-triangular L with L Lᵀ = R for a positive semidefinite R (eigen square root, then QR).
+inline Eigen::MatrixXd psd_triangular_factor(const Eigen::MatrixXd& r) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (r + r.transpose()));
+  const Eigen::MatrixXd f = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(f.transpose());
+  return qr.matrixQR().triangularView<Eigen::Upper>().toDenseMatrix().transpose();
+}
+
+}  // namespace detail
+
+/// Triangular factor from a streamed correlation (memory independent of N). When Cholesky loses
+/// accuracy (normalised pivot below `cholesky_tolerance`) the factor is formed from an eigenvalue
+/// square root followed by QR, and `used_qr` is set.
+/// \param corr the accumulated correlation (at least 2s samples).
+/// \param cholesky_tolerance threshold on min L_ii² / R_ii in (0, 1).
+/// \throws ctrlkit::invalid_argument if too few samples were pushed or the tolerance is out of range.
+[[nodiscard]] inline HankelFactor hankel_factor(const HankelCorrelation& corr,
+                                                double cholesky_tolerance = 1e-8) {
+  CTRLKIT_REQUIRE(cholesky_tolerance > 0.0 && cholesky_tolerance < 1.0,
+                  "ctrlkit::identification::hankel_factor", "cholesky_tolerance: expected in (0, 1), got ",
+                  cholesky_tolerance);
+  const Eigen::Index m = corr.inputs(), p = corr.outputs(), s = corr.block_rows();
+  const Eigen::MatrixXd phi = corr.correlation();
+  const std::vector<Eigen::Index> perm = detail::factor_row_order(m, p, s);
+  const Eigen::Index t = static_cast<Eigen::Index>(perm.size());
+  Eigen::MatrixXd r(t, t);
+  for (Eigen::Index i = 0; i < t; ++i)
+    for (Eigen::Index k = 0; k < t; ++k) r(i, k) = phi(perm[std::size_t(i)], perm[std::size_t(k)]);
+  HankelFactor f{Eigen::MatrixXd(), m, p, s, corr.columns(), false, 0.0};
+  if (!detail::cholesky_factor(r, cholesky_tolerance, f.L, f.min_pivot)) {
+    f.L = detail::psd_triangular_factor(r);
+    f.used_qr = true;
+  }
+  return f;
+}
+
+/// Triangular factor computed from the data. `automatic`/`cholesky` stream the correlation and
+/// fall back to Householder QR of the explicit Hankel matrix when Cholesky loses accuracy;
+/// `qr` always uses QR.
+/// \param u N x m inputs, \param y N x p outputs (samples as rows), \param s block rows (>= 1).
+/// \param method factorisation, \param cholesky_tolerance see the streaming overload.
+/// \throws ctrlkit::invalid_argument on inconsistent sizes, non-finite data, or N < 2s.
+[[nodiscard]] inline HankelFactor hankel_factor(Eigen::Ref<const Eigen::MatrixXd> u,
+                                                Eigen::Ref<const Eigen::MatrixXd> y, Eigen::Index s,
+                                                Factorization method = Factorization::automatic,
+                                                double cholesky_tolerance = 1e-8) {
+  constexpr const char* fn = "ctrlkit::identification::hankel_factor";
+  CTRLKIT_REQUIRE(s >= 1, fn, "s: expected >= 1, got ", s);
+  CTRLKIT_REQUIRE(u.rows() == y.rows(), fn, "u and y: expected the same number of samples, got ", u.rows(),
+                  " and ", y.rows());
+  CTRLKIT_REQUIRE(u.rows() >= 2 * s, fn, "expected at least 2s = ", 2 * s, " samples, got ", u.rows());
+  const Eigen::Index m = u.cols(), p = y.cols();
+  HankelFactor f;
+  if (method != Factorization::qr) {
+    HankelCorrelation corr(m, p, s);
+    corr.push(u, y);
+    f = hankel_factor(corr, cholesky_tolerance);
+    if (!f.used_qr) return f;
+  } else {
+    CTRLKIT_REQUIRE(u.allFinite(), fn, "u: contains NaN or Inf");
+    CTRLKIT_REQUIRE(y.allFinite(), fn, "y: contains NaN or Inf");
+    f = HankelFactor{Eigen::MatrixXd(), m, p, s, u.rows() - 2 * s + 1, true, 0.0};
+  }
+  // QR of Hᵀ (j x 2s d) with columns in factor order.
+  const Eigen::Index d = m + p, j = u.rows() - 2 * s + 1;
+  const std::vector<Eigen::Index> perm = detail::factor_row_order(m, p, s);
+  const Eigen::Index t = static_cast<Eigen::Index>(perm.size());
+  Eigen::MatrixXd ht(j, t);
+  for (Eigen::Index c = 0; c < t; ++c) {
+    const Eigen::Index a = perm[std::size_t(c)] / d, ch = perm[std::size_t(c)] % d;
+    if (ch < m)
+      ht.col(c) = u.col(ch).segment(a, j);
+    else
+      ht.col(c) = y.col(ch - m).segment(a, j);
+  }
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(ht);
+  const Eigen::Index k = std::min(j, t);
+  f.L = Eigen::MatrixXd::Zero(t, t);
+  f.L.leftCols(k) = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>().toDenseMatrix().transpose() /
+                    std::sqrt(double(j));
+  f.used_qr = true;
+  return f;
+}
+
+}  // namespace ctrlkit::identification

@@ -1,0 +1,382 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// Subspace identification of discrete-time state-space models: N4SID, MOESP (PO-MOESP) and CVA
+/// as one weighted low-rank problem on the triangular factor of the block Hankel matrix.
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+#include <Eigen/SVD>
+
+#include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/status.hpp>
+#include <ctrlkit/identification/subspace/detail/linalg.hpp>
+#include <ctrlkit/identification/subspace/hankel_correlation.hpp>
+#include <ctrlkit/identification/subspace/hankel_factor.hpp>
+#include <ctrlkit/identification/subspace/state_space.hpp>
+
+namespace ctrlkit::identification {
+
+/// The weighting of the low-rank step `W1 O W2` (O = oblique projection of Y_f along U_f onto W_p).
+enum class SubspaceMethod {
+  n4sid,  ///< W1 = I, W2 = I.
+  moesp,  ///< W1 = I, W2 = Π⊥_{U_f} (PO-MOESP).
+  cva,    ///< W1 = (Y_f Π⊥_{U_f} Y_fᵀ)^{-1/2}, W2 = Π⊥_{U_f}.
+};
+
+/// Options of `identify_subspace`.
+struct SubspaceOptions {
+  SubspaceMethod method = SubspaceMethod::moesp;           ///< weighting
+  Eigen::Index block_rows = 10;                            ///< s: past and future horizon (block rows each)
+  Eigen::Index order = 0;                                  ///< n; 0 chooses it from the singular values
+  bool estimate_d = true;                                  ///< false forces D = 0
+  bool estimate_x0 = true;                                 ///< estimate the initial state with B and D
+  bool estimate_noise = true;                              ///< Kalman gain K and noise covariances
+  bool enforce_stability = false;                          ///< if A is not Schur, re-estimate it stably
+  Factorization factorization = Factorization::automatic;  ///< how the triangular factor is formed
+  double cholesky_tolerance = 1e-8;                        ///< min normalised pivot before the QR fallback
+  double rank_tolerance = 1e-10;                           ///< relative threshold of pseudo-inverses
+};
+
+/// Result of `identify_subspace`.
+struct SubspaceResult {
+  StateSpaceModel model;            ///< identified model (K, Q, S, Rv, R when estimated)
+  Eigen::VectorXd singular_values;  ///< singular values of W1 O W2 (p s of them), descending
+  Eigen::Index order = 0;           ///< n used
+  bool order_automatic = false;     ///< true when n was chosen from the singular values
+  bool used_qr = false;             ///< the QR fallback formed the triangular factor
+  bool stability_enforced = false;  ///< A was re-estimated to be Schur stable
+  double spectral_radius = 0.0;     ///< of the returned A
+  double cholesky_min_pivot = 0.0;  ///< see `HankelFactor::min_pivot`
+  Status status = Status::success;  ///< success; rank_deficient if the B/D/x0 regressor is rank deficient
+  Status noise_status = Status::success;  ///< outcome of K: singular (noise-free data), no_convergence, ...
+  double riccati_residual = 0.0;          ///< relative residual of the Riccati equation behind K
+};
+
+namespace detail {
+
+/// Order from singular values: the n in 1..n_max that maximises log(σ_n / σ_{n+1}), ignoring
+/// values below `rtol σ_1` (any such value ends the search, giving the numerical rank).
+inline Eigen::Index choose_order(const Eigen::VectorXd& sv, Eigen::Index n_max, double rtol) {
+  const double floor = std::max(sv(0) * rtol, std::numeric_limits<double>::min());
+  Eigen::Index best = 1;
+  double gap = -1.0;
+  for (Eigen::Index n = 1; n <= n_max && n < sv.size(); ++n) {
+    if (sv(n - 1) <= floor) break;
+    const double g = sv(n) <= floor ? std::numeric_limits<double>::infinity() : std::log(sv(n - 1) / sv(n));
+    if (g > gap) {
+      gap = g;
+      best = n;
+    }
+    if (sv(n) <= floor) break;
+  }
+  return best;
+}
+
+/// Row index in L of (sample a, channel c) of w = [u; y] (c < m: input).
+struct FactorRows {
+  Eigen::Index m, p, s;
+  [[nodiscard]] Eigen::Index u(Eigen::Index a, Eigen::Index c) const {
+    return a >= s ? (a - s) * m + c : s * m + a * m + c;
+  }
+  [[nodiscard]] Eigen::Index y(Eigen::Index a, Eigen::Index c) const {
+    return a < s ? 2 * s * m + a * p + c : 2 * s * m + s * p + (a - s) * p + c;
+  }
+};
+
+/// Coefficients (in the Q basis of H = L Qᵀ) of the Kalman-filter state estimate at sample i:
+/// X̂_i = Γ_{2s-i}^+ (Y_{i..2s-1} /_{U_{i..2s-1}} W_{0..i-1}).
+inline Eigen::MatrixXd state_coefficients(const HankelFactor& f, const Eigen::MatrixXd& gamma, Eigen::Index i,
+                                          double rtol) {
+  const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows, t = f.L.rows();
+  const FactorRows idx{m, p, s};
+  const Eigen::Index nf = 2 * s - i;  // future blocks
+  Eigen::MatrixXd uf(nf * m, t), wp(i * (m + p), t), yf(nf * p, t);
+  for (Eigen::Index a = 0; a < nf; ++a) {
+    for (Eigen::Index c = 0; c < m; ++c) uf.row(a * m + c) = f.L.row(idx.u(i + a, c));
+    for (Eigen::Index c = 0; c < p; ++c) yf.row(a * p + c) = f.L.row(idx.y(i + a, c));
+  }
+  for (Eigen::Index a = 0; a < i; ++a) {
+    for (Eigen::Index c = 0; c < m; ++c) wp.row(a * m + c) = f.L.row(idx.u(a, c));
+    for (Eigen::Index c = 0; c < p; ++c) wp.row(i * m + a * p + c) = f.L.row(idx.y(a, c));
+  }
+  Eigen::MatrixXd z(uf.rows() + wp.rows(), t);
+  z << uf, wp;
+  const Eigen::MatrixXd theta = ::ctrlkit::detail::lstsq(z.transpose(), yf.transpose(), rtol).transpose();
+  const Eigen::MatrixXd oblique = theta.rightCols(wp.rows()) * wp;
+  return ::ctrlkit::detail::lstsq(gamma.topRows(nf * p), oblique, rtol);
+}
+
+}  // namespace detail
+
+/// The subspace step alone: extended observability matrix Γ_s (p s x n), singular values and
+/// A, C from the shift structure `Γ_s(1:p(s-1)) A = Γ_s(p+1:ps)`, `C = Γ_s(1:p)`.
+struct SubspaceStep {
+  Eigen::MatrixXd gamma;            ///< Γ_s, p s x n
+  Eigen::VectorXd singular_values;  ///< of W1 O W2
+  Eigen::MatrixXd A;                ///< n x n
+  Eigen::MatrixXd C;                ///< p x n
+  Eigen::Index order = 0;           ///< n
+  bool order_automatic = false;     ///< n chosen by `choose_order`
+  bool stability_enforced = false;  ///< A from `Γ_s A = [Γ_s(p+1:ps); 0]` (Maciejowski), which is stable
+};
+
+/// Weighted low-rank step on a triangular factor (see `SubspaceMethod`); with L = [L11 0 0; L21 L22 0;
+/// L31 L32 L33] in blocks (U_f, W_p = [U_p; Y_p], Y_f), the oblique projection is
+/// `O = L32 L22^+ [L21 L22] Qᵀ`: N4SID decomposes `L32 L22^+ [L21 L22]`, MOESP `L32 L22^+ L22`,
+/// CVA `(L32 L32ᵀ + L33 L33ᵀ)^{-1/2} L32 L22^+ L22` (Γ is then un-weighted by the inverse root).
+/// \param f the factor, \param options method, order, stability and rank tolerance.
+/// \throws ctrlkit::invalid_argument if the order is not admissible (1 <= n <= p (s - 1)).
+[[nodiscard]] inline SubspaceStep subspace_step(const HankelFactor& f, const SubspaceOptions& options) {
+  constexpr const char* fn = "ctrlkit::identification::subspace_step";
+  const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows;
+  const Eigen::Index ku = m * s, kw = (m + p) * s, ky = p * s;
+  const double rtol = options.rank_tolerance;
+  CTRLKIT_REQUIRE(s >= 2, fn, "block_rows: expected >= 2, got ", s);
+  const Eigen::Index n_max = p * (s - 1);
+  CTRLKIT_REQUIRE(options.order >= 0 && options.order <= n_max, fn,
+                  "order: expected 0 (automatic) or 1..p(s-1) = ", n_max, ", got ", options.order);
+  const Eigen::MatrixXd z = f.L.topLeftCorner(ku + kw, ku + kw);
+  const Eigen::MatrixXd yz = f.L.bottomLeftCorner(ky, ku + kw);
+  const Eigen::MatrixXd theta = ::ctrlkit::detail::lstsq(z.transpose(), yz.transpose(), rtol).transpose();
+  const Eigen::MatrixXd theta_w = theta.rightCols(kw);
+  Eigen::MatrixXd g;
+  Eigen::MatrixXd unweight;  // W1^{-1}, empty = identity
+  if (options.method == SubspaceMethod::n4sid) {
+    g = theta_w * f.L.block(ku, 0, kw, ku + kw);
+  } else {
+    g = theta_w * f.L.block(ku, ku, kw, kw);
+    if (options.method == SubspaceMethod::cva) {
+      const Eigen::MatrixXd yperp = f.L.bottomRightCorner(ky, kw + ky);
+      const ::ctrlkit::detail::SymmetricRoots roots =
+          ::ctrlkit::detail::symmetric_roots(yperp * yperp.transpose(), rtol);
+      g = roots.inv_sqrt * g;
+      unweight = roots.sqrt;
+    }
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(g, Eigen::ComputeThinU);
+  SubspaceStep st;
+  st.singular_values = svd.singularValues();
+  st.order_automatic = options.order == 0;
+  st.order = st.order_automatic ? detail::choose_order(st.singular_values, n_max, rtol) : options.order;
+  const Eigen::Index n = st.order;
+  st.gamma = svd.matrixU().leftCols(n) * st.singular_values.head(n).cwiseSqrt().asDiagonal();
+  if (unweight.size() > 0) st.gamma = (unweight * st.gamma).eval();
+  st.C = st.gamma.topRows(p);
+  st.A = ::ctrlkit::detail::lstsq(st.gamma.topRows(p * (s - 1)), st.gamma.bottomRows(p * (s - 1)), rtol);
+  if (options.enforce_stability) {
+    const double rho = st.A.eigenvalues().cwiseAbs().maxCoeff();
+    if (rho >= 1.0) {
+      Eigen::MatrixXd shifted = Eigen::MatrixXd::Zero(p * s, n);
+      shifted.topRows(p * (s - 1)) = st.gamma.bottomRows(p * (s - 1));
+      st.A = ::ctrlkit::detail::lstsq(st.gamma, shifted, rtol);
+      st.stability_enforced = true;
+    }
+  }
+  return st;
+}
+
+/// Result of `estimate_bd_x0`.
+struct InputMatrices {
+  Eigen::MatrixXd B;                ///< n x m
+  Eigen::MatrixXd D;                ///< p x m (zero when not estimated)
+  Eigen::VectorXd x0;               ///< n (zero when not estimated)
+  Status status = Status::success;  ///< rank_deficient when the regressor lacks full column rank
+};
+
+/// B, D and x0 by linear least squares on the simulation error, given A and C:
+/// `ŷ_k = C A^k x0 + Σ_{i<k} C A^{k-1-i} B u_i + D u_k` is linear in θ = [x0; vec B; vec D]. The
+/// normal equations are accumulated in one pass (memory independent of N) and solved after
+/// column scaling by a complete orthogonal decomposition.
+/// \param A n x n, \param C p x n, \param u N x m, \param y N x p (samples as rows).
+/// \throws ctrlkit::invalid_argument on inconsistent sizes or non-finite data.
+[[nodiscard]] inline InputMatrices estimate_bd_x0(Eigen::Ref<const Eigen::MatrixXd> A,
+                                                  Eigen::Ref<const Eigen::MatrixXd> C,
+                                                  Eigen::Ref<const Eigen::MatrixXd> u,
+                                                  Eigen::Ref<const Eigen::MatrixXd> y, bool estimate_d = true,
+                                                  bool estimate_x0 = true, double rank_tolerance = 1e-10) {
+  constexpr const char* fn = "ctrlkit::identification::estimate_bd_x0";
+  const Eigen::Index n = A.rows(), m = u.cols(), p = y.cols(), N = u.rows();
+  CTRLKIT_REQUIRE_SIZE(A, n, n, fn, "A");
+  CTRLKIT_REQUIRE_SIZE(C, p, n, fn, "C");
+  CTRLKIT_REQUIRE(y.rows() == N, fn, "y: expected ", N, " samples, got ", y.rows());
+  CTRLKIT_REQUIRE(u.allFinite() && y.allFinite(), fn, "u, y: contain NaN or Inf");
+  const Eigen::Index nx = estimate_x0 ? n : 0, nb = n * m, nd = estimate_d ? p * m : 0;
+  const Eigen::Index q = nx + nb + nd;
+  CTRLKIT_REQUIRE(N * p >= q, fn, "expected at least ", q, " output values for ", q, " unknowns, got ",
+                  N * p);
+  constexpr Eigen::Index chunk = 128;
+  Eigen::MatrixXd phi(chunk * p, q), gram = Eigen::MatrixXd::Zero(q, q);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(q), ychunk(chunk * p);
+  Eigen::MatrixXd cak = C;                            // C A^k (p x n)
+  Eigen::MatrixXd xs = Eigen::MatrixXd::Zero(n, nb);  // state sensitivity d x_k / d vec B
+  Eigen::MatrixXd tmp(n, nb), tmp2(p, n);
+  Eigen::Index fill = 0;
+  for (Eigen::Index k = 0; k < N; ++k) {
+    auto rows = phi.middleRows(fill * p, p);
+    if (nx > 0) rows.leftCols(nx) = cak;
+    rows.middleCols(nx, nb).noalias() = C * xs;
+    if (nd > 0) {
+      rows.rightCols(nd).setZero();
+      for (Eigen::Index c = 0; c < m; ++c)
+        rows.block(0, nx + nb + c * p, p, p).diagonal().setConstant(u(k, c));
+    }
+    ychunk.segment(fill * p, p) = y.row(k).transpose();
+    // x_{k+1} sensitivity: A X_k + (u_kᵀ ⊗ I_n)
+    tmp.noalias() = A * xs;
+    for (Eigen::Index c = 0; c < m; ++c) tmp.middleCols(c * n, n).diagonal().array() += u(k, c);
+    xs.swap(tmp);
+    if (nx > 0) {
+      tmp2.noalias() = cak * A;
+      cak.swap(tmp2);
+    }
+    if (++fill == chunk || k + 1 == N) {
+      const auto blk = phi.topRows(fill * p);
+      gram.selfadjointView<Eigen::Lower>().rankUpdate(blk.transpose());
+      rhs.noalias() += blk.transpose() * ychunk.head(fill * p);
+      fill = 0;
+    }
+  }
+  gram = gram.selfadjointView<Eigen::Lower>();
+  Eigen::VectorXd scale = gram.diagonal().cwiseSqrt();
+  for (Eigen::Index i = 0; i < q; ++i) scale(i) = scale(i) > 0.0 ? 1.0 / scale(i) : 1.0;
+  const Eigen::MatrixXd gs = scale.asDiagonal() * gram * scale.asDiagonal();
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
+  cod.setThreshold(rank_tolerance);
+  cod.compute(gs);
+  const Eigen::VectorXd theta = scale.asDiagonal() * cod.solve(Eigen::VectorXd(scale.asDiagonal() * rhs));
+  InputMatrices out;
+  out.status = cod.rank() < q ? Status::rank_deficient : Status::success;
+  out.x0 = nx > 0 ? Eigen::VectorXd(theta.head(n)) : Eigen::VectorXd::Zero(n);
+  out.B = Eigen::Map<const Eigen::MatrixXd>(theta.data() + nx, n, m);
+  out.D = nd > 0 ? Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(theta.data() + nx + nb, p, m))
+                 : Eigen::MatrixXd::Zero(p, m);
+  return out;
+}
+
+namespace detail {
+
+inline void check_io(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y,
+                     const SubspaceOptions& o, const char* fn) {
+  CTRLKIT_REQUIRE(u.cols() >= 1, fn, "u: expected at least one input column, got ", u.cols());
+  CTRLKIT_REQUIRE(y.cols() >= 1, fn, "y: expected at least one output column, got ", y.cols());
+  CTRLKIT_REQUIRE(u.rows() == y.rows(), fn, "u and y: expected the same number of samples (rows), got ",
+                  u.rows(), " and ", y.rows());
+  CTRLKIT_REQUIRE(o.block_rows >= 2, fn, "block_rows: expected >= 2, got ", o.block_rows);
+  const Eigen::Index d = u.cols() + y.cols(), s = o.block_rows;
+  const Eigen::Index need = 2 * s * d + 2 * s - 1;  // j >= 2 s d columns
+  CTRLKIT_REQUIRE(u.rows() >= need, fn, "too few samples for block_rows = ", s, ": expected at least ", need,
+                  " (2s(m+p) + 2s - 1), got ", u.rows());
+  CTRLKIT_REQUIRE(u.allFinite(), fn, "u: contains NaN or Inf");
+  CTRLKIT_REQUIRE(y.allFinite(), fn, "y: contains NaN or Inf");
+  CTRLKIT_REQUIRE(o.rank_tolerance > 0.0 && o.rank_tolerance < 1.0, fn,
+                  "rank_tolerance: expected in (0, 1), got ", o.rank_tolerance);
+}
+
+/// Throws unless the input rows [U_f; U_p] of the factor have full rank 2 s m.
+inline void check_excitation(const HankelFactor& f, double rtol, const char* fn) {
+  const Eigen::Index k = 2 * f.block_rows * f.inputs;
+  const Eigen::MatrixXd lu = f.L.topLeftCorner(k, k);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(lu);
+  const Eigen::VectorXd sv = svd.singularValues();
+  CTRLKIT_REQUIRE(sv(0) > 0.0 && sv(k - 1) > rtol * sv(0), fn,
+                  "u: not persistently exciting of order 2s = ", 2 * f.block_rows,
+                  " (input Hankel rank deficient, ", "smallest/largest singular value ",
+                  sv(0) > 0.0 ? sv(k - 1) / sv(0) : 0.0, ")");
+}
+
+/// K and the noise covariances from the residuals of the state-sequence regression
+/// `[X̂_{s+1}; Y_s] = [A B; C D] [X̂_s; U_s] + [w; v]`, all in the Q basis (so covariances are L-products).
+inline void estimate_noise(const HankelFactor& f, const SubspaceStep& st, SubspaceResult& res, double rtol) {
+  const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows, n = st.order;
+  StateSpaceModel& mod = res.model;
+  const Eigen::MatrixXd xs = state_coefficients(f, st.gamma, s, rtol);
+  const Eigen::MatrixXd xs1 = state_coefficients(f, st.gamma, s + 1, rtol);
+  const FactorRows idx{m, p, s};
+  Eigen::MatrixXd us(m, f.L.cols()), ys(p, f.L.cols());
+  for (Eigen::Index c = 0; c < m; ++c) us.row(c) = f.L.row(idx.u(s, c));
+  for (Eigen::Index c = 0; c < p; ++c) ys.row(c) = f.L.row(idx.y(s, c));
+  const Eigen::MatrixXd w = xs1 - mod.A * xs - mod.B * us;
+  const Eigen::MatrixXd v = ys - mod.C * xs - mod.D * us;
+  mod.Q = w * w.transpose();
+  mod.S = w * v.transpose();
+  mod.Rv = v * v.transpose();
+  const Eigen::LLT<Eigen::MatrixXd> rl(mod.Rv);
+  const double scale = std::max(ys.rowwise().squaredNorm().maxCoeff(), std::numeric_limits<double>::min());
+  if (rl.info() != Eigen::Success || mod.Rv.diagonal().minCoeff() <= 1e-12 * scale) {
+    mod.K = Eigen::MatrixXd::Zero(n, p);
+    mod.R = mod.Rv;
+    res.noise_status = Status::singular;
+    return;
+  }
+  const ::ctrlkit::detail::FilterRiccati ric =
+      ::ctrlkit::detail::solve_filter_riccati(mod.A, mod.C, mod.Q, mod.S, mod.Rv);
+  res.riccati_residual = ric.residual;
+  if (!ric.converged || !ric.K.allFinite()) {
+    mod.K = Eigen::MatrixXd::Zero(n, p);
+    mod.R = mod.Rv;
+    res.noise_status = Status::no_convergence;
+    return;
+  }
+  mod.K = ric.K;
+  mod.R = ric.Re;
+  res.noise_status = Status::success;
+}
+
+inline SubspaceResult finish(const HankelFactor& f, Eigen::Ref<const Eigen::MatrixXd> u,
+                             Eigen::Ref<const Eigen::MatrixXd> y, const SubspaceOptions& o) {
+  const SubspaceStep st = subspace_step(f, o);
+  SubspaceResult res;
+  res.singular_values = st.singular_values;
+  res.order = st.order;
+  res.order_automatic = st.order_automatic;
+  res.used_qr = f.used_qr;
+  res.cholesky_min_pivot = f.min_pivot;
+  res.stability_enforced = st.stability_enforced;
+  res.model.A = st.A;
+  res.model.C = st.C;
+  const InputMatrices bd = estimate_bd_x0(st.A, st.C, u, y, o.estimate_d, o.estimate_x0, o.rank_tolerance);
+  res.model.B = bd.B;
+  res.model.D = bd.D;
+  res.model.x0 = bd.x0;
+  res.status = bd.status;
+  res.spectral_radius = st.A.eigenvalues().cwiseAbs().maxCoeff();
+  if (o.estimate_noise) estimate_noise(f, st, res, o.rank_tolerance);
+  return res;
+}
+
+}  // namespace detail
+
+/// Identifies `x_{k+1} = A x_k + B u_k + K e_k`, `y_k = C x_k + D u_k + e_k` from one I/O record.
+///
+/// Steps: (1) triangular factor L of the block Hankel matrix (2s block rows, order [U_f; U_p; Y_p; Y_f]);
+/// (2) weighted SVD (`SubspaceMethod`) giving Γ_s and the order; (3) A, C from the shift structure;
+/// (4) B, D, x0 by least squares on the simulation error; (5) K and covariances from the
+/// state-sequence residuals and the filter Riccati equation.
+/// \param u N x m inputs, \param y N x p outputs (**samples as rows**), \param options see `SubspaceOptions`.
+/// \return model, singular values and diagnostics.
+/// \throws ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf, N < 2s(m+p) + 2s - 1, an order outside
+/// 0..p(s-1), or an input that is not persistently exciting of order 2s.
+[[nodiscard]] inline SubspaceResult identify_subspace(Eigen::Ref<const Eigen::MatrixXd> u,
+                                                      Eigen::Ref<const Eigen::MatrixXd> y,
+                                                      const SubspaceOptions& options = {}) {
+  constexpr const char* fn = "ctrlkit::identification::identify_subspace";
+  detail::check_io(u, y, options, fn);
+  CTRLKIT_REQUIRE(options.order >= 0 && options.order <= y.cols() * (options.block_rows - 1), fn,
+                  "order: expected 0 (automatic) or 1..p(s-1) = ", y.cols() * (options.block_rows - 1),
+                  ", got ", options.order);
+  const HankelFactor f =
+      hankel_factor(u, y, options.block_rows, options.factorization, options.cholesky_tolerance);
+  detail::check_excitation(f, options.rank_tolerance, fn);
+  return detail::finish(f, u, y, options);
+}
+
+}  // namespace ctrlkit::identification
