@@ -5,3 +5,6 @@
 /// Umbrella of the behavioral (Hankel matrix) toolbox.
 
 #include <ctrlkit/core.hpp>
+#include <ctrlkit/identification/behavioral/data_driven_simulation.hpp>
+#include <ctrlkit/identification/behavioral/hankel.hpp>
+#include <ctrlkit/identification/behavioral/persistency_of_excitation.hpp>

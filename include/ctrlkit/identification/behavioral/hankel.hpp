@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// Block Hankel matrix of an input/output trajectory, w_k = [u_k; y_k] (the slides' H_τ(w)).
+
+#include <Eigen/Core>
+
+#include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/identification/subspace/hankel.hpp>
+
+namespace ctrlkit::identification {
+
+/// Depth-L block Hankel matrix of the trajectory w_k = [u_k; y_k]: (L (m + p)) x (N - L + 1), block (i, k) =
+/// w_{i+k}. \param u N x m, \param y N x p (samples as rows), \param depth L >= 1. \throws
+/// ctrlkit::invalid_argument on mismatched lengths or N < L.
+[[nodiscard]] inline Eigen::MatrixXd trajectory_hankel(Eigen::Ref<const Eigen::MatrixXd> u,
+                                                       Eigen::Ref<const Eigen::MatrixXd> y,
+                                                       Eigen::Index depth) {
+  CTRLKIT_REQUIRE(u.rows() == y.rows(), "ctrlkit::identification::trajectory_hankel",
+                  "u and y: expected the same number of samples, got ", u.rows(), " and ", y.rows());
+  Eigen::MatrixXd w(u.rows(), u.cols() + y.cols());
+  w << u, y;
+  return block_hankel(w, depth);
+}
+
+}  // namespace ctrlkit::identification
