@@ -262,6 +262,31 @@ struct InputMatrices {
   return out;
 }
 
+/// Initial state x0 minimising `Σ_k ||y_k - C A^k x0 - ŷ_k||²`, where ŷ is the model's response from x0 = 0
+/// (least squares, one pass; memory independent of N).
+/// \param model A, B, C, D; \param u N x m, \param y N x p (samples as rows).
+/// \throws ctrlkit::invalid_argument on inconsistent sizes or non-finite data.
+[[nodiscard]] inline Eigen::VectorXd estimate_initial_state(const StateSpaceModel& model,
+                                                            Eigen::Ref<const Eigen::MatrixXd> u,
+                                                            Eigen::Ref<const Eigen::MatrixXd> y,
+                                                            double rank_tolerance = 1e-10) {
+  constexpr const char* fn = "ctrlkit::identification::estimate_initial_state";
+  detail::check_model(model, fn);
+  CTRLKIT_REQUIRE(u.cols() == model.inputs(), fn, "u: expected ", model.inputs(), " columns, got ", u.cols());
+  CTRLKIT_REQUIRE_SIZE(y, u.rows(), model.outputs(), fn, "y");
+  CTRLKIT_REQUIRE(u.allFinite() && y.allFinite(), fn, "u, y: contain NaN or Inf");
+  const Eigen::MatrixXd e = y - simulate(model, u);
+  const Eigen::Index n = model.states();
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(n, n), cak = model.C;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index k = 0; k < u.rows(); ++k) {
+    gram.noalias() += cak.transpose() * cak;
+    rhs.noalias() += cak.transpose() * e.row(k).transpose();
+    cak = (cak * model.A).eval();
+  }
+  return ::ctrlkit::detail::lstsq(gram, rhs, rank_tolerance);
+}
+
 namespace detail {
 
 inline void check_io(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y,
