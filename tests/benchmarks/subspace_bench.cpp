@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Subspace identification on sys4 (n = 4, s = 10), N = 1e3, 1e4 (tests/data) and 1e5 (the full est.csv,
+// passed as CTRLKIT_SYS4_EST=/path/to/est.csv; skipped otherwise). Baseline in the same run: one explicit
+// Householder QR of the Hankel matrix (the textbook LQ step).
+#include <cstdlib>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include <ctrlkit/identification/subspace.hpp>
+
+namespace {
+
+namespace id = ctrlkit::identification;
+
+const Eigen::MatrixXd& table(Eigen::Index n) {
+  static const Eigen::MatrixXd small = id::read_table(std::string(CTRLKIT_TEST_DATA_DIR) + "/subspace/est_1e4.csv");
+  static const Eigen::MatrixXd big = [] {
+    const char* p = std::getenv("CTRLKIT_SYS4_EST");
+    return p ? id::read_table(p) : Eigen::MatrixXd();
+  }();
+  return n <= small.rows() ? small : big;
+}
+
+void BM_Subspace_Identify(benchmark::State& state) {
+  const Eigen::Index n = state.range(0);
+  const Eigen::MatrixXd& t = table(n);
+  if (t.rows() < n) {
+    state.SkipWithError("set CTRLKIT_SYS4_EST to the 1e5-row est.csv");
+    return;
+  }
+  const Eigen::MatrixXd u = t.topLeftCorner(n, 2), y = t.block(0, 2, n, 2);
+  id::SubspaceOptions o;
+  o.order = 4;
+  o.block_rows = 10;
+  o.method = static_cast<id::SubspaceMethod>(state.range(1));
+  for (auto _ : state) benchmark::DoNotOptimize(id::identify_subspace(u, y, o));
+  state.SetComplexityN(n);
+}
+BENCHMARK(BM_Subspace_Identify)
+    ->ArgsProduct({{1000, 10000, 100000}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oN);
+
+void BM_Subspace_HankelCorrelation(benchmark::State& state) {
+  const Eigen::Index n = state.range(0);
+  const Eigen::MatrixXd& t = table(n);
+  if (t.rows() < n) {
+    state.SkipWithError("set CTRLKIT_SYS4_EST");
+    return;
+  }
+  const Eigen::MatrixXd u = t.topLeftCorner(n, 2), y = t.block(0, 2, n, 2);
+  for (auto _ : state) {
+    id::HankelCorrelation c(2, 2, 10);
+    c.push(u, y);
+    benchmark::DoNotOptimize(c.correlation());
+  }
+}
+BENCHMARK(BM_Subspace_HankelCorrelation)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+void BM_Subspace_BaselineQr(benchmark::State& state) {
+  const Eigen::Index n = state.range(0);
+  const Eigen::MatrixXd& t = table(n);
+  if (t.rows() < n) {
+    state.SkipWithError("set CTRLKIT_SYS4_EST");
+    return;
+  }
+  const Eigen::MatrixXd u = t.topLeftCorner(n, 2), y = t.block(0, 2, n, 2);
+  for (auto _ : state) benchmark::DoNotOptimize(id::hankel_factor(u, y, 10, id::Factorization::qr));
+}
+BENCHMARK(BM_Subspace_BaselineQr)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
