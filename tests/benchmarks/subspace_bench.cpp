@@ -2,6 +2,9 @@
 // Subspace identification on sys4 (n = 4, s = 10), N = 1e3, 1e4 (tests/data) and 1e5 (the full est.csv,
 // passed as CTRLKIT_SYS4_EST=/path/to/est.csv; skipped otherwise). Baseline in the same run: one explicit
 // Householder QR of the Hankel matrix (the textbook LQ step).
+// GCC 12 reports a false -Wmaybe-uninitialized inside its own avx512fintrin.h when Eigen is built with
+// -O3 -march=native; the warning is in the compiler header, not in ctrlkit code.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <cstdlib>
 #include <string>
 
