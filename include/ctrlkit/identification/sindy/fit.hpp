@@ -1,0 +1,204 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// `fit`: SINDy regression of derivatives (or next states) on a feature library, for one or several
+/// trajectories, with any Gram-based optimizer; the data pass is chunked and accumulates
+/// `NormalEquations`, and ill-conditioned final supports are refit by QR on the data.
+
+#include <algorithm>
+#include <concepts>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/QR>
+
+#include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/status.hpp>
+#include <ctrlkit/identification/sindy/detail/check.hpp>
+#include <ctrlkit/identification/sindy/detail/subset_solve.hpp>
+#include <ctrlkit/identification/sindy/feature_library.hpp>
+#include <ctrlkit/identification/sindy/finite_difference.hpp>
+#include <ctrlkit/identification/sindy/model.hpp>
+#include <ctrlkit/identification/sindy/normal_equations.hpp>
+#include <ctrlkit/identification/sindy/optimizer_result.hpp>
+#include <ctrlkit/identification/sindy/stlsq.hpp>
+
+namespace ctrlkit::identification::sindy {
+
+/// An optimizer that turns accumulated normal equations into sparse coefficients
+/// (`Stlsq`, `Sr3`, `ConstrainedLstsq`).
+template <class O>
+concept GramOptimizer = requires(const O& o, const NormalEquations& ne) {
+  { o(ne) } -> std::convertible_to<OptimizerResult>;
+};
+
+/// Options of `fit` that do not belong to an optimizer.
+struct FitOptions {
+  Eigen::Index chunk_rows = 4096;  ///< samples per library evaluation block (memory O(chunk p))
+  /// Refit a target's final support by column-pivoted QR on Theta_S when the scaled normal matrix's
+  /// reciprocal condition estimate is below this (cond(Theta_S)^2 > 1e10: the normal equations would
+  /// lose more than ~6 digits). 0 disables the refit. Only batch fits can refit (streams keep no data).
+  double qr_refit_rcond = 1e-10;
+};
+
+/// A fitted model with the optimizer's diagnostics and the statistics it was fitted from.
+struct SindyFit {
+  SindyModel model;           ///< the identified model
+  OptimizerResult optimizer;  ///< coefficients, support, iterations, status, rcond
+  bool qr_refit = false;      ///< whether some target was refit by QR
+};
+
+namespace detail {
+
+/// Adds Theta(z) and y to `ne` in chunks.
+inline void accumulate(NormalEquations& ne, const FeatureLibrary& lib,
+                       const Eigen::Ref<const Eigen::MatrixXd>& z, const Eigen::Ref<const Eigen::MatrixXd>& y,
+                       Eigen::Index chunk) {
+  chunk = std::max<Eigen::Index>(1, std::min(chunk, z.rows()));
+  Eigen::MatrixXd theta(chunk, lib.size());
+  for (Eigen::Index r = 0; r < z.rows(); r += chunk) {
+    const Eigen::Index n = std::min(chunk, z.rows() - r);
+    lib.evaluate(z.middleRows(r, n), theta.topRows(n));
+    ne.add(theta.topRows(n), y.middleRows(r, n));
+  }
+}
+
+/// Rejects data that cannot identify the library: fewer samples than features, non-finite features,
+/// and a constant feature next to another constant feature (e.g. the bias) — an exact duplicate.
+inline void check_statistics(const NormalEquations& ne, const FeatureLibrary& lib, const char* fn) {
+  CTRLKIT_REQUIRE(ne.rows() >= ne.features(), fn, "fewer samples (", ne.rows(), ") than library features (",
+                  ne.features(), ")");
+  int first_constant = -1;
+  for (int j = 0; j < ne.features(); ++j) {
+    CTRLKIT_REQUIRE(std::isfinite(ne.feature_min()(j)) && std::isfinite(ne.feature_max()(j)), fn, "feature '",
+                    lib.name(j), "' is not finite on the data");
+    if (ne.feature_min()(j) != ne.feature_max()(j)) continue;
+    CTRLKIT_REQUIRE(first_constant < 0, fn, "feature '", lib.name(j),
+                    "' is constant on the data and duplicates ", "the constant feature '",
+                    lib.name(first_constant), "'; drop the bias or the variable");
+    first_constant = j;
+  }
+}
+
+/// QR refit of ill-conditioned supports on the data (batch only).
+inline bool qr_refit(OptimizerResult& r, const NormalEquations& ne, const FeatureLibrary& lib,
+                     const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& zs,
+                     const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& ys, double rcond_limit) {
+  if (rcond_limit <= 0.0) return false;
+  const Eigen::MatrixXd g = ne.gram();
+  bool any = false;
+  for (int t = 0; t < int(r.coefficients.cols()); ++t) {
+    const std::vector<int> idx = ctrlkit::detail::support_indices(r.support.col(t));
+    if (idx.empty()) continue;
+    const ctrlkit::detail::SubsetSolve s = ctrlkit::detail::solve_subset(g, ne.moment().col(t), idx, 0.0);
+    if (s.rcond >= rcond_limit) continue;
+    Eigen::MatrixXd a(ne.rows(), Eigen::Index(idx.size()));
+    Eigen::VectorXd y(ne.rows());
+    Eigen::Index row = 0;
+    for (std::size_t k = 0; k < zs.size(); ++k) {
+      const Eigen::MatrixXd theta = lib.evaluate(*zs[k]);
+      for (std::size_t i = 0; i < idx.size(); ++i)
+        a.block(row, Eigen::Index(i), theta.rows(), 1) = theta.col(idx[i]);
+      y.segment(row, theta.rows()) = ys[k]->col(t);
+      row += theta.rows();
+    }
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
+    const Eigen::VectorXd w = qr.solve(y);
+    r.coefficients.col(t).setZero();
+    for (std::size_t i = 0; i < idx.size(); ++i) r.coefficients(idx[i], t) = w(Eigen::Index(i));
+    if (qr.rank() < Eigen::Index(idx.size())) r.status = Status::rank_deficient;
+    any = true;
+  }
+  return any;
+}
+
+}  // namespace detail
+
+namespace detail {
+
+/// The batch fit over trajectories given by reference (no copies of the data).
+template <class Optimizer>
+SindyFit fit_refs(const FeatureLibrary& lib, const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& zs,
+                  const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& ys, const Optimizer& opt,
+                  const FitOptions& options) {
+  constexpr const char* fn = "ctrlkit::sindy::fit";
+  CTRLKIT_REQUIRE(!zs.empty() && zs.size() == ys.size(), fn,
+                  "expected as many derivative blocks as trajectories (", zs.size(), "), got ", ys.size());
+  const int n = int(ys.front()->cols());
+  CTRLKIT_REQUIRE(n >= 1 && n <= lib.inputs(), fn, "derivatives: expected 1..", lib.inputs(),
+                  " columns, got ", n);
+  NormalEquations ne(lib.size(), n);
+  for (std::size_t k = 0; k < zs.size(); ++k) {
+    const Eigen::Ref<const Eigen::MatrixXd>& z = *zs[k];
+    const Eigen::Ref<const Eigen::MatrixXd>& dx = *ys[k];
+    CTRLKIT_REQUIRE(z.cols() == lib.inputs(), fn, "trajectory ", k, ": expected ", lib.inputs(),
+                    " columns (states and inputs), got ", z.cols());
+    CTRLKIT_REQUIRE_SIZE(dx, z.rows(), n, fn, "derivatives");
+    ctrlkit::detail::require_finite(z, fn, "data");
+    ctrlkit::detail::require_finite(dx, fn, "derivatives");
+    accumulate(ne, lib, z, dx, options.chunk_rows);
+  }
+  check_statistics(ne, lib, fn);
+  OptimizerResult r = opt(ne);
+  const bool refit = qr_refit(r, ne, lib, zs, ys, options.qr_refit_rcond);
+  r.support = r.coefficients.array() != 0.0;
+  SindyModel model(lib, r.coefficients, n);
+  return {std::move(model), std::move(r), refit};
+}
+
+}  // namespace detail
+
+/// Fits x' = Xi^T Theta(z) to several trajectories: `z[k]` holds trajectory k's samples of the
+/// library inputs (states, then inputs u for SINDYc; rows = samples) and `dx[k]` its derivatives
+/// (rows = samples, columns = states). The statistics are summed over trajectories, so the fit
+/// never differentiates across a trajectory boundary.
+/// \throws ctrlkit::invalid_argument on shape mismatch, non-finite data, fewer samples than features
+/// or a constant feature duplicating the bias.
+template <GramOptimizer Optimizer = Stlsq>
+[[nodiscard]] SindyFit fit_trajectories(const FeatureLibrary& lib, const std::vector<Eigen::MatrixXd>& z,
+                                        const std::vector<Eigen::MatrixXd>& dx, const Optimizer& opt = {},
+                                        const FitOptions& options = {}) {
+  std::vector<Eigen::Ref<const Eigen::MatrixXd>> zr(z.begin(), z.end()), yr(dx.begin(), dx.end());
+  std::vector<const Eigen::Ref<const Eigen::MatrixXd>*> zs, ys;
+  for (const auto& r : zr) zs.push_back(&r);
+  for (const auto& r : yr) ys.push_back(&r);
+  return detail::fit_refs(lib, zs, ys, opt, options);
+}
+
+/// Fits x' = Xi^T Theta(z) to one trajectory with given derivatives `dx` (user-supplied, or from
+/// `finite_difference`, `smoothed_finite_difference`, `spectral_derivative`). See `fit_trajectories`.
+template <GramOptimizer Optimizer = Stlsq>
+[[nodiscard]] SindyFit fit(const FeatureLibrary& lib, const Eigen::Ref<const Eigen::MatrixXd>& z,
+                           const Eigen::Ref<const Eigen::MatrixXd>& dx, const Optimizer& opt = {},
+                           const FitOptions& options = {}) {
+  return detail::fit_refs(lib, {&z}, {&dx}, opt, options);
+}
+
+/// PySINDy's `SINDy().fit(x, t=dt)`: derivatives of the first `state_dim` columns of `z` by
+/// second-order finite differences at spacing `dt`, then `fit`.
+template <GramOptimizer Optimizer = Stlsq>
+[[nodiscard]] SindyFit fit(const FeatureLibrary& lib, const Eigen::Ref<const Eigen::MatrixXd>& z,
+                           int state_dim, double dt, const Optimizer& opt = {},
+                           const FitOptions& options = {}) {
+  CTRLKIT_REQUIRE(state_dim >= 1 && state_dim <= z.cols(), "ctrlkit::sindy::fit", "state_dim must be in [1, ",
+                  z.cols(), "], got ", state_dim);
+  return fit(lib, z, finite_difference(z.leftCols(state_dim), dt), opt, options);
+}
+
+/// Discrete-time SINDy, x_{k+1} = Xi^T Theta(x_k, u_k): regresses rows 1..N-1 of the first
+/// `state_dim` columns of `z` on Theta of rows 0..N-2.
+template <GramOptimizer Optimizer = Stlsq>
+[[nodiscard]] SindyFit fit_discrete(const FeatureLibrary& lib, const Eigen::Ref<const Eigen::MatrixXd>& z,
+                                    int state_dim, const Optimizer& opt = {},
+                                    const FitOptions& options = {}) {
+  CTRLKIT_REQUIRE(state_dim >= 1 && state_dim <= z.cols() && z.rows() >= 2, "ctrlkit::sindy::fit_discrete",
+                  "need state_dim in [1, ", z.cols(), "] and >= 2 samples, got state_dim ", state_dim,
+                  " and ", z.rows(), " samples");
+  const Eigen::Index n = z.rows() - 1;
+  SindyFit f = fit(lib, z.topRows(n), z.bottomRows(n).leftCols(state_dim), opt, options);
+  return {SindyModel(lib, f.model.coefficients(), state_dim, true), std::move(f.optimizer), f.qr_refit};
+}
+
+}  // namespace ctrlkit::identification::sindy

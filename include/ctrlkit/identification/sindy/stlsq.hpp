@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// `Stlsq`: sequentially thresholded (ridge) least squares, PySINDy's default optimizer, on the
+/// Gram matrices (each iteration costs O(p^3), independent of the sample count).
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/status.hpp>
+#include <ctrlkit/identification/sindy/detail/subset_solve.hpp>
+#include <ctrlkit/identification/sindy/normal_equations.hpp>
+#include <ctrlkit/identification/sindy/optimizer_result.hpp>
+
+namespace ctrlkit::identification::sindy {
+
+namespace detail {
+
+/// Least-squares refit (alpha = 0) of every target on its support (`unbias`); updates `r`.
+inline void unbias(const Eigen::MatrixXd& g, const Eigen::MatrixXd& b, OptimizerResult& r) {
+  for (int t = 0; t < int(b.cols()); ++t) {
+    const std::vector<int> idx = ctrlkit::detail::support_indices(r.support.col(t));
+    r.coefficients.col(t).setZero();
+    if (idx.empty()) continue;
+    const ctrlkit::detail::SubsetSolve s = ctrlkit::detail::solve_subset(g, b.col(t), idx, 0.0);
+    for (std::size_t i = 0; i < idx.size(); ++i) r.coefficients(idx[i], t) = s.w(Eigen::Index(i));
+    r.rcond = std::min(r.rcond, s.rcond);
+    if (s.rank_deficient) r.status = Status::rank_deficient;
+  }
+}
+
+/// Column norms ||Theta_j|| from the Gram diagonal; throws on a zero column (normalize_columns).
+inline Eigen::VectorXd column_norms(const Eigen::MatrixXd& g, const char* fn) {
+  Eigen::VectorXd n = g.diagonal().cwiseMax(0.0).cwiseSqrt();
+  for (Eigen::Index j = 0; j < n.size(); ++j)
+    CTRLKIT_REQUIRE(n(j) > 0.0, fn, "normalize_columns: feature ", j, " is identically zero");
+  return n;
+}
+
+}  // namespace detail
+
+/// Sequentially thresholded least squares with PySINDy's semantics (`pysindy.STLSQ`):
+/// 1. start from the full support; 2. for each target, ridge-regress on its support,
+///    min ||y - Theta_S w||^2 + alpha ||w||^2 (no 1/N scaling, as scikit-learn's `ridge_regression`),
+///    and keep the coefficients with |w| >= threshold; 3. stop when no coefficient was removed
+///    (support unchanged) or after `max_iter` iterations; 4. if `unbias`, refit each target by
+///    ordinary least squares on its final support. With `normalize_columns`, the regression runs on
+///    Theta's columns divided by their 2-norms (so the threshold applies to the scaled
+///    coefficients) and the result is scaled back, as in PySINDy.
+/// Differences from PySINDy: the least-squares refit solves the (diagonally scaled) normal equations
+/// instead of an SVD of Theta_S, equal to ~cond(Theta_S)^2 eps (see `NormalEquations`); PySINDy
+/// doubles alpha when SciPy warns of an ill-conditioned solve, ctrlkit keeps alpha and reports
+/// `rcond`/`Status::rank_deficient`; PySINDy's first support-change test compares with an initial
+/// least-squares guess, assumed here to have no exactly-zero entry.
+struct Stlsq {
+  double threshold = 0.1;          ///< minimum |coefficient| kept (>= 0)
+  double alpha = 0.05;             ///< ridge weight (>= 0)
+  int max_iter = 20;               ///< maximum thresholding iterations (>= 1)
+  bool normalize_columns = false;  ///< threshold the coefficients of 2-norm-scaled features
+  bool unbias = true;              ///< final unregularised refit on the support
+
+  /// Runs STLSQ on the statistics `ne`. \throws ctrlkit::invalid_argument on negative threshold or
+  /// alpha, `max_iter < 1`, or (with `normalize_columns`) an identically zero feature.
+  [[nodiscard]] OptimizerResult operator()(const NormalEquations& ne) const {
+    constexpr const char* fn = "ctrlkit::sindy::Stlsq";
+    CTRLKIT_REQUIRE(threshold >= 0.0 && std::isfinite(threshold), fn, "threshold must be >= 0, got ",
+                    threshold);
+    CTRLKIT_REQUIRE(alpha >= 0.0 && std::isfinite(alpha), fn, "alpha must be >= 0, got ", alpha);
+    CTRLKIT_REQUIRE(max_iter >= 1, fn, "max_iter must be >= 1, got ", max_iter);
+    Eigen::MatrixXd g = ne.gram();
+    Eigen::MatrixXd b = ne.moment();
+    Eigen::VectorXd scale = Eigen::VectorXd::Ones(g.rows());
+    if (normalize_columns) {
+      scale = detail::column_norms(g, fn).cwiseInverse();
+      g = scale.asDiagonal() * g * scale.asDiagonal();
+      b = scale.asDiagonal() * b;
+    }
+    const int p = int(g.rows()), m = int(b.cols());
+    OptimizerResult r;
+    r.coefficients = Eigen::MatrixXd::Zero(p, m);
+    SupportMask ind = SupportMask::Constant(p, m, true);
+    SupportMask previous = ind;  // PySINDy: pattern of the initial least-squares guess
+    bool converged = false;
+    for (int k = 0; k < max_iter; ++k) {
+      r.coefficients.setZero();
+      if (ind.count() == 0) {
+        converged = true;
+        break;
+      }
+      for (int t = 0; t < m; ++t) {
+        const std::vector<int> idx = ctrlkit::detail::support_indices(ind.col(t));
+        if (idx.empty()) continue;
+        const ctrlkit::detail::SubsetSolve s = ctrlkit::detail::solve_subset(g, b.col(t), idx, alpha);
+        for (std::size_t i = 0; i < idx.size(); ++i) r.coefficients(idx[i], t) = s.w(Eigen::Index(i));
+        ind.col(t) = r.coefficients.col(t).array().abs() >= threshold;
+        r.coefficients.col(t) = ind.col(t).select(r.coefficients.col(t), 0.0);
+      }
+      ++r.iterations;
+      const SupportMask pattern = r.coefficients.array() != 0.0;
+      if (ind.count() == p * m || (pattern == previous).all()) {
+        converged = true;
+        break;
+      }
+      previous = pattern;
+    }
+    r.support = r.coefficients.array().abs() > 1e-14;
+    if (unbias) detail::unbias(g, b, r);
+    if (!converged && r.status == Status::success) r.status = Status::no_convergence;
+    r.coefficients = scale.asDiagonal() * r.coefficients;
+    r.support = r.coefficients.array() != 0.0;
+    return r;
+  }
+};
+
+}  // namespace ctrlkit::identification::sindy
