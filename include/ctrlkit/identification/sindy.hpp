@@ -17,3 +17,9 @@
 #include <ctrlkit/identification/sindy/polynomial_library.hpp>
 #include <ctrlkit/identification/sindy/sindy_stream.hpp>
 #include <ctrlkit/identification/sindy/stlsq.hpp>
+#include <ctrlkit/identification/sindy/constrained_lstsq.hpp>
+#include <ctrlkit/identification/sindy/ensemble.hpp>
+#include <ctrlkit/identification/sindy/savitzky_golay.hpp>
+#include <ctrlkit/identification/sindy/spectral_derivative.hpp>
+#include <ctrlkit/identification/sindy/sr3.hpp>
+#include <ctrlkit/identification/sindy/weak_sindy.hpp>

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// `Sr3`: sparse relaxed regularised regression (Champion et al. 2019; PySINDy's `SR3`) with an L0
+/// or L1 penalty, on the Gram matrices.
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/status.hpp>
+#include <ctrlkit/identification/sindy/detail/subset_solve.hpp>
+#include <ctrlkit/identification/sindy/normal_equations.hpp>
+#include <ctrlkit/identification/sindy/optimizer_result.hpp>
+#include <ctrlkit/identification/sindy/stlsq.hpp>
+
+namespace ctrlkit::identification::sindy {
+
+/// SR3: min over (Xi, W) of 1/2 ||dX - Theta Xi||^2 + lambda R(W) + 1/(2 nu) ||Xi - W||^2,
+/// alternating Xi = (G + I/nu)^(-1) (B + W/nu) (one Cholesky factorisation for all iterations) and
+/// W = prox(Xi). As in PySINDy, `threshold` is the prox's cut-off: L0 keeps |xi| > threshold
+/// (lambda = threshold^2 / (2 nu)); L1 soft-thresholds by `threshold` (lambda = threshold / nu).
+/// Starts from the least-squares solution; stops when ||W_k - W_{k-1}||^2 / nu < tol. The result is
+/// W, refit by least squares on its support when `unbias` (PySINDy's default).
+struct Sr3 {
+  /// The sparsity penalty R.
+  enum class Penalty {
+    l0,  ///< number of nonzeros (hard thresholding)
+    l1,  ///< sum of |w| (soft thresholding)
+  };
+  double threshold = 0.1;         ///< prox cut-off (>= 0)
+  double nu = 1.0;                ///< relaxation (> 0)
+  Penalty penalty = Penalty::l0;  ///< R
+  int max_iter = 30;              ///< iteration limit
+  double tol = 1e-5;              ///< convergence tolerance on ||W_k - W_{k-1}||^2 / nu
+  bool unbias = true;             ///< least-squares refit on the final support
+
+  /// Runs SR3 on `ne`. \throws ctrlkit::invalid_argument on a bad option.
+  [[nodiscard]] OptimizerResult operator()(const NormalEquations& ne) const {
+    constexpr const char* fn = "ctrlkit::sindy::Sr3";
+    CTRLKIT_REQUIRE(threshold >= 0.0, fn, "threshold must be >= 0, got ", threshold);
+    CTRLKIT_REQUIRE(nu > 0.0, fn, "nu must be > 0, got ", nu);
+    CTRLKIT_REQUIRE(max_iter >= 1 && tol > 0.0, fn, "need max_iter >= 1 and tol > 0, got ", max_iter, ", ",
+                    tol);
+    const Eigen::MatrixXd g = ne.gram();
+    const Eigen::MatrixXd& b = ne.moment();
+    const int p = int(g.rows()), m = int(b.cols());
+    std::vector<int> all(static_cast<std::size_t>(p));
+    for (int j = 0; j < p; ++j) all[std::size_t(j)] = j;
+    OptimizerResult r;
+    Eigen::MatrixXd w(p, m);
+    for (int t = 0; t < m; ++t) {
+      const ctrlkit::detail::SubsetSolve s = ctrlkit::detail::solve_subset(g, b.col(t), all, 0.0);
+      w.col(t) = s.w;
+    }
+    Eigen::MatrixXd a = g;
+    a.diagonal().array() += 1.0 / nu;
+    const Eigen::LLT<Eigen::MatrixXd> llt(a);  // G + I/nu is positive definite
+    bool converged = false;
+    for (int k = 0; k < max_iter; ++k) {
+      const Eigen::MatrixXd xi = llt.solve(b + w / nu);
+      Eigen::MatrixXd w_new = xi;
+      if (penalty == Penalty::l0) {
+        w_new = (xi.array().abs() > threshold).select(xi, 0.0);
+      } else {
+        w_new = xi.array().sign() * (xi.array().abs() - threshold).max(0.0);
+      }
+      const double change = (w_new - w).squaredNorm() / nu;
+      w = w_new;
+      ++r.iterations;
+      if (change < tol) {
+        converged = true;
+        break;
+      }
+    }
+    r.coefficients = w;
+    r.support = w.array() != 0.0;
+    if (unbias) detail::unbias(g, b, r);
+    r.support = r.coefficients.array() != 0.0;
+    if (!converged && r.status == Status::success) r.status = Status::no_convergence;
+    return r;
+  }
+};
+
+}  // namespace ctrlkit::identification::sindy
