@@ -4,6 +4,10 @@
 // The 1e4 / 1e5 fits use the reference trajectories (the same data PySINDy was timed on). The 1e6
 // trajectory is not shipped: it is generated here by fixed-step RK4 (dt = 0.002, 4 substeps) from
 // x0 = (-8, 8, 27); its prefixes give the linear-scaling series.
+// GCC 12 at -O3 -march=native (AVX-512) reports a false -Wmaybe-uninitialized inside its own
+// avx512fintrin.h while inlining Eigen kernels (not in ctrlkit code).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
