@@ -58,7 +58,11 @@ class FeatureLibrary {
       : inputs_(inputs), names_(std::move(names)) {
     CTRLKIT_REQUIRE(inputs >= 1, "ctrlkit::sindy::FeatureLibrary", "inputs must be >= 1, got ", inputs);
     if (names_.empty())
-      for (int i = 0; i < inputs; ++i) names_.push_back("x" + std::to_string(i));
+      for (int i = 0; i < inputs; ++i) {
+        std::string nm = "x";  // not "x" + ...: GCC 12 -O3 reports a false -Wrestrict there
+        nm += std::to_string(i);
+        names_.push_back(std::move(nm));
+      }
     CTRLKIT_REQUIRE(int(names_.size()) == inputs, "ctrlkit::sindy::FeatureLibrary", "names: expected ",
                     inputs, " names, got ", names_.size());
   }
