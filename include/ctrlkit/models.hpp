@@ -13,3 +13,4 @@
 #include <ctrlkit/models/biped5_kinematics.hpp>
 #include <ctrlkit/models/two_link_arm.hpp>
 #include <ctrlkit/models/additive_disturbance.hpp>
+#include <ctrlkit/models/lorenz.hpp>
