@@ -8,6 +8,7 @@ option(CTRLKIT_BUILD_TESTS      "Build the test suite"                    ${PROJ
 option(CTRLKIT_BUILD_EXAMPLES   "Build the example programs"              ${PROJECT_IS_TOP_LEVEL})
 option(CTRLKIT_BUILD_BENCHMARKS "Build the Google Benchmark programs"     OFF)
 option(CTRLKIT_INSTALL          "Generate install rules"                  ${PROJECT_IS_TOP_LEVEL})
+option(CTRLKIT_TEST_PACKAGING   "Test packaging: self-contained headers, install, consumer builds" ON)
 option(CTRLKIT_WITH_SUNDIALS    "Provide ctrlkit::simulation (needs SUNDIALS CVODE)" ON)
 set(CTRLKIT_DATA_DIR "" CACHE PATH
     "Folder holding third-party measured data (daisy/...); tests and examples that need it skip when absent")
