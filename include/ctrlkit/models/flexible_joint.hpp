@@ -68,4 +68,30 @@ class FlexibleJoint {
   FlexibleJointParams p_;
 };
 
+/// The same robot as a Lagrangian system, for `LagrangianSystem<FlexibleJointEnergies>`: coordinates
+/// q = (q1, q2) (link, motor), T = I q1'^2 / 2 + J q2'^2 / 2, V = M g L (1 - cos q1) + k (q1 - q2)^2 / 2,
+/// and the motor torque acting on q2 (B = (0, 1)). Its first-order form is `FlexibleJoint` up to the
+/// order of the state entries.
+struct FlexibleJointEnergies {
+  static constexpr int dof = 2;        ///< q = (q1, q2)
+  static constexpr int input_dim = 1;  ///< motor torque u [N m]
+  FlexibleJointParams params;          ///< the physical parameters
+
+  /// Kinetic energy [J].
+  template <Scalar S>
+  [[nodiscard]] S kinetic(const Vector<S, 2>& /*q*/, const Vector<S, 2>& qd) const {
+    return 0.5 * params.link_inertia * qd(0) * qd(0) + 0.5 * params.rotor_inertia * qd(1) * qd(1);
+  }
+  /// Potential energy [J]: gravity on the link and the joint spring.
+  template <Scalar S>
+  [[nodiscard]] S potential(const Vector<S, 2>& q) const {
+    using ctrlkit::math::cos;
+    const S spring = q(0) - q(1);
+    return params.mass * params.gravity * params.com_distance * (1.0 - cos(q(0))) +
+           0.5 * params.stiffness * spring * spring;
+  }
+  /// The motor torque drives q2 only.
+  [[nodiscard]] Matrix<double, 2, 1> input_map() const { return Matrix<double, 2, 1>(0.0, 1.0); }
+};
+
 }  // namespace ctrlkit::models
