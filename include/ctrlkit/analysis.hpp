@@ -9,3 +9,4 @@
 #include <ctrlkit/analysis/stability.hpp>
 #include <ctrlkit/analysis/transient_metrics.hpp>
 #include <ctrlkit/analysis/convergence_certificate.hpp>
+#include <ctrlkit/analysis/disturbance_gains.hpp>
