@@ -7,7 +7,8 @@ set title plottitle
 set xlabel "t [s]"
 set ylabel "||e_bar(t)||"
 set logscale y
-set format y "10^{%L}"
+set format y "%.0e"
+set termoption noenhanced
 set grid
 set key top right
 plot datafile using 1:2 skip 1 with lines lw 2 title "simulated ||e_bar||", \
