@@ -9,3 +9,4 @@
 #include <ctrlkit/simulation/trajectory.hpp>
 #include <ctrlkit/simulation/closed_loop.hpp>
 #include <ctrlkit/simulation/sampled_data.hpp>
+#include <ctrlkit/simulation/identified_model.hpp>
