@@ -7,10 +7,14 @@
 // STLSQ(threshold 0.1, alpha 0.05)).
 //
 // Usage: lorenz_sindy [--data FILE.csv] [--states N] [--noise SIGMA] [--seed S] [--threshold T]
-//                     [--alpha A] [--degree D] [--json] [--help]
-// By default it reads the shipped reference trajectory (tests/data/sindy/lorenz_N10000.csv: columns
-// t, x0, x1, x2, ...). --noise adds Gaussian noise of SIGMA times each state's RMS (seeded) and then
-// differentiates with Savitzky-Golay smoothing. Expected output on the default data:
+//                     [--alpha A] [--degree D] [--out PREFIX] [--no-plot] [--json] [--help]
+// By default it simulates Lorenz with CVODE from x0 = (-8, 8, 27), dt = 0.002, N = 10^4 (BDF,
+// rtol = atol = 1e-10); --data FILE.csv reads a trajectory instead (columns t, x0, x1, x2, ...).
+// The identified model is then simulated by CVODE (simulation::simulate_sindy) over the first 2 time
+// units from the same x0; the maximum trajectory error is reported, PREFIX_trajectory.csv is written
+// (t, true x y z, identified x y z) and rendered with lorenz_sindy.gp to PREFIX_trajectory.png when
+// gnuplot is available (--no-plot skips it). --noise adds Gaussian noise of SIGMA times each state's RMS
+// (seeded) and then differentiates with Savitzky-Golay smoothing. Expected output on the default data:
 //   x' = -9.999 x + 9.999 y
 //   y' = 27.992 x - 0.999 y - 1.000 x z
 //   z' = -2.666 z + 1.000 x y
@@ -32,14 +36,19 @@
 
 #include <ctrlkit/identification.hpp>
 #include <ctrlkit/models/lorenz.hpp>
+#include <ctrlkit/simulation.hpp>
+
+#include "../common/example_support.hpp"
 
 namespace sindy = ctrlkit::identification::sindy;
 
 namespace {
 
 struct Options {
-  std::string data = std::string(CTRLKIT_SOURCE_DIR) + "/tests/data/sindy/lorenz_N10000.csv";
+  std::string data;  // empty: simulate Lorenz with CVODE
   bool user_data = false;
+  std::string out = "lorenz_sindy";
+  bool plot = true;
   int states = 3;
   double noise = 0.0;
   unsigned long long seed = 1;
@@ -50,14 +59,16 @@ struct Options {
 
 void usage(std::ostream& os) {
   os << "usage: lorenz_sindy [--data FILE.csv] [--states N] [--noise SIGMA] [--seed S] [--threshold T]\n"
-        "                    [--alpha A] [--degree D] [--json] [--help]\n"
-        "  --data FILE.csv  trajectory: first column t, then the states (default: shipped Lorenz data)\n"
+        "                    [--alpha A] [--degree D] [--out PREFIX] [--no-plot] [--json] [--help]\n"
+        "  --data FILE.csv  trajectory: first column t, then the states (default: Lorenz by CVODE)\n"
         "  --states N       number of state columns after t (default 3)\n"
         "  --noise SIGMA    add Gaussian noise, SIGMA x each state's RMS; uses smoothed differences\n"
         "  --seed S         noise seed (default 1)\n"
         "  --threshold T    STLSQ threshold (default 0.1)\n"
         "  --alpha A        STLSQ ridge weight (default 0.05)\n"
         "  --degree D       polynomial library degree (default 2)\n"
+        "  --out PREFIX     output prefix of the CSV and PNG (default lorenz_sindy)\n"
+        "  --no-plot        do not run gnuplot\n"
         "  --json           print coefficients, errors and timings as one JSON object\n";
 }
 
@@ -87,6 +98,11 @@ bool parse(int argc, char** argv, Options& o, bool& help) {
       help = true;
     } else if (a == "--json") {
       o.json = true;
+    } else if (a == "--no-plot") {
+      o.plot = false;
+    } else if (a == "--out") {
+      if (!(s = value("a prefix"))) return false;
+      o.out = s;
     } else if (a == "--data") {
       if (!(s = value("a file name"))) return false;
       o.data = s;
@@ -165,7 +181,30 @@ int main(int argc, char** argv) {
   try {
     auto t0 = std::chrono::steady_clock::now();
     std::string error;
-    const Eigen::MatrixXd d = read_csv(o.data, error);
+    const ctrlkit::models::Lorenz lorenz_model;
+    const auto lorenz_rhs = [&lorenz_model](double, const auto& xs) {
+      using S = typename std::remove_cvref_t<decltype(xs)>::Scalar;
+      return lorenz_model.drift<S>(xs);
+    };
+    ctrlkit::simulation::Options cvode;
+    cvode.rtol = 1e-10;
+    cvode.atol = 1e-10;
+    const ctrlkit::Vector<double, 3> lorenz_x0(-8.0, 8.0, 27.0);
+    Eigen::MatrixXd d;
+    if (o.data.empty()) {
+      o.data = "Lorenz by CVODE";
+      const std::vector<double> grid = ctrlkit::simulation::time_grid(0.0, 0.002 * 9999, 10000);
+      const auto tr = ctrlkit::simulation::integrate(lorenz_rhs, lorenz_x0, grid, cvode);
+      if (!tr.ok()) {
+        std::cerr << "lorenz_sindy: " << tr.message << "\n";
+        return 1;
+      }
+      d.resize(Eigen::Index(grid.size()), 4);
+      d.col(0) = Eigen::Map<const Eigen::VectorXd>(grid.data(), Eigen::Index(grid.size()));
+      d.rightCols(3) = tr.states().transpose();
+    } else {
+      d = read_csv(o.data, error);
+    }
     if (!error.empty()) {
       std::cerr << "lorenz_sindy: " << error << "\n";
       return 2;
@@ -198,7 +237,7 @@ int main(int argc, char** argv) {
     const double diff_ms = ms_since(t0);
     std::vector<std::string> names;
     for (int i = 0; i < o.states; ++i)
-      names.push_back(o.states == 3 ? std::string(1, "xyz"[i]) : "x" + std::to_string(i));
+      names.push_back(o.states == 3 ? std::string(1, "xyz"[i]) : std::string("x") += std::to_string(i));
     const sindy::FeatureLibrary lib = sindy::polynomial_library(o.states, {.degree = o.degree}, names);
     t0 = std::chrono::steady_clock::now();
     const sindy::SindyFit fit =
@@ -217,6 +256,42 @@ int main(int argc, char** argv) {
         if (truth(i) != 0.0) max_rel = std::max(max_rel, std::abs(xi(i) - truth(i)) / std::abs(truth(i)));
     }
     const std::vector<std::string> eq = fit.model.equations();
+
+    // Simulate the identified model from the data's first sample over (at most) 2 time units, next to
+    // the true Lorenz trajectory (or the data itself for a user's file), and write both as CSV.
+    t0 = std::chrono::steady_clock::now();
+    const double horizon = std::min(2.0, t(t.size() - 1) - t(0));
+    const Eigen::Index samples = std::min<Eigen::Index>(t.size(), 1001);
+    const std::vector<double> sim_grid = ctrlkit::simulation::time_grid(t(0), t(0) + horizon, int(samples));
+    const auto sim =
+        ctrlkit::simulation::simulate_sindy(fit.model, x.row(0).transpose(), sim_grid, {.integrator = cvode});
+    const double sim_ms = ms_since(t0);
+    Eigen::MatrixXd reference;
+    if (lorenz && !o.user_data) {
+      const auto tr = ctrlkit::simulation::integrate(
+          lorenz_rhs, ctrlkit::Vector<double, 3>(x.row(0).transpose()), sim_grid, cvode);
+      reference = tr.states().transpose();
+    }
+    double traj_err = 0.0;
+    {
+      std::ofstream csv(o.out + "_trajectory.csv");
+      csv << "t";
+      for (const std::string& nm : names) csv << ",true_" << nm;
+      for (const std::string& nm : names) csv << ",sindy_" << nm;
+      csv << "\n";
+      csv.precision(10);
+      for (std::size_t k = 0; k < sim.x.size(); ++k) {
+        const Eigen::VectorXd ref = reference.rows() > Eigen::Index(k)
+                                        ? Eigen::VectorXd(reference.row(Eigen::Index(k)).transpose())
+                                        : Eigen::VectorXd::Constant(o.states, NAN);
+        traj_err = std::max(traj_err, (sim.x[k] - ref).cwiseAbs().maxCoeff());
+        csv << sim.t[k];
+        for (Eigen::Index i = 0; i < ref.size(); ++i) csv << "," << ref(i);
+        for (Eigen::Index i = 0; i < sim.x[k].size(); ++i) csv << "," << sim.x[k](i);
+        csv << "\n";
+      }
+    }
+    const bool have_reference = reference.rows() > 0;
     if (o.json) {
       std::printf("{\"data\": \"%s\", \"samples\": %ld, \"noise\": %g, \"threshold\": %g, \"alpha\": %g,\n",
                   o.data.c_str(), long(x.rows()), o.noise, o.threshold, o.alpha);
@@ -236,8 +311,13 @@ int main(int argc, char** argv) {
       if (lorenz)
         std::printf(" \"support_correct\": %s, \"max_relative_error\": %.6g,\n",
                     support_ok ? "true" : "false", max_rel);
-      std::printf(" \"timings_ms\": {\"read\": %.3f, \"differentiate\": %.3f, \"fit\": %.3f}}\n", read_ms,
-                  diff_ms, fit_ms);
+      std::printf(" \"simulation\": {\"status\": \"%s\", \"t_reached\": %.6g, \"horizon\": %.6g",
+                  std::string(ctrlkit::to_string(sim.status)).c_str(), sim.t_reached, horizon);
+      if (have_reference) std::printf(", \"max_trajectory_error\": %.6g", traj_err);
+      std::printf("},\n");
+      std::printf(
+          " \"timings_ms\": {\"data\": %.3f, \"differentiate\": %.3f, \"fit\": %.3f, \"simulate\": %.3f}}\n",
+          read_ms, diff_ms, fit_ms, sim_ms);
     } else {
       std::printf("SINDy on %ld samples of '%s'%s\n", long(x.rows()), o.data.c_str(),
                   o.noise > 0.0 ? " (with noise, smoothed differences)" : "");
@@ -253,11 +333,28 @@ int main(int argc, char** argv) {
                   truth(j, r) != 0.0 ? std::abs(xi(j, r) - truth(j, r)) / std::abs(truth(j, r)) : INFINITY);
         std::printf("max relative error %.3e; support %s\n", max_rel, support_ok ? "correct" : "WRONG");
       }
-      std::printf("timings: read %.2f ms, differentiate %.2f ms, fit %.3f ms; status %s\n", read_ms, diff_ms,
-                  fit_ms, std::string(ctrlkit::to_string(fit.optimizer.status)).c_str());
+      std::printf("identified model simulated by CVODE over %.3g time units: %s", horizon,
+                  sim.ok() ? "ok" : sim.message.c_str());
+      if (have_reference) std::printf("; max |x - x_true| = %.3e", traj_err);
+      std::printf("\ntrajectories: %s_trajectory.csv\n", o.out.c_str());
+      std::printf("timings: data %.2f ms, differentiate %.2f ms, fit %.3f ms, simulate %.2f ms; status %s\n",
+                  read_ms, diff_ms, fit_ms, sim_ms,
+                  std::string(ctrlkit::to_string(fit.optimizer.status)).c_str());
     }
+    if (o.plot && have_reference && !o.json &&
+        !example::render(
+            std::filesystem::path(CTRLKIT_SOURCE_DIR) / "examples/identification/lorenz_sindy.gp",
+            {{"prefix", o.out}}, o.out + "_trajectory.png", std::cout))
+      return 1;
     if (!o.user_data && lorenz && !support_ok) {
       std::cerr << "lorenz_sindy: sanity check failed: wrong support on the reference data\n";
+      return 1;
+    }
+    // Noiseless default data: the identified model must track the truth over 2 time units (coefficient
+    // errors ~1e-3 grow like e^(0.9 t); 1.0 is ~2.5 % of the attractor's extent).
+    if (!o.user_data && lorenz && o.noise == 0.0 && (!sim.ok() || traj_err > 1.0)) {
+      std::cerr << "lorenz_sindy: sanity check failed: identified model simulation: "
+                << (sim.ok() ? "trajectory error too large" : sim.message) << "\n";
       return 1;
     }
   } catch (const ctrlkit::invalid_argument& e) {
