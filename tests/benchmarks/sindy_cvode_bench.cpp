@@ -45,7 +45,8 @@ void BM_SimulateSindy_Lorenz10(benchmark::State& state) {
   o.integrator.method = state.range(0) == 0 ? sim::Method::bdf : sim::Method::adams;
   if (state.range(1) == 1) o.integrator.rtol = o.integrator.atol = 1e-12;
   const std::vector<double> grid = sim::time_grid(0.0, 10.0, 5001);
-  const Eigen::VectorXd x0 = Eigen::Vector3d(-8.0, 8.0, 27.0);
+  Eigen::VectorXd x0(3);
+  x0 << -8.0, 8.0, 27.0;
   long steps = 0;
   for (auto _ : state) {
     const sim::SindyTrajectory r = sim::simulate_sindy(model, x0, grid, o);
