@@ -6,6 +6,12 @@ file(GLOB_RECURSE headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/inclu
      ${PROJECT_SOURCE_DIR}/include/ctrlkit/*.hpp)
 set(core_units "")
 set(simulation_units "")
+# Umbrella headers only include module headers that are checked here one by one; compiling them alone
+# again costs minutes (ctrlkit.hpp is every module at once) and examples/control/quickstart.cpp
+# builds the top umbrella anyway.
+list(FILTER headers EXCLUDE REGEX "^ctrlkit/[a-z_]+\\.hpp$")
+list(FILTER headers EXCLUDE REGEX "^ctrlkit/identification/[a-z_]+\\.hpp$")
+list(APPEND headers ctrlkit/version.hpp)
 foreach(header IN LISTS headers)
   string(MAKE_C_IDENTIFIER ${header} id)
   set(unit ${CMAKE_CURRENT_BINARY_DIR}/self_contained/${id}.cpp)

@@ -1,8 +1,9 @@
-// The smallest useful ctrlkit program: differentiate a function through the AD scalar.
+// A user's smallest program: differentiate a function through ctrlkit's AD scalar.
 #include <cmath>
 #include <cstdio>
 
-#include <ctrlkit/ctrlkit.hpp>
+#include <ctrlkit/autodiff.hpp>
+#include <ctrlkit/core.hpp>
 
 int main() {
   using ctrlkit::ad::Dual;
