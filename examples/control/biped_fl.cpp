@@ -30,28 +30,12 @@
 #include <ctrlkit/simulation/closed_loop.hpp>
 
 #include "common/example_support.hpp"
+#include "control/biped_setup.hpp"
 
 namespace {
 
 using namespace ctrlkit;
-using Nominal = models::FirstOrder<models::Biped5, models::StateLayout::interleaved>;
-using Plant = models::AdditiveDisturbance<Nominal, 1>;
-using Reference = control::ConstantReference<5>;
-using Controller = control::FeedbackLinearization<2, Nominal, Reference>;
-
-constexpr double alpha1 = 1000, alpha2 = 1000, disturbance_gain = 0.1;
-
-/// e(t) of e'' + a e' + b e = c sin t, e(0) = e0, e'(0) = 0 (overdamped: a^2 > 4 b).
-double exact_error(double t, double e0, double a, double b, double c) {
-  // particular solution P sin t + R cos t: (b - 1) P - a R = c, a P + (b - 1) R = 0
-  const double det = (b - 1) * (b - 1) + a * a;
-  const double P = c * (b - 1) / det, R = -c * a / det;
-  const double disc = std::sqrt(a * a - 4 * b);
-  const double l1 = (-a + disc) / 2, l2 = (-a - disc) / 2;
-  // C1 + C2 = e0 - R, l1 C1 + l2 C2 = -P
-  const double C1 = (-P - l2 * (e0 - R)) / (l1 - l2), C2 = (e0 - R) - C1;
-  return P * std::sin(t) + R * std::cos(t) + C1 * std::exp(l1 * t) + C2 * std::exp(l2 * t);
-}
+using namespace example::biped;
 
 struct Run {
   double eps = 0;

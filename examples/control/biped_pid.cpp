@@ -37,16 +37,12 @@
 #include <ctrlkit/simulation/closed_loop.hpp>
 
 #include "common/example_support.hpp"
+#include "control/biped_setup.hpp"
 
 namespace {
 
 using namespace ctrlkit;
-using Nominal = models::FirstOrder<models::Biped5, models::StateLayout::interleaved>;
-using Plant = models::AdditiveDisturbance<Nominal, 1>;
-using Reference = control::ConstantReference<5>;
-using Controller = control::FeedbackLinearization<2, Nominal, Reference>;
-
-constexpr double alpha1 = 1000, alpha2 = 1000, disturbance_gain = 0.1;
+using namespace example::biped;
 
 /// The paper's Table 2 (read off its plots): peak, settling, rise time [s], maximum overshoot [%].
 constexpr double paper_pid[5][4] = {{0.4, 3.5, 0.2, 3.8},
@@ -56,16 +52,6 @@ constexpr double paper_pid[5][4] = {{0.4, 3.5, 0.2, 3.8},
                                     {0.4, 3.8, 0.3, 3.8}};
 constexpr double paper_fl[5][4] = {
     {0, 0.75, 0, 0}, {0, 0.75, 0, 0}, {0, 0.8, 0, 0}, {0, 0.8, 0, 0}, {0, 0.9, 0, 0}};
-
-/// e(t) of e'' + a e' + b e = c sin t, e(0) = e0, e'(0) = 0 (overdamped: a^2 > 4 b).
-double exact_error(double t, double e0, double a, double b, double c) {
-  const double det = (b - 1) * (b - 1) + a * a;
-  const double P = c * (b - 1) / det, R = -c * a / det;
-  const double disc = std::sqrt(a * a - 4 * b);
-  const double l1 = (-a + disc) / 2, l2 = (-a - disc) / 2;
-  const double C1 = (-P - l2 * (e0 - R)) / (l1 - l2), C2 = (e0 - R) - C1;
-  return P * std::sin(t) + R * std::cos(t) + C1 * std::exp(l1 * t) + C2 * std::exp(l2 * t);
-}
 
 /// One closed loop: joint angles and torques on the output grid, metrics, statistics.
 struct Run {
