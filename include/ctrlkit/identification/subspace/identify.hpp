@@ -63,24 +63,6 @@ struct SubspaceResult {
 
 namespace detail {
 
-/// Order from singular values: the n in 1..n_max that maximises log(σ_n / σ_{n+1}), ignoring
-/// values below `rtol σ_1` (any such value ends the search, giving the numerical rank).
-inline Eigen::Index choose_order(const Eigen::VectorXd& sv, Eigen::Index n_max, double rtol) {
-  const double floor = std::max(sv(0) * rtol, std::numeric_limits<double>::min());
-  Eigen::Index best = 1;
-  double gap = -1.0;
-  for (Eigen::Index n = 1; n <= n_max && n < sv.size(); ++n) {
-    if (sv(n - 1) <= floor) break;
-    const double g = sv(n) <= floor ? std::numeric_limits<double>::infinity() : std::log(sv(n - 1) / sv(n));
-    if (g > gap) {
-      gap = g;
-      best = n;
-    }
-    if (sv(n) <= floor) break;
-  }
-  return best;
-}
-
 /// Row index in L of (sample a, channel c) of w = [u; y] (c < m: input).
 struct FactorRows {
   Eigen::Index m, p, s;
@@ -166,7 +148,8 @@ struct SubspaceStep {
   SubspaceStep st;
   st.singular_values = svd.singularValues();
   st.order_automatic = options.order == 0;
-  st.order = st.order_automatic ? detail::choose_order(st.singular_values, n_max, rtol) : options.order;
+  st.order =
+      st.order_automatic ? ::ctrlkit::detail::choose_order(st.singular_values, n_max, rtol) : options.order;
   const Eigen::Index n = st.order;
   st.gamma = svd.matrixU().leftCols(n) * st.singular_values.head(n).cwiseSqrt().asDiagonal();
   if (unweight.size() > 0) st.gamma = (unweight * st.gamma).eval();

@@ -1,19 +1,39 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
-// Small dense helpers of the subspace module: rank-aware least squares, symmetric square roots
-// and the filter Riccati equation.
+// Small dense helpers of the subspace module: order selection, rank-aware least squares, orthonormal
+// Krylov bases, symmetric square roots and the filter Riccati equation.
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/QR>
+#include <Eigen/SVD>
 
 namespace ctrlkit::detail {
+
+/// Order from singular values: the n in 1..n_max that maximises log(σ_n / σ_{n+1}), ignoring
+/// values below `rtol σ_1` (any such value ends the search, giving the numerical rank).
+inline Eigen::Index choose_order(const Eigen::VectorXd& sv, Eigen::Index n_max, double rtol) {
+  const double floor = std::max(sv(0) * rtol, std::numeric_limits<double>::min());
+  Eigen::Index best = 1;
+  double gap = -1.0;
+  for (Eigen::Index n = 1; n <= n_max && n < sv.size(); ++n) {
+    if (sv(n - 1) <= floor) break;
+    const double g = sv(n) <= floor ? std::numeric_limits<double>::infinity() : std::log(sv(n - 1) / sv(n));
+    if (g > gap) {
+      gap = g;
+      best = n;
+    }
+    if (sv(n) <= floor) break;
+  }
+  return best;
+}
 
 /// Minimum-norm least-squares solution X of `A X = B`, treating pivots below `rtol * max pivot` as zero.
 inline Eigen::MatrixXd lstsq(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double rtol) {
@@ -21,6 +41,33 @@ inline Eigen::MatrixXd lstsq(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
   cod.setThreshold(rtol);
   cod.compute(a);
   return cod.solve(b);
+}
+
+/// Orthonormal basis (n x r) of the smallest A-invariant subspace containing range(B), the
+/// reachable subspace of (A, B), by the orthogonal staircase: each new block `A V_k` is
+/// orthogonalised against the basis so far (twice, classical Gram–Schmidt needs it) and its
+/// directions are kept by an SVD. B's directions count when their singular value exceeds
+/// `rtol ‖B‖₂`, later ones when it exceeds `rtol ‖A‖_F` (each block relative to the matrix that made it).
+inline Eigen::MatrixXd krylov_basis(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double rtol) {
+  const Eigen::Index n = a.rows();
+  Eigen::MatrixXd basis(n, 0);
+  Eigen::MatrixXd block = b;
+  double cut = -1.0;  // set from B's largest singular value
+  const double cut_a = rtol * a.norm();
+  while (basis.cols() < n && block.cols() > 0) {
+    for (int pass = 0; pass < 2; ++pass) block -= basis * (basis.transpose() * block);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(block, Eigen::ComputeThinU);
+    const Eigen::VectorXd& sv = svd.singularValues();
+    if (cut < 0.0) cut = rtol * (sv.size() > 0 ? sv(0) : 0.0);
+    Eigen::Index r = 0;
+    while (r < sv.size() && basis.cols() + r < n && sv(r) > cut && sv(r) > 0.0) ++r;
+    if (r == 0) break;
+    basis.conservativeResize(Eigen::NoChange, basis.cols() + r);
+    basis.rightCols(r) = svd.matrixU().leftCols(r);
+    block = a * basis.rightCols(r);
+    cut = cut_a;
+  }
+  return basis;
 }
 
 /// `S^{1/2}` and the pseudo-inverse `S^{-1/2}` of a symmetric positive semidefinite matrix
