@@ -12,6 +12,7 @@
 #include <ctrlkit/identification/subspace/hankel_correlation.hpp>
 #include <ctrlkit/identification/subspace/hankel_factor.hpp>
 #include <ctrlkit/identification/subspace/identify.hpp>
+#include <ctrlkit/identification/subspace/input_matrices.hpp>
 #include <ctrlkit/identification/subspace/kalman_decomposition.hpp>
 #include <ctrlkit/identification/subspace/minimal_realization.hpp>
 #include <ctrlkit/identification/subspace/moesp.hpp>

@@ -18,6 +18,8 @@ namespace {
 
 using ctrlkit::identification::SubspaceMethod;
 using ctrlkit::identification::SubspaceOptions;
+using ctrlkit::testing::near;
+using ctrlkit::testing::near_rel;
 namespace id = ctrlkit::identification;
 
 // Max over true eigenvalues of the distance to the nearest estimated eigenvalue.
@@ -304,6 +306,78 @@ TEST(ModelUtilities, FrequencyResponseMatchesMarkovSeries) {
       sum += h.middleRows(2 * k, 2).cast<std::complex<double>>() * std::polar(1.0, -w(i) * double(k));
     EXPECT_LT((g[std::size_t(i)] - sum).cwiseAbs().maxCoeff(), 1e-11);
   }
+}
+
+// Two passes over uneven chunks give the batch result: the same correlation (to round-off of a
+// different summation order), so the same model. Noisy data keep the Cholesky path (no QR fallback).
+TEST(IdentifySubspaceStreamed, EqualsTheBatchIdentification) {
+  const auto est = ctrlkit::testing::sys4_record("est_1e4.csv");
+  SubspaceOptions o;
+  o.order = 4;
+  o.factorization = id::Factorization::cholesky;
+  const auto batch = id::identify_subspace(est.u, est.y, o);
+  ASSERT_FALSE(batch.used_qr);
+  int passes = 0;
+  const auto streamed = id::identify_subspace_streamed(
+      2, 2,
+      [&](const id::ChunkSink& sink) {
+        ++passes;
+        for (Eigen::Index k = 0, len = 1; k < est.u.rows(); k += len, len = len * 3 + 1) {
+          const Eigen::Index rows = std::min(len, est.u.rows() - k);
+          sink(est.u.middleRows(k, rows), est.y.middleRows(k, rows));
+        }
+      },
+      o);
+  EXPECT_EQ(passes, 2);
+  // Markov parameters and K are similarity invariants up to the basis, which is the same here (same
+  // SVD of nearly the same matrix): compare the model directly, relative to its O(1) entries.
+  EXPECT_TRUE(
+      near_rel(id::markov_parameters(streamed.model, 20), id::markov_parameters(batch.model, 20), 1e-9));
+  EXPECT_TRUE(near_rel(streamed.singular_values, batch.singular_values, 1e-9));
+  EXPECT_TRUE(near_rel(streamed.model.K, batch.model.K, 1e-7));
+  EXPECT_TRUE(near_rel(streamed.model.x0, batch.model.x0, 1e-7));
+}
+
+TEST(IdentifySubspaceStreamed, RejectsPassesOfDifferentLengthAndQr) {
+  const auto est = ctrlkit::testing::sys4_record("est_1e4.csv", 2000);
+  SubspaceOptions o;
+  o.order = 4;
+  int pass = 0;
+  const auto shrinking = [&](const id::ChunkSink& sink) {
+    const Eigen::Index rows = ++pass == 1 ? 2000 : 1999;
+    sink(est.u.topRows(rows), est.y.topRows(rows));
+  };
+  try {
+    (void)id::identify_subspace_streamed(2, 2, shrinking, o);
+    ADD_FAILURE() << "no exception";
+  } catch (const ctrlkit::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the second pass delivered 1999 samples, the first 2000"),
+              std::string::npos)
+        << e.what();
+  }
+  o.factorization = id::Factorization::qr;
+  EXPECT_THROW((void)id::identify_subspace_streamed(
+                   2, 2, [](const id::ChunkSink&) {}, o),
+               ctrlkit::invalid_argument);
+}
+
+// The accumulator does not care how the record is cut: one push or many give the same normal equations.
+TEST(InputMatrixAccumulator, ChunkingDoesNotChangeTheEstimate) {
+  const auto sys = ctrlkit::testing::sys4();
+  const auto est = ctrlkit::testing::sys4_record("est_1e4.csv", 3000);
+  const auto whole = id::estimate_bd_x0(sys.A, sys.C, est.u, est.y);
+  id::InputMatrixAccumulator acc(sys.A, sys.C, 2);
+  for (Eigen::Index k = 0; k < 3000; k += 700) {
+    const Eigen::Index rows = std::min<Eigen::Index>(700, 3000 - k);
+    acc.push(est.u.middleRows(k, rows), est.y.middleRows(k, rows));
+  }
+  const auto parts = acc.solve();
+  EXPECT_TRUE(near_rel(parts.B, whole.B, 1e-11));
+  EXPECT_TRUE(near_rel(parts.D, whole.D, 1e-11));
+  EXPECT_TRUE(near_rel(parts.x0, whole.x0, 1e-10));
+  // With the true A, C the estimate is the true B, D up to the 5 % output noise over 3000 samples.
+  EXPECT_TRUE(near(parts.B, sys.B, 0.05));
+  EXPECT_TRUE(near(parts.D, sys.D, 0.05));
 }
 
 }  // namespace

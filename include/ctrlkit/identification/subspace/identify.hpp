@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <concepts>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -21,6 +23,7 @@
 #include <ctrlkit/identification/subspace/detail/linalg.hpp>
 #include <ctrlkit/identification/subspace/hankel_correlation.hpp>
 #include <ctrlkit/identification/subspace/hankel_factor.hpp>
+#include <ctrlkit/identification/subspace/input_matrices.hpp>
 #include <ctrlkit/identification/subspace/state_space.hpp>
 
 namespace ctrlkit::identification {
@@ -144,7 +147,7 @@ struct SubspaceStep {
       unweight = roots.sqrt;
     }
   }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(g, Eigen::ComputeThinU);
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(g, Eigen::ComputeThinU);
   SubspaceStep st;
   st.singular_values = svd.singularValues();
   st.order_automatic = options.order == 0;
@@ -165,84 +168,6 @@ struct SubspaceStep {
     }
   }
   return st;
-}
-
-/// Result of `estimate_bd_x0`.
-struct InputMatrices {
-  Eigen::MatrixXd B;                ///< n x m
-  Eigen::MatrixXd D;                ///< p x m (zero when not estimated)
-  Eigen::VectorXd x0;               ///< n (zero when not estimated)
-  Status status = Status::success;  ///< rank_deficient when the regressor lacks full column rank
-};
-
-/// B, D and x0 by linear least squares on the simulation error, given A and C:
-/// `ŷ_k = C A^k x0 + Σ_{i<k} C A^{k-1-i} B u_i + D u_k` is linear in θ = [x0; vec B; vec D]. The
-/// normal equations are accumulated in one pass (memory independent of N) and solved after
-/// column scaling by a complete orthogonal decomposition.
-/// \param A n x n, \param C p x n, \param u N x m, \param y N x p (samples as rows).
-/// \throws ctrlkit::invalid_argument on inconsistent sizes or non-finite data.
-[[nodiscard]] inline InputMatrices estimate_bd_x0(Eigen::Ref<const Eigen::MatrixXd> A,
-                                                  Eigen::Ref<const Eigen::MatrixXd> C,
-                                                  Eigen::Ref<const Eigen::MatrixXd> u,
-                                                  Eigen::Ref<const Eigen::MatrixXd> y, bool estimate_d = true,
-                                                  bool estimate_x0 = true, double rank_tolerance = 1e-10) {
-  constexpr const char* fn = "ctrlkit::identification::estimate_bd_x0";
-  const Eigen::Index n = A.rows(), m = u.cols(), p = y.cols(), N = u.rows();
-  CTRLKIT_REQUIRE_SIZE(A, n, n, fn, "A");
-  CTRLKIT_REQUIRE_SIZE(C, p, n, fn, "C");
-  CTRLKIT_REQUIRE(y.rows() == N, fn, "y: expected ", N, " samples, got ", y.rows());
-  CTRLKIT_REQUIRE(u.allFinite() && y.allFinite(), fn, "u, y: contain NaN or Inf");
-  const Eigen::Index nx = estimate_x0 ? n : 0, nb = n * m, nd = estimate_d ? p * m : 0;
-  const Eigen::Index q = nx + nb + nd;
-  CTRLKIT_REQUIRE(N * p >= q, fn, "expected at least ", q, " output values for ", q, " unknowns, got ",
-                  N * p);
-  constexpr Eigen::Index chunk = 128;
-  Eigen::MatrixXd phi(chunk * p, q), gram = Eigen::MatrixXd::Zero(q, q);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(q), ychunk(chunk * p);
-  Eigen::MatrixXd cak = C;                            // C A^k (p x n)
-  Eigen::MatrixXd xs = Eigen::MatrixXd::Zero(n, nb);  // state sensitivity d x_k / d vec B
-  Eigen::MatrixXd tmp(n, nb), tmp2(p, n);
-  Eigen::Index fill = 0;
-  for (Eigen::Index k = 0; k < N; ++k) {
-    auto rows = phi.middleRows(fill * p, p);
-    if (nx > 0) rows.leftCols(nx) = cak;
-    rows.middleCols(nx, nb).noalias() = C * xs;
-    if (nd > 0) {
-      rows.rightCols(nd).setZero();
-      for (Eigen::Index c = 0; c < m; ++c)
-        rows.block(0, nx + nb + c * p, p, p).diagonal().setConstant(u(k, c));
-    }
-    ychunk.segment(fill * p, p) = y.row(k).transpose();
-    // x_{k+1} sensitivity: A X_k + (u_kᵀ ⊗ I_n)
-    tmp.noalias() = A * xs;
-    for (Eigen::Index c = 0; c < m; ++c) tmp.middleCols(c * n, n).diagonal().array() += u(k, c);
-    xs.swap(tmp);
-    if (nx > 0) {
-      tmp2.noalias() = cak * A;
-      cak.swap(tmp2);
-    }
-    if (++fill == chunk || k + 1 == N) {
-      const auto blk = phi.topRows(fill * p);
-      gram.selfadjointView<Eigen::Lower>().rankUpdate(blk.transpose());
-      rhs.noalias() += blk.transpose() * ychunk.head(fill * p);
-      fill = 0;
-    }
-  }
-  gram = gram.selfadjointView<Eigen::Lower>();
-  Eigen::VectorXd scale = gram.diagonal().cwiseSqrt();
-  for (Eigen::Index i = 0; i < q; ++i) scale(i) = scale(i) > 0.0 ? 1.0 / scale(i) : 1.0;
-  const Eigen::MatrixXd gs = scale.asDiagonal() * gram * scale.asDiagonal();
-  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
-  cod.setThreshold(rank_tolerance);
-  cod.compute(gs);
-  const Eigen::VectorXd theta = scale.asDiagonal() * cod.solve(Eigen::VectorXd(scale.asDiagonal() * rhs));
-  InputMatrices out;
-  out.status = cod.rank() < q ? Status::rank_deficient : Status::success;
-  out.x0 = nx > 0 ? Eigen::VectorXd(theta.head(n)) : Eigen::VectorXd::Zero(n);
-  out.B = Eigen::Map<const Eigen::MatrixXd>(theta.data() + nx, n, m);
-  out.D = nd > 0 ? Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(theta.data() + nx + nb, p, m))
-                 : Eigen::MatrixXd::Zero(p, m);
-  return out;
 }
 
 /// Initial state x0 minimising `Σ_k ||y_k - C A^k x0 - ŷ_k||²`, where ŷ is the model's response from x0 = 0
@@ -293,7 +218,7 @@ inline void check_io(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen
 inline void check_excitation(const HankelFactor& f, double rtol, const char* fn) {
   const Eigen::Index k = 2 * f.block_rows * f.inputs;
   const Eigen::MatrixXd lu = f.L.topLeftCorner(k, k);
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(lu);
+  const Eigen::BDCSVD<Eigen::MatrixXd> svd(lu);
   const Eigen::VectorXd sv = svd.singularValues();
   CTRLKIT_REQUIRE(sv(0) > 0.0 && sv(k - 1) > rtol * sv(0), fn,
                   "u: not persistently exciting of order 2s = ", 2 * f.block_rows,
@@ -339,8 +264,9 @@ inline void estimate_noise(const HankelFactor& f, const SubspaceStep& st, Subspa
   res.noise_status = Status::success;
 }
 
-inline SubspaceResult finish(const HankelFactor& f, Eigen::Ref<const Eigen::MatrixXd> u,
-                             Eigen::Ref<const Eigen::MatrixXd> y, const SubspaceOptions& o) {
+/// Steps (4) and (5) of `identify_subspace`; `bd` estimates B, D, x0 given A and C.
+template <class EstimateInputMatrices>
+SubspaceResult finish(const HankelFactor& f, const SubspaceOptions& o, EstimateInputMatrices&& bd_of) {
   const SubspaceStep st = subspace_step(f, o);
   SubspaceResult res;
   res.singular_values = st.singular_values;
@@ -351,7 +277,7 @@ inline SubspaceResult finish(const HankelFactor& f, Eigen::Ref<const Eigen::Matr
   res.stability_enforced = st.stability_enforced;
   res.model.A = st.A;
   res.model.C = st.C;
-  const InputMatrices bd = estimate_bd_x0(st.A, st.C, u, y, o.estimate_d, o.estimate_x0, o.rank_tolerance);
+  const InputMatrices bd = bd_of(st.A, st.C);
   res.model.B = bd.B;
   res.model.D = bd.D;
   res.model.x0 = bd.x0;
@@ -384,7 +310,59 @@ inline SubspaceResult finish(const HankelFactor& f, Eigen::Ref<const Eigen::Matr
   const HankelFactor f =
       hankel_factor(u, y, options.block_rows, options.factorization, options.cholesky_tolerance);
   detail::check_excitation(f, options.rank_tolerance, fn);
-  return detail::finish(f, u, y, options);
+  return detail::finish(f, options, [&](const Eigen::MatrixXd& a, const Eigen::MatrixXd& c) {
+    return estimate_bd_x0(a, c, u, y, options.estimate_d, options.estimate_x0, options.rank_tolerance);
+  });
+}
+
+/// Receives one chunk `(u, y)` of a record (rows = samples, in time order); see `identify_subspace_streamed`.
+using ChunkSink = std::function<void(Eigen::Ref<const Eigen::MatrixXd>, Eigen::Ref<const Eigen::MatrixXd>)>;
+
+/// `identify_subspace` for records that need not fit in memory: the data are read twice in chunks,
+/// once into a `HankelCorrelation` (the triangular factor, then A, C and the noise model) and once into
+/// an `InputMatrixAccumulator` (B, D, x0). Memory is O(s² (m+p)² + chunk), independent of N; time is
+/// linear in N. The result equals `identify_subspace` with `Factorization::cholesky` (when the Cholesky
+/// factor is accurate; otherwise this path uses an eigenvalue square root of the correlation instead of
+/// QR of the data, see `hankel_factor(const HankelCorrelation&, double)`).
+/// \param inputs m, \param outputs p.
+/// \param for_each_chunk callable as `for_each_chunk(sink)` with a `const ChunkSink&`; it must call
+/// `sink(u_chunk, y_chunk)` for the consecutive chunks of the record (any sizes), the same record both
+/// times it is called.
+/// \param options as `identify_subspace`; `Factorization::qr` is not available (it needs the whole record).
+/// 	hrows ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf, too few samples, passes of different
+/// lengths, `Factorization::qr`, or the conditions of `identify_subspace`.
+template <class ForEachChunk>
+requires std::invocable<ForEachChunk&, const ChunkSink&>
+[[nodiscard]] SubspaceResult identify_subspace_streamed(Eigen::Index inputs, Eigen::Index outputs,
+                                                        ForEachChunk&& for_each_chunk,
+                                                        const SubspaceOptions& options = {}) {
+  constexpr const char* fn = "ctrlkit::identification::identify_subspace_streamed";
+  CTRLKIT_REQUIRE(inputs >= 1 && outputs >= 1, fn, "inputs, outputs: expected >= 1, got ", inputs, ", ",
+                  outputs);
+  CTRLKIT_REQUIRE(options.block_rows >= 2, fn, "block_rows: expected >= 2, got ", options.block_rows);
+  CTRLKIT_REQUIRE(options.factorization != Factorization::qr, fn,
+                  "factorization: Factorization::qr needs the whole record; use identify_subspace");
+  CTRLKIT_REQUIRE(options.rank_tolerance > 0.0 && options.rank_tolerance < 1.0, fn,
+                  "rank_tolerance: expected in (0, 1), got ", options.rank_tolerance);
+  CTRLKIT_REQUIRE(options.order >= 0 && options.order <= outputs * (options.block_rows - 1), fn,
+                  "order: expected 0 (automatic) or 1..p(s-1) = ", outputs * (options.block_rows - 1),
+                  ", got ", options.order);
+  HankelCorrelation corr(inputs, outputs, options.block_rows);
+  for_each_chunk(ChunkSink(
+      [&](Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y) { corr.push(u, y); }));
+  const Eigen::Index s = options.block_rows, need = 2 * s * (inputs + outputs) + 2 * s - 1;
+  CTRLKIT_REQUIRE(corr.samples() >= need, fn, "too few samples for block_rows = ", s, ": expected at least ",
+                  need, " (2s(m+p) + 2s - 1), got ", corr.samples());
+  const HankelFactor f = hankel_factor(corr, options.cholesky_tolerance);
+  detail::check_excitation(f, options.rank_tolerance, fn);
+  return detail::finish(f, options, [&](const Eigen::MatrixXd& a, const Eigen::MatrixXd& c) {
+    InputMatrixAccumulator acc(a, c, inputs, options.estimate_d, options.estimate_x0);
+    for_each_chunk(ChunkSink(
+        [&](Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y) { acc.push(u, y); }));
+    CTRLKIT_REQUIRE(acc.samples() == corr.samples(), fn, "for_each_chunk: the second pass delivered ",
+                    acc.samples(), " samples, the first ", corr.samples());
+    return acc.solve(options.rank_tolerance);
+  });
 }
 
 }  // namespace ctrlkit::identification
