@@ -5,6 +5,8 @@
 // GCC 12 reports a false -Wmaybe-uninitialized inside its own avx512fintrin.h when Eigen is built with
 // -O3 -march=native; the warning is in the compiler header, not in ctrlkit code.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <string>
 
@@ -17,12 +19,19 @@ namespace {
 namespace id = ctrlkit::identification;
 
 const Eigen::MatrixXd& table(Eigen::Index n) {
-  static const Eigen::MatrixXd small = id::read_table(std::string(CTRLKIT_TEST_DATA_DIR) + "/subspace/est_1e4.csv");
+  static const Eigen::MatrixXd small =
+      id::read_table(std::string(CTRLKIT_TEST_DATA_DIR) + "/subspace/est_1e4.csv");
   static const Eigen::MatrixXd big = [] {
     const char* p = std::getenv("CTRLKIT_SYS4_EST");
     return p ? id::read_table(p) : Eigen::MatrixXd();
   }();
   return n <= small.rows() ? small : big;
+}
+
+// Sanity check, so that a broken build cannot report a fast time: sys4's spectral radius is
+// |0.85 + 0.35i| = 0.919; every N here estimates it to better than 0.01.
+void check_model(benchmark::State& state, const id::SubspaceResult& r) {
+  if (std::abs(r.spectral_radius - 0.9192) > 0.01) state.SkipWithError("identified spectral radius is off");
 }
 
 void BM_Subspace_Identify(benchmark::State& state) {
@@ -39,11 +48,34 @@ void BM_Subspace_Identify(benchmark::State& state) {
   o.method = static_cast<id::SubspaceMethod>(state.range(1));
   for (auto _ : state) benchmark::DoNotOptimize(id::identify_subspace(u, y, o));
   state.SetComplexityN(n);
+  check_model(state, id::identify_subspace(u, y, o));
 }
 BENCHMARK(BM_Subspace_Identify)
     ->ArgsProduct({{1000, 10000, 100000}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oN);
+
+// The two-pass streaming path, chunks of 4096 samples: memory independent of N.
+void BM_Subspace_IdentifyStreamed(benchmark::State& state) {
+  const Eigen::Index n = state.range(0);
+  const Eigen::MatrixXd& t = table(n);
+  if (t.rows() < n) {
+    state.SkipWithError("set CTRLKIT_SYS4_EST to the 1e5-row est.csv");
+    return;
+  }
+  const Eigen::MatrixXd u = t.topLeftCorner(n, 2), y = t.block(0, 2, n, 2);
+  id::SubspaceOptions o;
+  o.order = 4;
+  const auto chunks = [&](const id::ChunkSink& sink) {
+    for (Eigen::Index k = 0; k < n; k += 4096) {
+      const Eigen::Index rows = std::min<Eigen::Index>(4096, n - k);
+      sink(u.middleRows(k, rows), y.middleRows(k, rows));
+    }
+  };
+  for (auto _ : state) benchmark::DoNotOptimize(id::identify_subspace_streamed(2, 2, chunks, o));
+  check_model(state, id::identify_subspace_streamed(2, 2, chunks, o));
+}
+BENCHMARK(BM_Subspace_IdentifyStreamed)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 
 void BM_Subspace_HankelCorrelation(benchmark::State& state) {
   const Eigen::Index n = state.range(0);
