@@ -7,19 +7,23 @@
 // STLSQ(threshold 0.1, alpha 0.05)).
 //
 // Usage: lorenz_sindy [--data FILE.csv] [--states N] [--noise SIGMA] [--seed S] [--threshold T]
-//                     [--alpha A] [--degree D] [--out PREFIX] [--no-plot] [--json] [--help]
+//                     [--alpha A] [--degree D] [--window W] [--polyorder P] [--out PREFIX] [--no-plot]
+//                     [--json] [--help]   (options parsed by example::Cli; a bad one exits with 2)
 // By default it simulates Lorenz with CVODE from x0 = (-8, 8, 27), dt = 0.002, N = 10^4 (BDF,
 // rtol = atol = 1e-10); --data FILE.csv reads a trajectory instead (columns t, x0, x1, x2, ...).
 // The identified model is then simulated by CVODE (simulation::simulate_sindy) over the first 2 time
 // units from the same x0; the maximum trajectory error is reported, PREFIX_trajectory.csv is written
 // (t, true x y z, identified x y z) and rendered with lorenz_sindy.gp to PREFIX_trajectory.png when
-// gnuplot is available (--no-plot skips it). --noise adds Gaussian noise of SIGMA times each state's RMS
-// (seeded) and then differentiates with Savitzky-Golay smoothing. Expected output on the default data:
+// gnuplot is available (--no-plot skips it). --noise adds Gaussian noise of SIGMA times each state's
+// standard deviation (seeded) and then follows PySINDy's SmoothedFiniteDifference pipeline
+// (sindy::fit_smoothed: Savitzky-Golay window W = 11, degree P = 3; derivatives and regressors from the
+// smoothed states). Expected output on the default data:
 //   x' = -9.999 x + 9.999 y
 //   y' = 27.992 x - 0.999 y - 1.000 x z
 //   z' = -2.666 z + 1.000 x y
 // and a maximum relative coefficient error of ~1e-3 (finite differences at dt = 0.002).
-// Returns non-zero if the identified support is wrong on the Lorenz reference data.
+// With --noise 0.01 the support is still Lorenz's (errors of a few %). Returns non-zero if the
+// identified support is wrong on the Lorenz data (simulated or the reference files), with or without noise.
 
 #include <chrono>
 #include <cmath>
@@ -48,93 +52,15 @@ struct Options {
   std::string data;  // empty: simulate Lorenz with CVODE
   bool user_data = false;
   std::string out = "lorenz_sindy";
-  bool plot = true;
+  bool no_plot = false;
   int states = 3;
   double noise = 0.0;
   unsigned long long seed = 1;
   double threshold = 0.1, alpha = 0.05;
   int degree = 2;
+  int window = 11, polyorder = 3;  // Savitzky-Golay, with --noise (PySINDy's defaults)
   bool json = false;
 };
-
-void usage(std::ostream& os) {
-  os << "usage: lorenz_sindy [--data FILE.csv] [--states N] [--noise SIGMA] [--seed S] [--threshold T]\n"
-        "                    [--alpha A] [--degree D] [--out PREFIX] [--no-plot] [--json] [--help]\n"
-        "  --data FILE.csv  trajectory: first column t, then the states (default: Lorenz by CVODE)\n"
-        "  --states N       number of state columns after t (default 3)\n"
-        "  --noise SIGMA    add Gaussian noise, SIGMA x each state's RMS; uses smoothed differences\n"
-        "  --seed S         noise seed (default 1)\n"
-        "  --threshold T    STLSQ threshold (default 0.1)\n"
-        "  --alpha A        STLSQ ridge weight (default 0.05)\n"
-        "  --degree D       polynomial library degree (default 2)\n"
-        "  --out PREFIX     output prefix of the CSV and PNG (default lorenz_sindy)\n"
-        "  --no-plot        do not run gnuplot\n"
-        "  --json           print coefficients, errors and timings as one JSON object\n";
-}
-
-// Parses argv; returns false (after a message) on a bad option.
-bool parse(int argc, char** argv, Options& o, bool& help) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* what) -> const char* {
-      if (i + 1 >= argc) {
-        std::cerr << "lorenz_sindy: " << a << " needs " << what << "\n";
-        return nullptr;
-      }
-      return argv[++i];
-    };
-    auto number = [&](const char* s, double& out) {
-      char* end = nullptr;
-      out = std::strtod(s, &end);
-      if (end == s || *end != '\0' || !std::isfinite(out)) {
-        std::cerr << "lorenz_sindy: " << a << ": not a number: '" << s << "'\n";
-        return false;
-      }
-      return true;
-    };
-    double v = 0.0;
-    const char* s = nullptr;
-    if (a == "--help" || a == "-h") {
-      help = true;
-    } else if (a == "--json") {
-      o.json = true;
-    } else if (a == "--no-plot") {
-      o.plot = false;
-    } else if (a == "--out") {
-      if (!(s = value("a prefix"))) return false;
-      o.out = s;
-    } else if (a == "--data") {
-      if (!(s = value("a file name"))) return false;
-      o.data = s;
-      o.user_data = o.data.find("tests/data/sindy/lorenz_N") == std::string::npos;
-    } else if (a == "--states" || a == "--degree") {
-      if (!(s = value("an integer")) || !number(s, v)) return false;
-      if (v < 1 || v != std::floor(v)) {
-        std::cerr << "lorenz_sindy: " << a << " must be a positive integer, got " << s << "\n";
-        return false;
-      }
-      (a == "--states" ? o.states : o.degree) = int(v);
-    } else if (a == "--noise" || a == "--threshold" || a == "--alpha" || a == "--seed") {
-      if (!(s = value("a number")) || !number(s, v)) return false;
-      if (v < 0) {
-        std::cerr << "lorenz_sindy: " << a << " must be >= 0, got " << s << "\n";
-        return false;
-      }
-      if (a == "--noise")
-        o.noise = v;
-      else if (a == "--threshold")
-        o.threshold = v;
-      else if (a == "--alpha")
-        o.alpha = v;
-      else
-        o.seed = static_cast<unsigned long long>(v);
-    } else {
-      std::cerr << "lorenz_sindy: unknown option '" << a << "' (try --help)\n";
-      return false;
-    }
-  }
-  return true;
-}
 
 // Reads a numeric CSV ('#' lines are comments); empty on failure.
 Eigen::MatrixXd read_csv(const std::string& path, std::string& error) {
@@ -172,12 +98,50 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 int main(int argc, char** argv) {
   Options o;
-  bool help = false;
-  if (!parse(argc, argv, o, help)) return 2;
-  if (help) {
-    usage(std::cout);
-    return 0;
+  double states = o.states, degree = o.degree, seed = double(o.seed), window = o.window,
+         polyorder = o.polyorder;
+  example::Cli cli(
+      "lorenz_sindy",
+      "Identify the Lorenz system (or a trajectory from --data) with SINDy: polynomial library,\n"
+      "finite differences (Savitzky-Golay smoothed with --noise), STLSQ.");
+  cli.text("--data", "FILE.csv", "trajectory: first column t, then the states (none: Lorenz by CVODE)",
+           o.data);
+  cli.number("--states", "number of state columns after t", states);
+  cli.number("--noise", "add Gaussian noise, X times each state's standard deviation; smoothed differences",
+             o.noise);
+  cli.number("--seed", "noise seed", seed);
+  cli.number("--threshold", "STLSQ threshold (see docs/sindy.md, \"Noisy data\")", o.threshold);
+  cli.number("--alpha", "STLSQ ridge weight", o.alpha);
+  cli.number("--degree", "polynomial library degree", degree);
+  cli.number("--window", "Savitzky-Golay window (odd number of samples), with --noise", window);
+  cli.number("--polyorder", "Savitzky-Golay polynomial degree, with --noise", polyorder);
+  cli.text("--out", "PREFIX", "output prefix of the CSV and PNG", o.out);
+  cli.flag("--no-plot", "do not run gnuplot", o.no_plot);
+  cli.flag("--json", "print coefficients, errors and timings as one JSON object", o.json);
+  if (const auto code = cli.parse(argc, argv)) return *code;
+  const auto positive_int = [](double v) { return v >= 1 && v <= 64 && v == std::floor(v); };
+  if (!positive_int(states) || !positive_int(degree)) {
+    std::cerr << "lorenz_sindy: --states and --degree must be positive integers, got " << states << " and "
+              << degree << "\n";
+    return 2;
   }
+  if (o.noise < 0 || o.alpha < 0 || seed < 0 || seed != std::floor(seed)) {
+    std::cerr << "lorenz_sindy: --noise and --alpha must be >= 0 and --seed a non-negative integer\n";
+    return 2;
+  }
+  if (window < 1 || window > 1e6 || window != std::floor(window) || int(window) % 2 == 0 || polyorder < 0 ||
+      polyorder >= window || polyorder != std::floor(polyorder)) {
+    std::cerr << "lorenz_sindy: --window must be an odd positive integer and --polyorder an integer in [0, "
+                 "window), got "
+              << window << " and " << polyorder << "\n";
+    return 2;
+  }
+  o.window = int(window);
+  o.polyorder = int(polyorder);
+  o.states = int(states);
+  o.degree = int(degree);
+  o.seed = static_cast<unsigned long long>(seed);
+  o.user_data = !o.data.empty() && o.data.find("tests/data/sindy/lorenz_N") == std::string::npos;
   try {
     auto t0 = std::chrono::steady_clock::now();
     std::string error;
@@ -221,27 +185,30 @@ int main(int argc, char** argv) {
       std::mt19937_64 gen(o.seed);
       std::normal_distribution<double> normal(0.0, 1.0);
       for (Eigen::Index j = 0; j < x.cols(); ++j) {
-        const double rms = std::sqrt(x.col(j).squaredNorm() / double(x.rows()));
-        for (Eigen::Index i = 0; i < x.rows(); ++i) x(i, j) += o.noise * rms * normal(gen);
+        // Relative to the state's standard deviation, not its RMS: z's mean of ~23.5 is not signal
+        // (1 % of z's RMS would be 3 % of its variation).
+        const double sd = std::sqrt((x.col(j).array() - x.col(j).mean()).square().sum() / double(x.rows()));
+        for (Eigen::Index i = 0; i < x.rows(); ++i) x(i, j) += o.noise * sd * normal(gen);
       }
     }
-    // Uniform time: PySINDy's formulas with dt; otherwise non-uniform stencils.
     const double dt = t(1) - t(0);
     const bool uniform =
         ((t.tail(t.size() - 1) - t.head(t.size() - 1)).array() - dt).abs().maxCoeff() < 1e-9 * dt;
-    t0 = std::chrono::steady_clock::now();
-    const Eigen::MatrixXd dx =
-        o.noise > 0.0 ? (uniform ? sindy::smoothed_finite_difference(x, dt)
-                                 : sindy::finite_difference(sindy::savitzky_golay_smooth(x), t))
-                      : (uniform ? sindy::finite_difference(x, dt) : sindy::finite_difference(x, t));
-    const double diff_ms = ms_since(t0);
     std::vector<std::string> names;
     for (int i = 0; i < o.states; ++i)
       names.push_back(o.states == 3 ? std::string(1, "xyz"[i]) : std::string("x") += std::to_string(i));
     const sindy::FeatureLibrary lib = sindy::polynomial_library(o.states, {.degree = o.degree}, names);
+    const sindy::Stlsq stlsq{.threshold = o.threshold, .alpha = o.alpha};
+    // Noisy data: PySINDy's SmoothedFiniteDifference pipeline, as sindy::fit_smoothed (the method of the
+    // library test NoisyLorenz.SmoothedDifferencesFindTheSupportAtOnePercentNoise): Savitzky-Golay
+    // smoothing, differences of the smoothed states, and the smoothed states as regressors. Spelled out
+    // here to time the stages. Uniform time: PySINDy's formulas with dt; otherwise Lagrange stencils.
     t0 = std::chrono::steady_clock::now();
-    const sindy::SindyFit fit =
-        sindy::fit(lib, x, dx, sindy::Stlsq{.threshold = o.threshold, .alpha = o.alpha});
+    const Eigen::MatrixXd xs = o.noise > 0.0 ? sindy::savitzky_golay_smooth(x, o.window, o.polyorder) : x;
+    const Eigen::MatrixXd dx = uniform ? sindy::finite_difference(xs, dt) : sindy::finite_difference(xs, t);
+    const double diff_ms = ms_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    const sindy::SindyFit fit = sindy::fit(lib, xs, dx, stlsq);
     const double fit_ms = ms_since(t0);
     const Eigen::MatrixXd& xi = fit.model.coefficients();
 
@@ -341,7 +308,7 @@ int main(int argc, char** argv) {
                   read_ms, diff_ms, fit_ms, sim_ms,
                   std::string(ctrlkit::to_string(fit.optimizer.status)).c_str());
     }
-    if (o.plot && have_reference && !o.json &&
+    if (!o.no_plot && have_reference && !o.json &&
         !example::render(
             std::filesystem::path(CTRLKIT_SOURCE_DIR) / "examples/identification/lorenz_sindy.gp",
             {{"prefix", o.out}}, o.out + "_trajectory.png", std::cout))

@@ -3,7 +3,9 @@
 // N = 1e4, 1e5, 1e6, streaming fit, weak SINDy, E-SINDy, predict, and peak memory at N = 1e6.
 // The 1e4 / 1e5 fits use the reference trajectories (the same data PySINDy was timed on). The 1e6
 // trajectory is not shipped: it is generated here by fixed-step RK4 (dt = 0.002, 4 substeps) from
-// x0 = (-8, 8, 27); its prefixes give the linear-scaling series.
+// x0 = (-8, 8, 27); its prefixes give the linear-scaling series. Every fit is checked after timing
+// (Lorenz's support, coefficients within 1 % of the truth: the finite-difference error is ~1.5e-3), so a
+// broken fit is reported with SkipWithError instead of being timed as if it worked.
 // GCC 12 at -O3 -march=native (AVX-512) reports a false -Wmaybe-uninitialized inside its own
 // avx512fintrin.h while inlining Eigen kernels (not in ctrlkit code).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -18,6 +20,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/identification/sindy.hpp>
+#include <ctrlkit/models/lorenz.hpp>
 
 namespace {
 
@@ -73,13 +76,27 @@ const sindy::FeatureLibrary& library() {
   return lib;
 }
 
+// Lorenz's support and coefficients within `tol` (relative to the largest, 28) of the truth.
+bool lorenz_ok(const Eigen::MatrixXd& xi, double tol = 1e-2) {
+  static const Eigen::MatrixXd truth = ctrlkit::models::Lorenz{}.polynomial_coefficients();
+  return xi.rows() == truth.rows() && xi.cols() == truth.cols() &&
+         ((xi.array() != 0.0) == (truth.array() != 0.0)).all() &&
+         (xi - truth).cwiseAbs().maxCoeff() <= tol * truth.cwiseAbs().maxCoeff();
+}
+void check(benchmark::State& state, const Eigen::MatrixXd& xi) {
+  if (!lorenz_ok(xi)) state.SkipWithError("wrong Lorenz coefficients: the benchmark measures broken code");
+}
+
 // PySINDy's SINDy(STLSQ(0.1, 0.05), PolynomialLibrary(2), FiniteDifference()).fit(x, t=dt).
 void BM_Sindy_FitReference(benchmark::State& state) {
   const Eigen::MatrixXd& x = reference(state.range(0));
+  Eigen::MatrixXd xi;
   for (auto _ : state) {
     sindy::SindyFit f = sindy::fit(library(), x, 3, dt);
     benchmark::DoNotOptimize(f.model.coefficients().data());
+    xi = f.model.coefficients();
   }
+  check(state, xi);
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 BENCHMARK(BM_Sindy_FitReference)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
@@ -88,10 +105,13 @@ BENCHMARK(BM_Sindy_FitReference)->Arg(10000)->Arg(100000)->Unit(benchmark::kMill
 void BM_Sindy_Fit(benchmark::State& state) {
   const Eigen::MatrixXd& all = generated();
   const auto x = all.topRows(state.range(0));
+  Eigen::MatrixXd xi;
   for (auto _ : state) {
     sindy::SindyFit f = sindy::fit(library(), x, 3, dt);
     benchmark::DoNotOptimize(f.model.coefficients().data());
+    xi = f.model.coefficients();
   }
+  check(state, xi);
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 BENCHMARK(BM_Sindy_Fit)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
@@ -100,12 +120,15 @@ BENCHMARK(BM_Sindy_Fit)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::
 void BM_Sindy_FitStream(benchmark::State& state) {
   const Eigen::MatrixXd& all = generated();
   const Eigen::Index n = state.range(0), chunk = 8192;
+  Eigen::MatrixXd xi;
   for (auto _ : state) {
     sindy::SindyStream s(library(), 3, dt);
     for (Eigen::Index r = 0; r < n; r += chunk) s.add_samples(all.middleRows(r, std::min(chunk, n - r)));
     sindy::SindyFit f = s.fit();
     benchmark::DoNotOptimize(f.model.coefficients().data());
+    xi = f.model.coefficients();
   }
+  check(state, xi);
   state.SetItemsProcessed(state.iterations() * n);
 }
 BENCHMARK(BM_Sindy_FitStream)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
@@ -127,6 +150,7 @@ void BM_Sindy_FitMemory(benchmark::State& state) {
     sindy::SindyFit f = sindy::fit(library(), x, 3, dt);
     benchmark::DoNotOptimize(f.model.coefficients().data());
     extra_mib = double(status_kib("VmHWM:") - before) / 1024.0;
+    check(state, f.model.coefficients());
   }
   state.counters["peak_MiB_beyond_data"] = extra_mib;
   state.counters["data_MiB"] = double(x.size()) * 8.0 / (1024.0 * 1024.0);
@@ -136,21 +160,27 @@ BENCHMARK(BM_Sindy_FitMemory)->Iterations(1)->Unit(benchmark::kMillisecond);
 void BM_Sindy_Weak(benchmark::State& state) {
   const Eigen::MatrixXd& x = reference(100000);
   const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(x.rows(), 0.0, dt * double(x.rows() - 1));
+  Eigen::MatrixXd xi;
   for (auto _ : state) {
     sindy::SindyFit f =
         sindy::fit_weak(library(), x, t, 3, sindy::Stlsq{}, {.subdomains = 500, .half_width = 100});
     benchmark::DoNotOptimize(f.model.coefficients().data());
+    xi = f.model.coefficients();
   }
+  check(state, xi);
 }
 BENCHMARK(BM_Sindy_Weak)->Unit(benchmark::kMillisecond);
 
 void BM_Sindy_Ensemble(benchmark::State& state) {
   const Eigen::MatrixXd& x = reference(100000);
+  Eigen::MatrixXd xi;
   for (auto _ : state) {
     const Eigen::MatrixXd dx = sindy::finite_difference(x, dt);
     sindy::EnsembleFit e = sindy::fit_ensemble(library(), x, dx, sindy::Stlsq{}, {.models = 20});
     benchmark::DoNotOptimize(e.model.coefficients().data());
+    xi = e.model.coefficients();
   }
+  check(state, xi);
 }
 BENCHMARK(BM_Sindy_Ensemble)->Unit(benchmark::kMillisecond);
 
@@ -158,6 +188,7 @@ BENCHMARK(BM_Sindy_Ensemble)->Unit(benchmark::kMillisecond);
 void BM_Sindy_Predict(benchmark::State& state) {
   const Eigen::MatrixXd& x = reference(10000);
   const sindy::SindyFit f = sindy::fit(library(), x, 3, dt);
+  check(state, f.model.coefficients());
   for (auto _ : state) {
     Eigen::MatrixXd y = f.model.predict(x);
     benchmark::DoNotOptimize(y.data());
@@ -169,6 +200,7 @@ BENCHMARK(BM_Sindy_Predict)->Unit(benchmark::kMicrosecond);
 void BM_Sindy_Rhs(benchmark::State& state) {
   const Eigen::MatrixXd& x = reference(10000);
   const sindy::SindyFit f = sindy::fit(library(), x, 3, dt);
+  check(state, f.model.coefficients());
   const Eigen::VectorXd x0 = x.row(0).transpose();
   for (auto _ : state) {
     Eigen::VectorXd y = f.model.rhs<double>(x0);

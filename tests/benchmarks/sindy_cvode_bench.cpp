@@ -41,6 +41,9 @@ const sindy::SindyModel& identified_lorenz() {
 
 void BM_SimulateSindy_Lorenz10(benchmark::State& state) {
   const sindy::SindyModel& model = identified_lorenz();
+  const Eigen::MatrixXd truth = ctrlkit::models::Lorenz{}.polynomial_coefficients();
+  if (!((model.coefficients().array() != 0.0) == (truth.array() != 0.0)).all())
+    state.SkipWithError("identified model does not have Lorenz's support");
   sim::SindySimulationOptions o;
   o.integrator.method = state.range(0) == 0 ? sim::Method::bdf : sim::Method::adams;
   if (state.range(1) == 1) o.integrator.rtol = o.integrator.atol = 1e-12;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // SR3, constrained least squares, E-SINDy and weak SINDy on Lorenz, and the noisy-data cases of issue 6.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 
 #include <gtest/gtest.h>
@@ -96,13 +98,32 @@ TEST(Ensemble, LibraryBaggingStillFindsTheSupportByInclusion) {
 }
 
 TEST(NoisyLorenz, SmoothedDifferencesFindTheSupportAtOnePercentNoise) {
+  // The method of `lorenz_sindy --noise 0.01`: noise of 1 % of each state's standard deviation,
+  // PySINDy's SmoothedFiniteDifference pipeline (window 11, cubic, smoothed regressors) and PySINDy's
+  // default STLSQ (threshold 0.1, alpha 0.05). Ten seeds, so a lucky draw cannot pass it.
+  const sindy::FeatureLibrary lib = sindy::polynomial_library(3);
+  double worst = 0.0;
+  for (std::uint64_t seed = 11; seed <= 20; ++seed) {
+    const Eigen::MatrixXd x = data::noisy_lorenz(10000, 0.01, seed);
+    const sindy::SindyFit f = sindy::fit_smoothed(lib, x, 3, dt, sindy::Stlsq{});
+    EXPECT_TRUE(same_support(f.model.coefficients())) << "seed " << seed << "\n" << f.model.coefficients();
+    worst = std::max(worst, data::relative_error(f.model.coefficients(), truth()));
+  }
+  std::cout << "[ info ] 1% noise, smoothed FD + STLSQ(0.1), 10 seeds: max rel. coefficient error " << worst
+            << "\n";
+  EXPECT_LT(worst, 0.05);
+}
+
+TEST(NoisyLorenz, FitSmoothedIsSmoothingThenDifferencesOnTheSmoothedStates) {
   const Eigen::MatrixXd x = data::noisy_lorenz(10000, 0.01, 11);
-  const Eigen::MatrixXd dx = sindy::smoothed_finite_difference(x, dt);
-  const sindy::SindyFit f = sindy::fit(sindy::polynomial_library(3), x, dx, sindy::Stlsq{.threshold = 0.5});
-  EXPECT_TRUE(same_support(f.model.coefficients())) << f.model.coefficients();
-  const double err = data::relative_error(f.model.coefficients(), truth());
-  std::cout << "[ info ] 1% noise, smoothed FD + STLSQ(0.5): max rel. coefficient error " << err << "\n";
-  EXPECT_LT(err, 0.05);
+  const Eigen::MatrixXd xs = sindy::savitzky_golay_smooth(x, 21, 3);
+  const sindy::FeatureLibrary lib = sindy::polynomial_library(3);
+  const sindy::SindyFit a = sindy::fit_smoothed(lib, x, 3, dt, sindy::Stlsq{}, {.window = 21});
+  const sindy::SindyFit b = sindy::fit(lib, xs, sindy::finite_difference(xs, dt), sindy::Stlsq{});
+  EXPECT_EQ(a.model.coefficients(), b.model.coefficients());
+  EXPECT_THROW((void)sindy::fit_smoothed(lib, x, 4, dt), ctrlkit::invalid_argument);
+  EXPECT_THROW((void)sindy::fit_smoothed(lib, x, 3, dt, sindy::Stlsq{}, {.window = 10}),
+               ctrlkit::invalid_argument);
 }
 
 TEST(NoisyLorenz, WeakSindyFindsTheSupportAtTenPercentNoise) {

@@ -48,7 +48,8 @@ struct EnsembleFit {
 };
 
 /// E-SINDy on one trajectory: `models` fits of `opt` on bootstrap resamples of the rows of (z, dx)
-/// (sample weights = bootstrap counts, so each member costs one weighted Gram pass, O(N p^2)) and/or
+/// (sample weights = bootstrap counts, so each member costs one weighted, blocked Gram pass, O(N p^2),
+/// and no copy of the data; library bagging selects rows and columns of the member's Gram matrix) and/or
 /// on random sub-libraries, aggregated entrywise. Members are seeded deterministically from `seed`.
 /// \throws ctrlkit::invalid_argument on bad options or data (see `fit`).
 template <GramOptimizer Optimizer = Stlsq>
@@ -69,11 +70,9 @@ template <GramOptimizer Optimizer = Stlsq>
   const int p = lib.size(), m = int(dx.cols());
   const Eigen::Index draws = eo.subset > 0 ? eo.subset : n;
   const Eigen::MatrixXd theta = lib.evaluate(z);
-  {
-    NormalEquations full(p, m);
-    full.add(theta, dx);
-    detail::check_statistics(full, lib, fn);
-  }
+  NormalEquations full(p, m);
+  full.add(theta, dx);
+  detail::check_statistics(full, lib, fn);
   std::mt19937_64 gen(eo.seed);
   std::uniform_int_distribution<Eigen::Index> pick(0, n - 1);
   EnsembleFit out{SindyModel(lib, Eigen::MatrixXd::Zero(p, m), m), {}, Eigen::MatrixXd::Zero(p, m)};
@@ -86,16 +85,16 @@ template <GramOptimizer Optimizer = Stlsq>
       keep.resize(std::size_t(p - eo.candidates_to_drop));
       std::sort(keep.begin(), keep.end());
     }
-    NormalEquations ne(int(keep.size()), m);
-    Eigen::MatrixXd sub(n, Eigen::Index(keep.size()));
-    for (std::size_t i = 0; i < keep.size(); ++i) sub.col(Eigen::Index(i)) = theta.col(keep[i]);
+    // Exact per-sample bootstrap: the counts are weights of one blocked Gram pass over the full library;
+    // library bagging then takes the sub-library's rows and columns of that Gram matrix.
+    NormalEquations bag(p, m);
     if (eo.bagging) {
       w.setZero();
       for (Eigen::Index i = 0; i < draws; ++i) w(pick(gen)) += 1.0;
-      ne.add_weighted(sub, dx, w);
-    } else {
-      ne.add(sub, dx);
+      bag.add_weighted(theta, dx, w);
     }
+    const NormalEquations& all = eo.bagging ? bag : full;
+    const NormalEquations ne = eo.library_bagging ? all.select(keep) : all;
     const OptimizerResult r = opt(ne);
     Eigen::MatrixXd xi = Eigen::MatrixXd::Zero(p, m);
     for (std::size_t i = 0; i < keep.size(); ++i) xi.row(keep[i]) = r.coefficients.row(Eigen::Index(i));

@@ -23,6 +23,7 @@
 #include <ctrlkit/identification/sindy/model.hpp>
 #include <ctrlkit/identification/sindy/normal_equations.hpp>
 #include <ctrlkit/identification/sindy/optimizer_result.hpp>
+#include <ctrlkit/identification/sindy/savitzky_golay.hpp>
 #include <ctrlkit/identification/sindy/stlsq.hpp>
 
 namespace ctrlkit::identification::sindy {
@@ -63,6 +64,46 @@ inline void accumulate(NormalEquations& ne, const FeatureLibrary& lib,
     lib.evaluate(z.middleRows(r, n), theta.topRows(n));
     ne.add(theta.topRows(n), y.middleRows(r, n));
   }
+}
+
+/// Adds Theta(z) and the second-order differences of z's first `n` columns at spacing `dt` to `ne`,
+/// chunk by chunk, without forming the N x n derivative matrix: the formulas of `finite_difference(.,
+/// dt, 2)` (central inside, 3-point one-sided at the two ends), evaluated on the chunk while its
+/// samples are in cache. Requires z.rows() >= 3.
+inline void accumulate_differences(NormalEquations& ne, const FeatureLibrary& lib,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& z, int n, double dt,
+                                   Eigen::Index chunk) {
+  const Eigen::Index rows = z.rows();
+  chunk = std::max<Eigen::Index>(1, std::min(chunk, rows));
+  Eigen::MatrixXd theta(chunk, lib.size()), dx(chunk, n);
+  for (Eigen::Index r = 0; r < rows; r += chunk) {
+    const Eigen::Index k = std::min(chunk, rows - r);
+    lib.evaluate(z.middleRows(r, k), theta.topRows(k));
+    const Eigen::Index lo = std::max<Eigen::Index>(r, 1), hi = std::min(r + k, rows - 1);  // central rows
+    if (hi > lo)
+      dx.middleRows(lo - r, hi - lo) =
+          (z.middleRows(lo + 1, hi - lo).leftCols(n) - z.middleRows(lo - 1, hi - lo).leftCols(n)) /
+          (2.0 * dt);
+    if (r == 0) dx.row(0) = (-1.5 * z.row(0).head(n) + 2.0 * z.row(1).head(n) - 0.5 * z.row(2).head(n)) / dt;
+    if (r + k == rows)
+      dx.row(k - 1) =
+          (1.5 * z.row(rows - 1).head(n) - 2.0 * z.row(rows - 2).head(n) + 0.5 * z.row(rows - 3).head(n)) /
+          dt;
+    ctrlkit::detail::require_finite(dx.topRows(k), "ctrlkit::sindy::fit", "derivatives");
+    ne.add(theta.topRows(k), dx.topRows(k));
+  }
+}
+
+/// Whether some target's final support is conditioned badly enough for `qr_refit`.
+inline bool refit_needed(const OptimizerResult& r, const NormalEquations& ne, double rcond_limit) {
+  if (rcond_limit <= 0.0) return false;
+  const Eigen::MatrixXd g = ne.gram();
+  for (int t = 0; t < int(r.coefficients.cols()); ++t) {
+    const std::vector<int> idx = ctrlkit::detail::support_indices(r.support.col(t));
+    if (!idx.empty() && ctrlkit::detail::solve_subset(g, ne.moment().col(t), idx, 0.0).rcond < rcond_limit)
+      return true;
+  }
+  return false;
 }
 
 /// Rejects data that cannot identify the library: fewer samples than features, non-finite features,
@@ -177,14 +218,63 @@ template <GramOptimizer Optimizer = Stlsq>
 }
 
 /// PySINDy's `SINDy().fit(x, t=dt)`: derivatives of the first `state_dim` columns of `z` by
-/// second-order finite differences at spacing `dt`, then `fit`.
+/// second-order finite differences at spacing `dt` (`finite_difference(., dt, 2)`), then `fit`. The
+/// differences are fused into the Gram pass (no N x state_dim derivative matrix is formed).
+/// \throws ctrlkit::invalid_argument as `finite_difference` and `fit` do.
 template <GramOptimizer Optimizer = Stlsq>
 [[nodiscard]] SindyFit fit(const FeatureLibrary& lib, const Eigen::Ref<const Eigen::MatrixXd>& z,
                            int state_dim, double dt, const Optimizer& opt = {},
                            const FitOptions& options = {}) {
-  CTRLKIT_REQUIRE(state_dim >= 1 && state_dim <= z.cols(), "ctrlkit::sindy::fit", "state_dim must be in [1, ",
-                  z.cols(), "], got ", state_dim);
-  return fit(lib, z, finite_difference(z.leftCols(state_dim), dt), opt, options);
+  constexpr const char* fn = "ctrlkit::sindy::fit";
+  CTRLKIT_REQUIRE(state_dim >= 1 && state_dim <= z.cols(), fn, "state_dim must be in [1, ", z.cols(),
+                  "], got ", state_dim);
+  // The checks of finite_difference(z.leftCols(state_dim), dt) and of fit(lib, z, dx), in that order;
+  // the differences themselves are formed chunk by chunk inside the Gram pass.
+  constexpr const char* fd = "ctrlkit::sindy::finite_difference";
+  CTRLKIT_REQUIRE(dt > 0.0 && std::isfinite(dt), fd, "dt must be positive, got ", dt);
+  CTRLKIT_REQUIRE(z.rows() >= 3, fd, "need at least 3 samples, got ", z.rows());
+  ctrlkit::detail::require_finite(z.leftCols(state_dim), fd, "x");
+  CTRLKIT_REQUIRE(z.cols() == lib.inputs(), fn, "trajectory 0: expected ", lib.inputs(),
+                  " columns (states and inputs), got ", z.cols());
+  ctrlkit::detail::require_finite(z, fn, "data");
+  NormalEquations ne(lib.size(), state_dim);
+  detail::accumulate_differences(ne, lib, z, state_dim, dt, options.chunk_rows);
+  detail::check_statistics(ne, lib, fn);
+  OptimizerResult r = opt(ne);
+  bool refit = false;
+  if (detail::refit_needed(r, ne, options.qr_refit_rcond)) {  // rare: only then form the derivatives
+    const Eigen::MatrixXd dx = finite_difference(z.leftCols(state_dim), dt);
+    const Eigen::Ref<const Eigen::MatrixXd> dxr(dx);
+    refit = detail::qr_refit(r, ne, lib, {&z}, {&dxr}, options.qr_refit_rcond);
+  }
+  r.support = r.coefficients.array() != 0.0;
+  SindyModel model(lib, r.coefficients, state_dim);
+  return {std::move(model), std::move(r), refit};
+}
+
+/// Savitzky-Golay settings of `fit_smoothed` (PySINDy's `SmoothedFiniteDifference` defaults).
+struct Smoothing {
+  int window = 11;    ///< odd number of samples of each local polynomial fit
+  int polyorder = 3;  ///< degree of the local polynomial (< window)
+};
+
+/// PySINDy's `SINDy(differentiation_method=SmoothedFiniteDifference()).fit(x, t=dt)`, for noisy data:
+/// the first `state_dim` columns of `z` are smoothed by `savitzky_golay_smooth(., s.window,
+/// s.polyorder)`, differentiated by second-order finite differences at spacing `dt`, and the library is
+/// evaluated on the *smoothed* states (PySINDy's `save_smooth=True`), so the noise enters neither the
+/// derivatives nor the regressors unfiltered. Further columns (inputs u) are used as given. See
+/// docs/sindy.md, "Noisy data", for choosing the window and the threshold.
+/// \throws ctrlkit::invalid_argument as `savitzky_golay_smooth` and `fit` do.
+template <GramOptimizer Optimizer = Stlsq>
+[[nodiscard]] SindyFit fit_smoothed(const FeatureLibrary& lib, const Eigen::Ref<const Eigen::MatrixXd>& z,
+                                    int state_dim, double dt, const Optimizer& opt = {},
+                                    const Smoothing& s = {}, const FitOptions& options = {}) {
+  CTRLKIT_REQUIRE(state_dim >= 1 && state_dim <= z.cols(), "ctrlkit::sindy::fit_smoothed",
+                  "state_dim must be in [1, ", z.cols(), "], got ", state_dim);
+  Eigen::MatrixXd zs = z;
+  zs.leftCols(state_dim) = savitzky_golay_smooth(z.leftCols(state_dim), s.window, s.polyorder);
+  const Eigen::MatrixXd dx = finite_difference(zs.leftCols(state_dim), dt);
+  return fit(lib, zs, dx, opt, options);
 }
 
 /// Discrete-time SINDy, x_{k+1} = Xi^T Theta(x_k, u_k): regresses rows 1..N-1 of the first

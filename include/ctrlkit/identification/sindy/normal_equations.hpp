@@ -7,12 +7,48 @@
 
 #include <algorithm>
 #include <limits>
+#include <vector>
 
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
 
 namespace ctrlkit::identification::sindy {
+
+namespace detail {
+
+/// S += A^T diag(w) A on the lower triangle of `s` (and the upper part of its diagonal 4x4 tiles) for a
+/// column-major block `a` of `rows` x `cols` (leading dimension `lda`; rows a multiple of 8, cols of 4),
+/// `w` ignored (unit weights) unless `Weighted`. A register-blocked 4x4 tile of dot products, eight samples
+/// per step: for the tall-and-narrow blocks of SINDy (p + m ~ 14 columns) it runs several times faster than a
+/// general SYRK, whose packing and blocking do not pay off at such widths.
+template <bool Weighted>
+void gram_tile_update(const double* a, Eigen::Index lda, Eigen::Index rows, Eigen::Index cols,
+                      const double* w, double* s, Eigen::Index lds) {
+  using Lane = Eigen::Array<double, 8, 1>;
+  using LaneMap = Eigen::Map<const Lane, Eigen::Unaligned>;
+  for (Eigen::Index j0 = 0; j0 < cols; j0 += 4)
+    for (Eigen::Index k0 = 0; k0 <= j0; k0 += 4) {
+      Lane acc[4][4];
+      for (int q = 0; q < 4; ++q)
+        for (int r = 0; r < 4; ++r) acc[q][r].setZero();
+      for (Eigen::Index i = 0; i < rows; i += 8) {
+        Lane aj[4], ak[4];
+        for (int q = 0; q < 4; ++q) aj[q] = LaneMap(a + (j0 + q) * lda + i);
+        if constexpr (Weighted) {
+          const Lane wi = LaneMap(w + i);
+          for (int q = 0; q < 4; ++q) aj[q] *= wi;
+        }
+        for (int r = 0; r < 4; ++r) ak[r] = LaneMap(a + (k0 + r) * lda + i);
+        for (int q = 0; q < 4; ++q)
+          for (int r = 0; r < 4; ++r) acc[q][r] += aj[q] * ak[r];
+      }
+      for (int q = 0; q < 4; ++q)
+        for (int r = 0; r < 4; ++r) s[(k0 + r) * lds + j0 + q] += acc[q][r].sum();
+    }
+}
+
+}  // namespace detail
 
 /// Sufficient statistics of the least-squares problems Theta Xi ~ Y with p features and m targets:
 /// G = Theta^T W Theta (p x p), B = Theta^T W Y (p x m), sum of w y^2 and w y per target, the
@@ -35,37 +71,43 @@ class NormalEquations {
         lo_(Eigen::VectorXd::Constant(features, std::numeric_limits<double>::infinity())),
         hi_(Eigen::VectorXd::Constant(features, -std::numeric_limits<double>::infinity())) {}
 
-  /// Adds a chunk of samples: `theta` (rows x p) and `y` (rows x m). O(rows p (p + m)) flops.
+  /// Adds a chunk of samples: `theta` (rows x p) and `y` (rows x m). O(rows (p + m)^2) flops, one pass:
+  /// blocks of `block_rows` samples [Theta | Y | 1] are copied into a small cache-resident workspace and
+  /// their Gram matrix accumulated at once (G, B, the target energies and sums all come out of it).
   void add(const Eigen::Ref<const Eigen::MatrixXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& y) {
     CTRLKIT_ASSERT(theta.cols() == features() && y.cols() == targets() && theta.rows() == y.rows(),
                    "NormalEquations::add: shape mismatch");
-    if (theta.rows() == 0) return;
-    gram_.selfadjointView<Eigen::Lower>().rankUpdate(theta.transpose());
-    moment_.noalias() += theta.transpose() * y;
-    yy_ += y.colwise().squaredNorm().transpose();
-    ysum_ += y.colwise().sum().transpose();
-    lo_ = lo_.cwiseMin(theta.colwise().minCoeff().transpose());
-    hi_ = hi_.cwiseMax(theta.colwise().maxCoeff().transpose());
-    weight_ += double(theta.rows());
-    rows_ += theta.rows();
+    add_blocks(theta, y, nullptr);
   }
 
-  /// Adds a chunk with per-sample weights `w` (rows), e.g. bootstrap counts.
+  /// Adds a chunk with per-sample weights `w` (rows), e.g. bootstrap counts: G += Theta^T W Theta,
+  /// B += Theta^T W Y. Samples of weight 0 do not count for the feature ranges.
   void add_weighted(const Eigen::Ref<const Eigen::MatrixXd>& theta,
                     const Eigen::Ref<const Eigen::MatrixXd>& y, const Eigen::Ref<const Eigen::VectorXd>& w) {
-    CTRLKIT_ASSERT(w.size() == theta.rows(), "NormalEquations::add_weighted: shape mismatch");
-    const Eigen::MatrixXd wt = theta.array().colwise() * w.array();
-    gram_.triangularView<Eigen::Lower>() += wt.transpose() * theta;
-    moment_.noalias() += wt.transpose() * y;
-    yy_ += (y.array().square().colwise() * w.array()).colwise().sum().matrix().transpose();
-    ysum_ += (y.array().colwise() * w.array()).colwise().sum().matrix().transpose();
-    for (Eigen::Index i = 0; i < theta.rows(); ++i)
-      if (w(i) != 0.0) {
-        lo_ = lo_.cwiseMin(theta.row(i).transpose());
-        hi_ = hi_.cwiseMax(theta.row(i).transpose());
-      }
-    weight_ += w.sum();
-    rows_ += theta.rows();
+    CTRLKIT_ASSERT(w.size() == theta.rows() && theta.cols() == features() && y.cols() == targets() &&
+                       theta.rows() == y.rows(),
+                   "NormalEquations::add_weighted: shape mismatch");
+    add_blocks(theta, y, &w);
+  }
+
+  /// The statistics of the sub-library `keep` (feature indices, increasing): the Gram matrix and
+  /// moments restricted to those features (e.g. for library bagging).
+  [[nodiscard]] NormalEquations select(const std::vector<int>& keep) const {
+    NormalEquations o(int(keep.size()), targets());
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+      CTRLKIT_ASSERT(keep[i] >= 0 && keep[i] < features(), "NormalEquations::select: index out of range");
+      for (std::size_t k = 0; k <= i; ++k)
+        o.gram_(Eigen::Index(i), Eigen::Index(k)) =
+            gram_(std::max(keep[i], keep[k]), std::min(keep[i], keep[k]));
+      o.moment_.row(Eigen::Index(i)) = moment_.row(keep[i]);
+      o.lo_(Eigen::Index(i)) = lo_(keep[i]);
+      o.hi_(Eigen::Index(i)) = hi_(keep[i]);
+    }
+    o.yy_ = yy_;
+    o.ysum_ = ysum_;
+    o.weight_ = weight_;
+    o.rows_ = rows_;
+    return o;
   }
 
   /// Adds another accumulator's statistics (e.g. another trajectory, or another thread's chunk).
@@ -116,6 +158,54 @@ class NormalEquations {
   }
 
  private:
+  static constexpr Eigen::Index block_rows = 256;  // [Theta | Y | 1] block: 256 x 16 doubles = 32 KiB
+
+  void add_blocks(const Eigen::Ref<const Eigen::MatrixXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& y,
+                  const Eigen::Ref<const Eigen::VectorXd>* w) {
+    const Eigen::Index n = theta.rows();
+    if (n == 0) return;
+    const Eigen::Index p = features(), m = targets(), c = p + m + 1;  // [Theta | Y | 1]
+    const Eigen::Index cp = (c + 3) / 4 * 4;
+    const Eigen::Index rows = std::min<Eigen::Index>(block_rows, (n + 7) / 8 * 8);
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(rows, cp);  // zero padding: rows and columns add nothing
+    Eigen::VectorXd wb = Eigen::VectorXd::Zero(w != nullptr ? rows : 0);
+    Eigen::ArrayXd mask(w != nullptr ? rows : 0);
+    Eigen::MatrixXd s = Eigen::MatrixXd::Zero(cp, cp);
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    for (Eigen::Index r = 0; r < n; r += rows) {
+      const Eigen::Index k = std::min(rows, n - r);
+      if (k < rows) a.setZero();
+      a.block(0, 0, k, p) = theta.middleRows(r, k);
+      a.block(0, p, k, m) = y.middleRows(r, k);
+      a.block(0, p + m, k, 1).setOnes();
+      const auto tb = a.block(0, 0, k, p).array();
+      if (w != nullptr) {
+        wb.head(k) = w->segment(r, k);
+        if (k < rows) wb.tail(rows - k).setZero();
+        // +inf where the weight is 0, so those samples drop out of the ranges (vectorised add + min).
+        mask.head(k) = (wb.head(k).array() != 0.0).select(Eigen::ArrayXd::Zero(k), inf);
+        for (Eigen::Index j = 0; j < p; ++j) {
+          lo_(j) = std::min(lo_(j), (tb.col(j) + mask.head(k)).minCoeff());
+          hi_(j) = std::max(hi_(j), (tb.col(j) - mask.head(k)).maxCoeff());
+        }
+      } else {
+        lo_ = lo_.cwiseMin(tb.colwise().minCoeff().transpose().matrix());
+        hi_ = hi_.cwiseMax(tb.colwise().maxCoeff().transpose().matrix());
+      }
+      if (w != nullptr)
+        detail::gram_tile_update<true>(a.data(), rows, rows, cp, wb.data(), s.data(), cp);
+      else
+        detail::gram_tile_update<false>(a.data(), rows, rows, cp, nullptr, s.data(), cp);
+    }
+    // s (lower) = [G; B^T; 1^T W Theta | ...; Y^T W Y; 1^T W Y | ...; 1^T W 1].
+    gram_.triangularView<Eigen::Lower>() += s.topLeftCorner(p, p);
+    moment_ += s.block(p, 0, m, p).transpose();
+    yy_ += s.block(p, p, m, m).diagonal();
+    ysum_ += s.block(p + m, p, 1, m).transpose();
+    weight_ += s(p + m, p + m);
+    rows_ += n;
+  }
+
   Eigen::MatrixXd gram_;  // lower triangle only
   Eigen::MatrixXd moment_;
   Eigen::VectorXd yy_, ysum_, lo_, hi_;
