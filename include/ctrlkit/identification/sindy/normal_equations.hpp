@@ -17,35 +17,64 @@ namespace ctrlkit::identification::sindy {
 
 namespace detail {
 
-/// S += A^T diag(w) A on the lower triangle of `s` (and the upper part of its diagonal 4x4 tiles) for a
-/// column-major block `a` of `rows` x `cols` (leading dimension `lda`; rows a multiple of 8, cols of 4),
-/// `w` ignored (unit weights) unless `Weighted`. A register-blocked 4x4 tile of dot products, eight samples
-/// per step: for the tall-and-narrow blocks of SINDy (p + m ~ 14 columns) it runs several times faster than a
-/// general SYRK, whose packing and blocking do not pay off at such widths.
+/// One tile of S += A^T diag(w) A: rows j0..j0+Q-1, columns k0..k0+3 of S, for a column-major block `a`
+/// (leading dimension `lda`, `rows` a multiple of 8), eight samples per vector step.
+template <bool Weighted, int Q>
+void gram_tile(const double* a, Eigen::Index lda, Eigen::Index rows, const double* w, Eigen::Index j0,
+               Eigen::Index k0, double* s, Eigen::Index lds) {
+  using Lane = Eigen::Array<double, 8, 1>;
+  using LaneMap = Eigen::Map<const Lane, Eigen::Unaligned>;
+  Lane acc[Q][4];
+  for (int q = 0; q < Q; ++q)
+    for (int r = 0; r < 4; ++r) acc[q][r].setZero();
+  for (Eigen::Index i = 0; i < rows; i += 8) {
+    Lane aj[Q], ak[4];
+    for (int q = 0; q < Q; ++q) aj[q] = LaneMap(a + (j0 + q) * lda + i);
+    if constexpr (Weighted) {
+      const Lane wi = LaneMap(w + i);
+      for (int q = 0; q < Q; ++q) aj[q] *= wi;
+    }
+    for (int r = 0; r < 4; ++r) ak[r] = LaneMap(a + (k0 + r) * lda + i);
+    for (int q = 0; q < Q; ++q)
+      for (int r = 0; r < 4; ++r) acc[q][r] += aj[q] * ak[r];
+  }
+  // Horizontal sums through memory: GCC 12 reports a false -Wuninitialized inside its AVX-512 intrinsics
+  // for Eigen's in-register reduction (Lane::sum()) at -march=native.
+  double lanes[8];
+  for (int q = 0; q < Q; ++q)
+    for (int r = 0; r < 4; ++r) {
+      Eigen::Map<Lane>{lanes} = acc[q][r];
+      double t = 0.0;
+      for (double v : lanes) t += v;
+      s[(k0 + r) * lds + j0 + q] += t;
+    }
+}
+
+/// S += A^T diag(w) A on the lower triangle of `s` (cols x cols, leading dimension `lds`, plus some
+/// entries above the diagonal) for a column-major block `a` of `rows` x `cols` (leading dimension
+/// `lda`; rows a multiple of 8, at least 4 * ceil(cols / 4) columns allocated, the extra ones zero);
+/// `w` is ignored (unit weights) unless `Weighted`. Register-blocked tiles of up to 4 x 4 dot products:
+/// for the tall-and-narrow blocks of SINDy (p + m ~ 13 columns) this runs several times faster than a
+/// general SYRK, whose packing and blocking do not pay off at such widths. The last tile row has only
+/// the remaining cols - j0 rows, so no work is spent on padding there.
 template <bool Weighted>
 void gram_tile_update(const double* a, Eigen::Index lda, Eigen::Index rows, Eigen::Index cols,
                       const double* w, double* s, Eigen::Index lds) {
-  using Lane = Eigen::Array<double, 8, 1>;
-  using LaneMap = Eigen::Map<const Lane, Eigen::Unaligned>;
   for (Eigen::Index j0 = 0; j0 < cols; j0 += 4)
-    for (Eigen::Index k0 = 0; k0 <= j0; k0 += 4) {
-      Lane acc[4][4];
-      for (int q = 0; q < 4; ++q)
-        for (int r = 0; r < 4; ++r) acc[q][r].setZero();
-      for (Eigen::Index i = 0; i < rows; i += 8) {
-        Lane aj[4], ak[4];
-        for (int q = 0; q < 4; ++q) aj[q] = LaneMap(a + (j0 + q) * lda + i);
-        if constexpr (Weighted) {
-          const Lane wi = LaneMap(w + i);
-          for (int q = 0; q < 4; ++q) aj[q] *= wi;
-        }
-        for (int r = 0; r < 4; ++r) ak[r] = LaneMap(a + (k0 + r) * lda + i);
-        for (int q = 0; q < 4; ++q)
-          for (int r = 0; r < 4; ++r) acc[q][r] += aj[q] * ak[r];
+    for (Eigen::Index k0 = 0; k0 <= j0; k0 += 4) switch (std::min<Eigen::Index>(4, cols - j0)) {
+        case 1:
+          gram_tile<Weighted, 1>(a, lda, rows, w, j0, k0, s, lds);
+          break;
+        case 2:
+          gram_tile<Weighted, 2>(a, lda, rows, w, j0, k0, s, lds);
+          break;
+        case 3:
+          gram_tile<Weighted, 3>(a, lda, rows, w, j0, k0, s, lds);
+          break;
+        default:
+          gram_tile<Weighted, 4>(a, lda, rows, w, j0, k0, s, lds);
+          break;
       }
-      for (int q = 0; q < 4; ++q)
-        for (int r = 0; r < 4; ++r) s[(k0 + r) * lds + j0 + q] += acc[q][r].sum();
-    }
 }
 
 }  // namespace detail
@@ -72,8 +101,8 @@ class NormalEquations {
         hi_(Eigen::VectorXd::Constant(features, -std::numeric_limits<double>::infinity())) {}
 
   /// Adds a chunk of samples: `theta` (rows x p) and `y` (rows x m). O(rows (p + m)^2) flops, one pass:
-  /// blocks of `block_rows` samples [Theta | Y | 1] are copied into a small cache-resident workspace and
-  /// their Gram matrix accumulated at once (G, B, the target energies and sums all come out of it).
+  /// blocks of 256 samples [Theta | Y] are copied into a small cache-resident workspace and their Gram
+  /// matrix accumulated at once (G, B and the target energies all come out of it).
   void add(const Eigen::Ref<const Eigen::MatrixXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& y) {
     CTRLKIT_ASSERT(theta.cols() == features() && y.cols() == targets() && theta.rows() == y.rows(),
                    "NormalEquations::add: shape mismatch");
@@ -158,13 +187,13 @@ class NormalEquations {
   }
 
  private:
-  static constexpr Eigen::Index block_rows = 256;  // [Theta | Y | 1] block: 256 x 16 doubles = 32 KiB
+  static constexpr Eigen::Index block_rows = 256;  // [Theta | Y] block: 256 x 16 doubles = 32 KiB
 
   void add_blocks(const Eigen::Ref<const Eigen::MatrixXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& y,
                   const Eigen::Ref<const Eigen::VectorXd>* w) {
     const Eigen::Index n = theta.rows();
     if (n == 0) return;
-    const Eigen::Index p = features(), m = targets(), c = p + m + 1;  // [Theta | Y | 1]
+    const Eigen::Index p = features(), m = targets(), c = p + m;  // [Theta | Y]
     const Eigen::Index cp = (c + 3) / 4 * 4;
     const Eigen::Index rows = std::min<Eigen::Index>(block_rows, (n + 7) / 8 * 8);
     Eigen::MatrixXd a = Eigen::MatrixXd::Zero(rows, cp);  // zero padding: rows and columns add nothing
@@ -177,11 +206,12 @@ class NormalEquations {
       if (k < rows) a.setZero();
       a.block(0, 0, k, p) = theta.middleRows(r, k);
       a.block(0, p, k, m) = y.middleRows(r, k);
-      a.block(0, p + m, k, 1).setOnes();
       const auto tb = a.block(0, 0, k, p).array();
       if (w != nullptr) {
         wb.head(k) = w->segment(r, k);
         if (k < rows) wb.tail(rows - k).setZero();
+        ysum_ += (y.middleRows(r, k).transpose() * wb.head(k));
+        weight_ += wb.head(k).sum();
         // +inf where the weight is 0, so those samples drop out of the ranges (vectorised add + min).
         mask.head(k) = (wb.head(k).array() != 0.0).select(Eigen::ArrayXd::Zero(k), inf);
         for (Eigen::Index j = 0; j < p; ++j) {
@@ -189,20 +219,20 @@ class NormalEquations {
           hi_(j) = std::max(hi_(j), (tb.col(j) - mask.head(k)).maxCoeff());
         }
       } else {
+        ysum_ += y.middleRows(r, k).colwise().sum().transpose();
+        weight_ += double(k);
         lo_ = lo_.cwiseMin(tb.colwise().minCoeff().transpose().matrix());
         hi_ = hi_.cwiseMax(tb.colwise().maxCoeff().transpose().matrix());
       }
       if (w != nullptr)
-        detail::gram_tile_update<true>(a.data(), rows, rows, cp, wb.data(), s.data(), cp);
+        detail::gram_tile_update<true>(a.data(), rows, rows, c, wb.data(), s.data(), cp);
       else
-        detail::gram_tile_update<false>(a.data(), rows, rows, cp, nullptr, s.data(), cp);
+        detail::gram_tile_update<false>(a.data(), rows, rows, c, nullptr, s.data(), cp);
     }
-    // s (lower) = [G; B^T; 1^T W Theta | ...; Y^T W Y; 1^T W Y | ...; 1^T W 1].
+    // s (lower) = [Theta^T W Theta | .; Y^T W Theta | Y^T W Y].
     gram_.triangularView<Eigen::Lower>() += s.topLeftCorner(p, p);
     moment_ += s.block(p, 0, m, p).transpose();
     yy_ += s.block(p, p, m, m).diagonal();
-    ysum_ += s.block(p + m, p, 1, m).transpose();
-    weight_ += s(p + m, p + m);
     rows_ += n;
   }
 
