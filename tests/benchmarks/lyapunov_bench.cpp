@@ -31,6 +31,13 @@ Eigen::MatrixXd bench_matrix(int n, double shift) {
   return A;
 }
 
+// Sanity check, so that a broken build cannot report a fast time: the solution must be accepted and its
+// backward error O(n u) (1e-12 leaves a factor ~20 over n u at n = 200).
+void check_solution(benchmark::State& state, const ctrlkit::analysis::LyapunovResult& r) {
+  if (r.status != ctrlkit::Status::success || !(r.relative_residual < 1e-12))
+    state.SkipWithError("Lyapunov solution rejected or residual too large");
+}
+
 void BM_RealSchur_Decompose(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const Eigen::MatrixXd A = bench_matrix(n, n + 1.0);
@@ -48,6 +55,7 @@ void BM_Lyapunov_Continuous(benchmark::State& state) {
     auto r = ctrlkit::analysis::solve_lyapunov(A, Q);
     benchmark::DoNotOptimize(r.X.data());
   }
+  check_solution(state, ctrlkit::analysis::solve_lyapunov(A, Q));
 }
 
 void BM_Lyapunov_Discrete(benchmark::State& state) {
@@ -59,6 +67,7 @@ void BM_Lyapunov_Discrete(benchmark::State& state) {
     auto r = ctrlkit::analysis::solve_discrete_lyapunov(A, Q);
     benchmark::DoNotOptimize(r.X.data());
   }
+  check_solution(state, ctrlkit::analysis::solve_discrete_lyapunov(A, Q));
 }
 
 }  // namespace
