@@ -25,15 +25,27 @@ template <class T>
 struct is_dual : std::false_type {};
 template <class T, int N>
 struct is_dual<Dual<T, N>> : std::true_type {};
+
+/// True if C is T, an arithmetic type, or (recursively) a constant of T's value type.
+template <class C, class T>
+[[nodiscard]] consteval bool is_dual_constant() {
+  if constexpr (std::same_as<C, T> || std::is_arithmetic_v<C>)
+    return true;
+  else if constexpr (is_dual<T>::value)
+    return is_dual_constant<C, typename T::value_type>();
+  else
+    return false;
+}
 }  // namespace detail
 
 /// True for `ad::Dual<T, N>` of any `T`, `N`.
 template <class T>
 concept DualNumber = detail::is_dual<std::remove_cvref_t<T>>::value;
 
-/// A constant that may be mixed with `Dual<T, N>`: `T` itself, or an arithmetic type when `T` is not.
+/// A constant that may be mixed with `Dual<T, N>`: `T` itself, an arithmetic type, or a constant of
+/// `T` (so `Dual<Dual<S, n>, m>` mixes with `S`: the product scales every component by the constant).
 template <class C, class T>
-concept DualConstant = std::same_as<C, T> || std::is_arithmetic_v<C>;
+concept DualConstant = detail::is_dual_constant<C, T>();
 
 /// Dual number `a + sum_k d_k eps_k` with `eps_j eps_k = 0`: carries a value and its derivatives
 /// along `N` directions. `T` may itself be a `Dual` (nested duals give second derivatives).
@@ -96,29 +108,46 @@ class Dual {
     for (int k = 0; k < N; ++k) deriv_[k] = (deriv_[k] - value_ * b.deriv_[k]) * inv;
     return *this;
   }
+  // A constant deeper than T is applied level by level (never promoted to a full T first).
   template <class C>
   requires DualConstant<C, T>
   constexpr Dual& operator+=(const C& c) {
-    value_ += T(c);
+    if constexpr (std::is_arithmetic_v<C> || std::same_as<C, T>)
+      value_ += T(c);
+    else
+      value_ += c;
     return *this;
   }
   template <class C>
   requires DualConstant<C, T>
   constexpr Dual& operator-=(const C& c) {
-    value_ -= T(c);
+    if constexpr (std::is_arithmetic_v<C> || std::same_as<C, T>)
+      value_ -= T(c);
+    else
+      value_ -= c;
     return *this;
   }
   template <class C>
   requires DualConstant<C, T>
   constexpr Dual& operator*=(const C& c) {
-    const T s(c);
-    value_ *= s;
-    for (auto& d : deriv_) d *= s;
+    if constexpr (std::is_arithmetic_v<T> || std::same_as<C, T>) {
+      const T s(c);
+      value_ *= s;
+      for (auto& d : deriv_) d *= s;
+    } else {
+      value_ *= c;
+      for (auto& d : deriv_) d *= c;
+    }
     return *this;
   }
   template <class C>
   requires DualConstant<C, T>
-  constexpr Dual& operator/=(const C& c) { return *this *= T(1) / T(c); }
+  constexpr Dual& operator/=(const C& c) {
+    if constexpr (std::is_arithmetic_v<C> || std::same_as<C, T>)
+      return *this *= T(1) / T(c);
+    else
+      return *this *= C(1) / c;
+  }
   ///@}
 
  private:
@@ -237,6 +266,28 @@ template <class T, int N>
   for (int k = 0; k < N; ++k) r.derivative(k) = dfa * a.derivative(k);
   return r;
 }
+
+/// sin(x) and cos(x) together. For a dual, each nesting level evaluates the pair of its value once
+/// and applies the chain rule to both, so a k-fold nested dual costs one sin/cos pair of its innermost
+/// scalar (separate `sin` and `cos` at every level would cost 2^k pairs).
+template <class S>
+constexpr void sin_cos(const S& x, S& s, S& c) {
+  if constexpr (DualNumber<S>) {
+    using T = typename S::value_type;
+    T sv, cv;
+    sin_cos(x.value(), sv, cv);
+    s = S(sv);
+    c = S(cv);
+    for (int k = 0; k < S::directions; ++k) {
+      s.derivative(k) = cv * x.derivative(k);
+      c.derivative(k) = -(sv * x.derivative(k));
+    }
+  } else {
+    using std::cos, std::sin;
+    s = S(sin(x));
+    c = S(cos(x));
+  }
+}
 }  // namespace detail
 
 // ---- elementary functions (found by ADL) -------------------------------------------------------
@@ -248,13 +299,15 @@ template <class T, int N>
 ///@{
 template <class T, int N>
 [[nodiscard]] Dual<T, N> sin(const Dual<T, N>& a) {
-  using std::cos, std::sin;
-  return detail::chain(a, T(sin(a.value())), T(cos(a.value())));
+  T s, c;
+  detail::sin_cos(a.value(), s, c);  // one pair per nesting level
+  return detail::chain(a, s, c);
 }
 template <class T, int N>
 [[nodiscard]] Dual<T, N> cos(const Dual<T, N>& a) {
-  using std::cos, std::sin;
-  return detail::chain(a, T(cos(a.value())), T(-sin(a.value())));
+  T s, c;
+  detail::sin_cos(a.value(), s, c);
+  return detail::chain(a, c, T(-s));
 }
 template <class T, int N>
 [[nodiscard]] Dual<T, N> tan(const Dual<T, N>& a) {

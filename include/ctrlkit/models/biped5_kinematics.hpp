@@ -6,6 +6,9 @@
 /// positions) and its energies, from which `LagrangianSystem<Biped5Energies>` derives the same
 /// dynamics as the closed form `Biped5`.
 
+#include <type_traits>
+#include <utility>
+
 #include <Eigen/Core>
 
 #include <ctrlkit/autodiff/dual.hpp>
@@ -21,9 +24,12 @@ namespace ctrlkit::models {
 /// \param p parameters, \param q absolute link angles [rad].
 template <Scalar S>
 [[nodiscard]] Matrix<S, 2, 5> biped5_com_positions(const Biped5Params& p, const Vector<S, 5>& q) {
-  using math::cos, math::sin;
-  const S s1 = sin(q(0)), s2 = sin(q(1)), s3 = sin(q(2)), s4 = sin(q(3)), s5 = sin(q(4));
-  const S c1 = cos(q(0)), c2 = cos(q(1)), c3 = cos(q(2)), c4 = cos(q(3)), c5 = cos(q(4));
+  S s1, s2, s3, s4, s5, c1, c2, c3, c4, c5;  // one fused sin/cos per angle
+  ad::detail::sin_cos(q(0), s1, c1);
+  ad::detail::sin_cos(q(1), s2, c2);
+  ad::detail::sin_cos(q(2), s3, c3);
+  ad::detail::sin_cos(q(3), s4, c4);
+  ad::detail::sin_cos(q(4), s5, c5);
   const S hx = p.l1 * s1 + p.l2 * s2, hy = p.l1 * c1 + p.l2 * c2;  // the hip
   Matrix<S, 2, 5> c;
   c(0, 0) = p.d1 * s1;                            // (A1)
@@ -69,23 +75,48 @@ struct Biped5Energies {
   /// Physical parameters.
   Biped5Params params{};
 
-  /// Kinetic energy T = Σ ½ m_i |v_ci|² + ½ i_i θi'² [J]. The c.o.m. velocities v_ci are the
-  /// derivatives of (A1)–(A10) along q', by a directional dual number.
-  template <Scalar S>
-  [[nodiscard]] S kinetic(const Vector<S, 5>& q, const Vector<S, 5>& qd) const {
-    using D = ad::Dual<S, 1>;
-    Vector<D, 5> qt;
-    for (int i = 0; i < 5; ++i) {
-      qt(i) = D(q(i));
-      qt(i).derivative(0) = qd(i);
-    }
-    const Matrix<D, 2, 5> c = biped5_com_positions(params, qt);
+  /// Kinetic energy T = Σ ½ m_i |v_ci|² + ½ i_i θi'² [J], the c.o.m. velocities v_ci by AD of
+  /// (A1)–(A10). q and q' may have different scalar types (one a constant of the other, e.g. `double`
+  /// and `ad::Dual<double>`), so that `LagrangianSystem` can keep q plain where it differentiates in q'
+  /// only. Two equivalent routes, chosen by type for cost: when q' is the richer type, v_ci = J_i(q) q'
+  /// with the Jacobian J_i = ∂c_i/∂q from one `Dual<Q, 5>` sweep; otherwise v_ci = d/ds c_i(q + s q')
+  /// by one directional dual.
+  /// \return T in the richer of the two scalar types.
+  template <Scalar Q, Scalar V>
+  [[nodiscard]] auto kinetic(const Vector<Q, 5>& q, const Vector<V, 5>& qd) const {
+    using R = decltype(std::declval<Q>() * std::declval<V>());
     const double m[5] = {params.m1, params.m2, params.m3, params.m4, params.m5};
     const double in[5] = {params.i1, params.i2, params.i3, params.i4, params.i5};
-    S t(0);
-    for (int i = 0; i < 5; ++i) {
-      const S vx = c(0, i).derivative(0), vy = c(1, i).derivative(0);
-      t += 0.5 * m[i] * (vx * vx + vy * vy) + 0.5 * in[i] * qd(i) * qd(i);
+    R t(0);
+    if constexpr (std::is_same_v<R, V> && !std::is_same_v<Q, V>) {
+      // q' carries derivatives that q does not (the mass matrix): v_ci = J_i(q) q' with J_i by a
+      // Dual<Q, 5> sweep, so the kinematics never see q' 's derivative directions.
+      using D = ad::Dual<Q, 5>;
+      Vector<D, 5> qa;
+      for (int i = 0; i < 5; ++i) qa(i) = D(q(i), i);
+      const Matrix<D, 2, 5> c = biped5_com_positions(params, qa);
+      for (int i = 0; i < 5; ++i) {
+        R vx(0), vy(0);
+        for (int j = 0; j < 5; ++j) {
+          vx += c(0, i).derivative(j) * qd(j);
+          vy += c(1, i).derivative(j) * qd(j);
+        }
+        t += 0.5 * m[i] * (vx * vx + vy * vy) + 0.5 * in[i] * (qd(i) * qd(i));
+      }
+    } else {
+      // Otherwise v_ci = d/ds c_i(q + s q'), one directional dual on top of R.
+      using D = ad::Dual<R, 1>;
+      Vector<D, 5> qt;
+      for (int i = 0; i < 5; ++i) {
+        qt(i) = D(R(q(i)));
+        qt(i).derivative(0) = R(qd(i));
+      }
+      const Matrix<D, 2, 5> c = biped5_com_positions(params, qt);
+      for (int i = 0; i < 5; ++i) {
+        const R& vx = c(0, i).derivative(0);
+        const R& vy = c(1, i).derivative(0);
+        t += 0.5 * m[i] * (vx * vx + vy * vy) + 0.5 * in[i] * (qd(i) * qd(i));
+      }
     }
     return t;
   }

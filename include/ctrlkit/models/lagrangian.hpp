@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <concepts>
+#include <type_traits>
 #include <utility>
 
 #include <Eigen/Cholesky>
@@ -21,12 +22,43 @@
 #include <ctrlkit/models/concepts.hpp>
 #include <ctrlkit/models/detail/lagrangian_traits.hpp>
 
+namespace ctrlkit::detail {
+/// True if every component of x (value and derivatives, at every nesting level) is exactly zero;
+/// false for scalars it cannot look into.
+template <class S>
+[[nodiscard]] constexpr bool exactly_zero(const S& x) {
+  if constexpr (ad::DualNumber<S>) {
+    if (!exactly_zero(x.value())) return false;
+    for (int k = 0; k < S::directions; ++k)
+      if (!exactly_zero(x.derivative(k))) return false;
+    return true;
+  } else if constexpr (std::is_arithmetic_v<S>) {
+    return x == S(0);
+  } else {
+    return false;
+  }
+}
+
+/// True if the dual vector q carries no derivative (its outer derivative parts are exactly zero),
+/// as for the positions of x + Σ eps_j g_j(x) when g only moves the velocities.
+template <class S, int N>
+[[nodiscard]] bool constant_dual(const Vector<S, N>& q) {
+  for (int i = 0; i < N; ++i)
+    for (int k = 0; k < S::directions; ++k)
+      if (!exactly_zero(q(i).derivative(k))) return false;
+  return true;
+}
+}  // namespace ctrlkit::detail
+
 namespace ctrlkit::models {
 
 /// The energies of a mechanical system with `dof` generalized coordinates and `input_dim` inputs,
 /// as templates on the scalar (checked with `double` and `ad::Dual<double>`):
 /// `kinetic(q, qd)` is T(q, q') [J], which must be a quadratic form `T = ½ q'ᵀ M(q) q'` in q'
 /// (true for every scleronomic mechanism), and `potential(q)` is V(q) [J].
+/// `kinetic` may also accept q and q' of different scalar types (one a constant of the other, the
+/// result in the richer type); `LagrangianSystem` then keeps q plain where it differentiates in q' only
+/// and q' plain where it differentiates in q only, which is much cheaper (see `Biped5Energies`).
 /// Optional members: `generalized_force(q, qd)` (non-conservative forces Q(q, q') such as friction,
 /// on the right-hand side) and `input_map()` (the constant B, `dof` x `input_dim`; identity if absent).
 template <class E>
@@ -51,9 +83,14 @@ concept LagrangianEnergies = requires {
 /// Satisfies `LagrangianModel`; `bias_forces` is `h + G − Q`.
 /// \tparam E the energies, see `LagrangianEnergies`.
 ///
-/// Cost: `mass_matrix` evaluates T once in `Dual<Dual<S, dof>, dof>` (q' seeded at both levels),
-/// `velocity_terms` once in `Dual<Dual<S, 1>, 2 dof>` (outer: q and q'; inner: the direction q'
-/// of q, which turns the mixed Hessian into the product `(∂²T/∂q'∂q) q'` directly).
+/// Cost: `mass_matrix` evaluates T once with q' in `Dual<Dual<S, dof>, dof>` (seeded at both levels;
+/// value 0, T being quadratic in q'). `velocity_terms` differentiates T along the direction s of
+/// q(s) = q + s q' (an inner `Dual<S, 1>`), which turns the mixed Hessian into the product
+/// `(∂²T/∂q'∂q) q'` directly. If the energies accept mixed scalar types (`kinetic(q, qd)` with q plain
+/// and q' dual), q stays an `S` for the mass matrix, and `velocity_terms` is two evaluations: q in
+/// `Dual<S, 1>` with q' in `Dual<Dual<S, 1>, dof>` for `(∂²T/∂q'∂q) q'`, and q in `Dual<S, dof>` with
+/// q' plain for `∂T/∂q`. Otherwise q is promoted to the dual type, and `velocity_terms` is one
+/// evaluation in `Dual<Dual<S, 1>, 2 dof>` (outer: q and q').
 template <LagrangianEnergies E>
 class LagrangianSystem {
  public:
@@ -90,12 +127,17 @@ class LagrangianSystem {
   [[nodiscard]] Matrix<S, dof, dof> mass_matrix(const Vector<S, dof>& q) const {
     using Inner = ad::Dual<S, dof>;
     using Outer = ad::Dual<Inner, dof>;
-    Vector<Outer, dof> qo, qdo;
-    for (int i = 0; i < dof; ++i) {
-      qo(i) = Outer(Inner(q(i)));
-      qdo(i) = Outer(Inner(S(0), i), i);
-    }
-    const Outer t = energies_.kinetic(qo, qdo);
+    Vector<Outer, dof> qdo;
+    for (int i = 0; i < dof; ++i) qdo(i) = Outer(Inner(S(0), i), i);
+    const Outer t = [&] {
+      if constexpr (ctrlkit::detail::HasMixedKinetic<E>) {
+        return Outer(energies_.kinetic(q, qdo));  // q is a constant here: keep it plain
+      } else {
+        Vector<Outer, dof> qo;
+        for (int i = 0; i < dof; ++i) qo(i) = Outer(Inner(q(i)));
+        return Outer(energies_.kinetic(qo, qdo));
+      }
+    }();
     Matrix<S, dof, dof> M;
     for (int i = 0; i < dof; ++i)
       for (int j = 0; j < dof; ++j) M(i, j) = t.derivative(i).derivative(j);
@@ -105,19 +147,39 @@ class LagrangianSystem {
   /// Coriolis and centrifugal terms h(q, q') = (∂²T/∂q'∂q) q' − ∂T/∂q, `dof` entries.
   template <Scalar S>
   [[nodiscard]] Vector<S, dof> velocity_terms(const Vector<S, dof>& q, const Vector<S, dof>& qd) const {
-    using Inner = ad::Dual<S, 1>;  // the direction s: q(s) = q + s q'
-    using Outer = ad::Dual<Inner, 2 * dof>;
-    Vector<Outer, dof> qo, qdo;
-    for (int i = 0; i < dof; ++i) {
-      Inner qi(q(i));
-      qi.derivative(0) = qd(i);
-      qo(i) = Outer(qi, i);
-      qdo(i) = Outer(Inner(qd(i)), dof + i);
+    if constexpr (ctrlkit::detail::HasMixedKinetic<E>) {
+      using A = ad::Dual<S, 1>;    // the direction s: q(s) = q + s q'
+      using B = ad::Dual<A, dof>;  // ∂/∂q'
+      using C = ad::Dual<S, dof>;  // ∂/∂q
+      Vector<A, dof> qs;
+      Vector<B, dof> qdb;
+      Vector<C, dof> qc;
+      for (int i = 0; i < dof; ++i) {
+        qs(i) = A(q(i));
+        qs(i).derivative(0) = qd(i);
+        qdb(i) = B(A(qd(i)), i);
+        qc(i) = C(q(i), i);
+      }
+      const B mixed = energies_.kinetic(qs, qdb);  // ∂/∂q'_i d/ds T(q + s q', q') = ((∂²T/∂q'∂q) q')_i
+      const C grad = energies_.kinetic(qc, qd);  // ∂T/∂q_i
+      Vector<S, dof> h;
+      for (int i = 0; i < dof; ++i) h(i) = mixed.derivative(i).derivative(0) - grad.derivative(i);
+      return h;
+    } else {
+      using Inner = ad::Dual<S, 1>;  // the direction s: q(s) = q + s q'
+      using Outer = ad::Dual<Inner, 2 * dof>;
+      Vector<Outer, dof> qo, qdo;
+      for (int i = 0; i < dof; ++i) {
+        Inner qi(q(i));
+        qi.derivative(0) = qd(i);
+        qo(i) = Outer(qi, i);
+        qdo(i) = Outer(Inner(qd(i)), dof + i);
+      }
+      const Outer t = energies_.kinetic(qo, qdo);
+      Vector<S, dof> h;
+      for (int i = 0; i < dof; ++i) h(i) = t.derivative(dof + i).derivative(0) - t.derivative(i).value();
+      return h;
     }
-    const Outer t = energies_.kinetic(qo, qdo);
-    Vector<S, dof> h;
-    for (int i = 0; i < dof; ++i) h(i) = t.derivative(dof + i).derivative(0) - t.derivative(i).value();
-    return h;
   }
 
   /// Gravity (potential) forces G(q) = ∂V/∂q, `dof` entries.
@@ -173,19 +235,40 @@ class LagrangianSystem {
 /// \param u inputs (`input_dim`)
 /// \return the accelerations q'' (`dof`).
 /// \throws ctrlkit::invalid_argument if q, q' or u is not finite, or M(q) is not positive definite.
+///
+/// Cost: one `mass_matrix`, one `bias_forces` and a `dof` x `dof` Cholesky factorisation. When `S` is
+/// a dual whose q carries no derivative (exactly zero derivative parts, e.g. q of x + Σ eps_j g_j(x)
+/// in `ad::decoupling`), M(q) is evaluated and factorised in the value scalar and the derivative parts
+/// of the right-hand side are solved with that factor: the same result without the dual factorisation.
 template <LagrangianModel Model, Scalar S>
 [[nodiscard]] Vector<S, Model::dof> forward_dynamics(const Model& model, const Vector<S, Model::dof>& q,
                                                      const Vector<S, Model::dof>& qd,
                                                      const Vector<S, Model::input_dim>& u) {
   constexpr const char* func = "ctrlkit::models::forward_dynamics";
+  constexpr int n = Model::dof;
   bool finite = true;
-  for (int i = 0; i < Model::dof; ++i)
+  for (int i = 0; i < n; ++i)
     finite = finite && std::isfinite(ad::scalar_value(q(i))) && std::isfinite(ad::scalar_value(qd(i)));
   for (int i = 0; i < Model::input_dim; ++i) finite = finite && std::isfinite(ad::scalar_value(u(i)));
   CTRLKIT_REQUIRE(finite, func, "q, qd and u must be finite");
-  const Matrix<S, Model::dof, Model::dof> M = model.mass_matrix(q);
-  const Vector<S, Model::dof> rhs = model.input_map().template cast<S>() * u - model.bias_forces(q, qd);
-  const Eigen::LLT<Matrix<S, Model::dof, Model::dof>> llt(M);
+  const Vector<S, n> rhs = model.input_map().template cast<S>() * u - model.bias_forces(q, qd);
+  if constexpr (ad::DualNumber<S>) {
+    using T = typename S::value_type;
+    if (ctrlkit::detail::constant_dual(q)) {
+      const Vector<T, n> qv = q.unaryExpr([](const S& a) { return a.value(); });
+      const Eigen::LLT<Matrix<T, n, n>> llt(model.mass_matrix(qv));
+      CTRLKIT_REQUIRE(llt.info() == Eigen::Success, func, "the mass matrix is not positive definite");
+      Vector<T, n> r = rhs.unaryExpr([](const S& a) { return a.value(); });
+      Vector<S, n> qdd = llt.solve(r).template cast<S>();
+      for (int k = 0; k < S::directions; ++k) {
+        for (int i = 0; i < n; ++i) r(i) = rhs(i).derivative(k);
+        llt.solveInPlace(r);
+        for (int i = 0; i < n; ++i) qdd(i).derivative(k) = r(i);
+      }
+      return qdd;
+    }
+  }
+  const Eigen::LLT<Matrix<S, n, n>> llt(model.mass_matrix(q));
   CTRLKIT_REQUIRE(llt.info() == Eigen::Success, func, "the mass matrix is not positive definite");
   return llt.solve(rhs);
 }

@@ -7,12 +7,20 @@
 
 #include <Eigen/Core>
 
+#include <ctrlkit/autodiff/dual.hpp>
 #include <ctrlkit/core/types.hpp>
 
 namespace ctrlkit::detail {
 template <class E>
 concept HasGeneralizedForce = requires(const E& e, const Vector<double, E::dof>& q) {
   { e.generalized_force(q, q) } -> std::convertible_to<Vector<double, E::dof>>;
+};
+/// The energies accept q and q' of different scalar types (q plain, q' dual, and the reverse).
+template <class E>
+concept HasMixedKinetic = requires(const E& e, const Vector<double, E::dof>& q,
+                                   const Vector<ad::Dual<double>, E::dof>& qa) {
+  { e.kinetic(q, qa) } -> std::convertible_to<ad::Dual<double>>;
+  { e.kinetic(qa, q) } -> std::convertible_to<ad::Dual<double>>;
 };
 template <class E>
 concept HasInputMap = requires(const E& e) {
