@@ -5,6 +5,8 @@
 /// The planar five-link human biped robot (FLHBR) in closed form: D(q) q'' + H(q, q') + G(q) = tau,
 /// Appendix A of the biped paper as corrected by an independent derivation (see docs/biped-model.md).
 
+#include <utility>
+
 #include <Eigen/Core>
 
 #include <ctrlkit/core/concepts.hpp>
@@ -144,11 +146,23 @@ class Biped5 {
     return gravity_from(ctrlkit::detail::Biped5Trig<S>(q));
   }
 
-  /// H(q, q') + G(q).
-  template <Scalar S>
-  [[nodiscard]] Vector<S, dof> bias_forces(const Vector<S, dof>& q, const Vector<S, dof>& qd) const {
-    const ctrlkit::detail::Biped5Trig<S> t(q);
-    return velocity_terms_from(t, qd) + gravity_from(t);
+  /// H(q, q') + G(q). q and q' may have different scalar types (one a constant of the other, e.g.
+  /// `double` and `ad::Dual<double, n>`); the result is in the richer one. `forward_dynamics` uses
+  /// this to keep a derivative-free q plain.
+  template <Scalar Q, Scalar V>
+  [[nodiscard]] Vector<decltype(std::declval<Q>() * std::declval<V>()), dof> bias_forces(
+      const Vector<Q, dof>& q, const Vector<V, dof>& qd) const {
+    using R = decltype(std::declval<Q>() * std::declval<V>());
+    const ctrlkit::detail::Biped5Trig<Q> t(q);
+    const Matrix<Q, dof, dof> H = velocity_coefficients_from(t);
+    const Vector<Q, dof> G = gravity_from(t);
+    Vector<R, dof> b;
+    for (int i = 0; i < dof; ++i) {
+      R bi(G(i));
+      for (int j = 0; j < dof; ++j) bi += H(i, j) * (qd(j) * qd(j));
+      b(i) = bi;
+    }
+    return b;
   }
 
   /// The input map: the identity (each torque acts on its own coordinate).

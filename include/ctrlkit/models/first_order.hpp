@@ -136,15 +136,8 @@ class FirstOrder {
     const Eigen::LLT<Matrix<S, dof, dof>> llt(model_.mass_matrix(q));
     CTRLKIT_REQUIRE(llt.info() == Eigen::Success, "ctrlkit::models::FirstOrder::input_matrix",
                     "the mass matrix is not positive definite");
-    // Column by column: a vector right-hand side takes Eigen's unrolled fixed-size triangular solves,
-    // a matrix one its blocked (packing) kernel, which costs more than the factorisation at this size.
-    const Matrix<double, dof, input_dim> B = model_.input_map();
-    Matrix<S, dof, input_dim> mib;
-    for (int j = 0; j < input_dim; ++j) {
-      Vector<S, dof> col = B.col(j).template cast<S>();
-      llt.solveInPlace(col);
-      mib.col(j) = col;
-    }
+    Matrix<S, dof, input_dim> mib = model_.input_map().template cast<S>();
+    ctrlkit::detail::cholesky_solve_in_place(llt.matrixLLT(), mib);
     Matrix<S, state_dim, input_dim> g = Matrix<S, state_dim, input_dim>::Constant(S(0));
     for (int i = 0; i < dof; ++i) g.row(velocity_index(Layout, dof, i)) = mib.row(i);
     return g;

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/autodiff/dual.hpp>
+#include <ctrlkit/autodiff/taylor.hpp>
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/concepts.hpp>
 #include <ctrlkit/core/math.hpp>
@@ -47,6 +48,27 @@ template <class S, int N>
     for (int k = 0; k < S::directions; ++k)
       if (!exactly_zero(q(i).derivative(k))) return false;
   return true;
+}
+
+/// Solves L Lᵀ X = B in place, with the Cholesky factor L in the lower triangle of `L` (as in
+/// `Eigen::LLT::matrixLLT()`), by plain substitution loops over all columns at once. For the small
+/// fixed sizes of mechanical models this is several times cheaper than Eigen's triangular solves
+/// (blocked with packing for a matrix right-hand side, one call per column otherwise).
+template <class T, int N, class S, int K>
+void cholesky_solve_in_place(const Matrix<T, N, N>& L, Matrix<S, N, K>& B) {
+  const int n = static_cast<int>(L.rows()), m = static_cast<int>(B.cols());
+  for (int i = 0; i < n; ++i) {  // L Y = B
+    for (int k = 0; k < i; ++k)
+      for (int c = 0; c < m; ++c) B(i, c) -= L(i, k) * B(k, c);
+    const T inv = T(1) / L(i, i);
+    for (int c = 0; c < m; ++c) B(i, c) *= inv;
+  }
+  for (int i = n - 1; i >= 0; --i) {  // Lᵀ X = Y
+    for (int k = i + 1; k < n; ++k)
+      for (int c = 0; c < m; ++c) B(i, c) -= L(k, i) * B(k, c);
+    const T inv = T(1) / L(i, i);
+    for (int c = 0; c < m; ++c) B(i, c) *= inv;
+  }
 }
 }  // namespace ctrlkit::detail
 
@@ -236,10 +258,13 @@ class LagrangianSystem {
 /// \return the accelerations q'' (`dof`).
 /// \throws ctrlkit::invalid_argument if q, q' or u is not finite, or M(q) is not positive definite.
 ///
-/// Cost: one `mass_matrix`, one `bias_forces` and a `dof` x `dof` Cholesky factorisation. When `S` is
-/// a dual whose q carries no derivative (exactly zero derivative parts, e.g. q of x + Σ eps_j g_j(x)
-/// in `ad::decoupling`), M(q) is evaluated and factorised in the value scalar and the derivative parts
-/// of the right-hand side are solved with that factor: the same result without the dual factorisation.
+/// Cost: one `mass_matrix`, one `bias_forces` and one `dof` x `dof` Cholesky factorisation, always
+/// in the value scalar: for a dual or Taylor `S` the derivative parts follow from the same factor
+/// (x_k = M₀⁻¹ (r_k − Σ M_j x_(k−j)), forward-mode differentiation of the solve), never from a
+/// factorisation in AD arithmetic. When `S` is a dual whose q carries no derivative (exactly zero
+/// derivative parts, e.g. q of x + Σ eps_j g_j(x) in `ad::decoupling`), M(q) itself is evaluated in
+/// the value scalar, and so are the bias forces if the model accepts q and q' of different scalar
+/// types (as `Biped5` does).
 template <LagrangianModel Model, Scalar S>
 [[nodiscard]] Vector<S, Model::dof> forward_dynamics(const Model& model, const Vector<S, Model::dof>& q,
                                                      const Vector<S, Model::dof>& qd,
@@ -251,26 +276,78 @@ template <LagrangianModel Model, Scalar S>
     finite = finite && std::isfinite(ad::scalar_value(q(i))) && std::isfinite(ad::scalar_value(qd(i)));
   for (int i = 0; i < Model::input_dim; ++i) finite = finite && std::isfinite(ad::scalar_value(u(i)));
   CTRLKIT_REQUIRE(finite, func, "q, qd and u must be finite");
-  const Vector<S, n> rhs = model.input_map().template cast<S>() * u - model.bias_forces(q, qd);
   if constexpr (ad::DualNumber<S>) {
     using T = typename S::value_type;
-    if (ctrlkit::detail::constant_dual(q)) {
-      const Vector<T, n> qv = q.unaryExpr([](const S& a) { return a.value(); });
+    constexpr int N = S::directions;
+    const bool constant_q = ctrlkit::detail::constant_dual(q);
+    const Vector<T, n> qv = q.unaryExpr([](const S& a) { return a.value(); });
+    Vector<S, n> rhs = model.input_map().template cast<S>() * u;
+    if constexpr (requires {
+                    { model.bias_forces(qv, qd) } -> std::convertible_to<Vector<S, n>>;
+                  }) {
+      // The model accepts a plain q with dual q' (mixed scalar types): skip q's zero derivatives.
+      if (constant_q)
+        rhs -= model.bias_forces(qv, qd);
+      else
+        rhs -= model.bias_forces(q, qd);
+    } else {
+      rhs -= model.bias_forces(q, qd);
+    }
+    Matrix<T, n, N + 1> R;  // value and derivative parts of the right-hand side, one per column
+    for (int i = 0; i < n; ++i) {
+      R(i, 0) = rhs(i).value();
+      for (int k = 0; k < N; ++k) R(i, k + 1) = rhs(i).derivative(k);
+    }
+    if (constant_q) {  // M has no derivative part
       const Eigen::LLT<Matrix<T, n, n>> llt(model.mass_matrix(qv));
       CTRLKIT_REQUIRE(llt.info() == Eigen::Success, func, "the mass matrix is not positive definite");
-      Vector<T, n> r = rhs.unaryExpr([](const S& a) { return a.value(); });
-      Vector<S, n> qdd = llt.solve(r).template cast<S>();
-      for (int k = 0; k < S::directions; ++k) {
-        for (int i = 0; i < n; ++i) r(i) = rhs(i).derivative(k);
-        llt.solveInPlace(r);
-        for (int i = 0; i < n; ++i) qdd(i).derivative(k) = r(i);
-      }
-      return qdd;
+      ctrlkit::detail::cholesky_solve_in_place(llt.matrixLLT(), R);
+    } else {
+      const Matrix<S, n, n> M = model.mass_matrix(q);
+      const Eigen::LLT<Matrix<T, n, n>> llt(M.unaryExpr([](const S& a) { return a.value(); }));
+      CTRLKIT_REQUIRE(llt.info() == Eigen::Success, func, "the mass matrix is not positive definite");
+      Matrix<T, n, 1> x0 = R.col(0);
+      ctrlkit::detail::cholesky_solve_in_place(llt.matrixLLT(), x0);
+      R.col(0) = x0;
+      for (int k = 0; k < N; ++k)
+        for (int i = 0; i < n; ++i)
+          for (int j = 0; j < n; ++j) R(i, k + 1) -= M(i, j).derivative(k) * x0(j);
+      Matrix<T, n, N> D = R.template rightCols<N>();
+      ctrlkit::detail::cholesky_solve_in_place(llt.matrixLLT(), D);
+      R.template rightCols<N>() = D;
     }
+    Vector<S, n> qdd;
+    for (int i = 0; i < n; ++i) {
+      qdd(i) = S(R(i, 0));
+      for (int k = 0; k < N; ++k) qdd(i).derivative(k) = R(i, k + 1);
+    }
+    return qdd;
+  } else if constexpr (ad::TaylorPolynomial<S>) {
+    using T = typename S::value_type;
+    const Vector<S, n> rhs = model.input_map().template cast<S>() * u - model.bias_forces(q, qd);
+    constexpr int K = S::degree;
+    const Matrix<S, n, n> M = model.mass_matrix(q);
+    const Eigen::LLT<Matrix<T, n, n>> llt(M.unaryExpr([](const S& a) { return T(a[0]); }));
+    CTRLKIT_REQUIRE(llt.info() == Eigen::Success, func, "the mass matrix is not positive definite");
+    Vector<S, n> qdd;
+    for (int k = 0; k <= K; ++k) {  // M₀ x_k = r_k − Σ_(j=1..k) M_j x_(k−j)
+      Matrix<T, n, 1> r;
+      for (int i = 0; i < n; ++i) {
+        T v = rhs(i)[k];
+        for (int j = 1; j <= k; ++j)
+          for (int l = 0; l < n; ++l) v -= M(i, l)[j] * qdd(l)[k - j];
+        r(i) = v;
+      }
+      ctrlkit::detail::cholesky_solve_in_place(llt.matrixLLT(), r);
+      for (int i = 0; i < n; ++i) qdd(i)[k] = r(i);
+    }
+    return qdd;
+  } else {
+    const Vector<S, n> rhs = model.input_map().template cast<S>() * u - model.bias_forces(q, qd);
+    const Eigen::LLT<Matrix<S, n, n>> llt(model.mass_matrix(q));
+    CTRLKIT_REQUIRE(llt.info() == Eigen::Success, func, "the mass matrix is not positive definite");
+    return llt.solve(rhs);
   }
-  const Eigen::LLT<Matrix<S, n, n>> llt(model.mass_matrix(q));
-  CTRLKIT_REQUIRE(llt.info() == Eigen::Success, func, "the mass matrix is not positive definite");
-  return llt.solve(rhs);
 }
 
 /// Inverse dynamics of any `LagrangianModel`: the generalized input forces

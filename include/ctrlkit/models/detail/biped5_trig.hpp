@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <ctrlkit/autodiff/dual.hpp>
 #include <ctrlkit/core/math.hpp>
 #include <ctrlkit/core/types.hpp>
 
@@ -16,11 +17,7 @@ struct Biped5Trig {
   S s[5], c[5];
   S c12, s12, c13, s13, c23, s23, c14, s14, c15, s15, c24, s24, c25, s25, c45, s45;
   explicit Biped5Trig(const Vector<S, 5>& q) {
-    using math::cos, math::sin;
-    for (int i = 0; i < 5; ++i) {
-      s[i] = sin(q(i));
-      c[i] = cos(q(i));
-    }
+    for (int i = 0; i < 5; ++i) ad::detail::sin_cos(q(i), s[i], c[i]);  // one fused pair per angle
     // differences θi − θj for the pairs within {1, 2, 3} and (4, 5); sums θi + θj across the hip
     c12 = c[0] * c[1] + s[0] * s[1], s12 = s[0] * c[1] - c[0] * s[1];
     c13 = c[0] * c[2] + s[0] * s[2], s13 = s[0] * c[2] - c[0] * s[2];
