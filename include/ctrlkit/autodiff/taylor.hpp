@@ -271,13 +271,12 @@ constexpr void taylor_inverse_ode(const Taylor<T, K>& a, const Taylor<T, K>& w, 
 /// Paired sine/cosine (or sinh/cosh when `hyperbolic`): s' = a' c, c' = -+ a' s.
 template <bool Hyperbolic, class T, int K>
 constexpr void taylor_sincos(const Taylor<T, K>& a, Taylor<T, K>& s, Taylor<T, K>& c) {
-  using std::cos, std::cosh, std::sin, std::sinh;
+  using std::cosh, std::sinh;
   if constexpr (Hyperbolic) {
     s[0] = T(sinh(a[0]));
     c[0] = T(cosh(a[0]));
   } else {
-    s[0] = T(sin(a[0]));
-    c[0] = T(cos(a[0]));
+    sin_cos(a[0], s[0], c[0]);  // one fused pair per nesting level for dual coefficients
   }
   for (int k = 1; k <= K; ++k) {
     T ss = a[1] * c[k - 1];
@@ -289,6 +288,13 @@ constexpr void taylor_sincos(const Taylor<T, K>& a, Taylor<T, K>& s, Taylor<T, K
     s[k] = ss / double(k);
     c[k] = Hyperbolic ? T(cc / double(k)) : T(-cc / double(k));
   }
+}
+
+/// sin(a) and cos(a) of a Taylor polynomial together, from one paired recurrence (the overload of
+/// dual.hpp's `sin_cos` that fused callers such as the biped's kinematics pick for Taylor scalars).
+template <class T, int K>
+constexpr void sin_cos(const Taylor<T, K>& a, Taylor<T, K>& s, Taylor<T, K>& c) {
+  taylor_sincos<false>(a, s, c);
 }
 
 }  // namespace detail

@@ -19,6 +19,30 @@
 #include <ctrlkit/core/status.hpp>
 #include <ctrlkit/core/types.hpp>
 
+namespace ctrlkit::detail {
+/// A⁻¹ from the partial-pivoting LU factorisation P A = L U, by substitution loops on the identity
+/// (for the small fixed sizes of a decoupling matrix much cheaper than Eigen's iterative condition
+/// estimate, and exact). Returns false, `inv` unspecified, if U has a zero pivot.
+template <int M>
+[[nodiscard]] bool lu_inverse(const Eigen::PartialPivLU<Matrix<double, M, M>>& lu,
+                              Matrix<double, M, M>& inv) {
+  const Matrix<double, M, M>& LU = lu.matrixLU();
+  const int n = static_cast<int>(LU.rows());
+  inv = lu.permutationP() * Matrix<double, M, M>::Identity(n, n);
+  for (int i = 0; i < n; ++i)  // L Y = P, L unit lower triangular
+    for (int k = 0; k < i; ++k)
+      for (int c = 0; c < n; ++c) inv(i, c) -= LU(i, k) * inv(k, c);
+  for (int i = n - 1; i >= 0; --i) {  // U X = Y
+    if (LU(i, i) == 0.0) return false;
+    for (int k = i + 1; k < n; ++k)
+      for (int c = 0; c < n; ++c) inv(i, c) -= LU(i, k) * inv(k, c);
+    const double d = 1.0 / LU(i, i);
+    for (int c = 0; c < n; ++c) inv(i, c) *= d;
+  }
+  return true;
+}
+}  // namespace ctrlkit::detail
+
 namespace ctrlkit::control {
 
 /// What the controller does where the decoupling matrix A(x) is singular or too ill-conditioned.
@@ -29,7 +53,7 @@ enum class SingularPolicy {
 
 /// Options of `FeedbackLinearization`.
 struct FeedbackLinearizationOptions {
-  /// A(x) counts as singular when its estimated 1-norm condition number exceeds this.
+  /// A(x) counts as singular when its 1-norm condition number |A|_1 |A^-1|_1 exceeds this.
   double max_condition = 1e12;
   SingularPolicy singular_policy = SingularPolicy::report;  ///< see SingularPolicy
   double damping = 1e-6;  ///< lambda of the damped least-squares policy (relative to |A|_1)
@@ -44,7 +68,7 @@ struct FeedbackLinearizationStep {
   Vector<S, M> u_unsaturated;       ///< A(x)^-1 (-b(x) + v) before the actuator limits
   Vector<S, M> v;                   ///< the virtual input (87)
   Status status = Status::success;  ///< `success` or `singular_decoupling`
-  double condition = 1.0;           ///< estimated 1-norm condition number of A(x)
+  double condition = 1.0;           ///< 1-norm condition number |A|_1 |A^-1|_1 of A(x) (inf if singular)
   bool saturated = false;           ///< true if any entry was clipped
   double clipped = 0.0;             ///< max_j |u_unsaturated(j) - u(j)|
   Vector<double, N> x;              ///< the state of this evaluation (diagnostics)
@@ -113,8 +137,13 @@ class FeedbackLinearization {
     const Matrix<double, input_dim, input_dim> A_value =
         d.A.unaryExpr([](const S& s) { return ad::scalar_value(s); });
     const Eigen::PartialPivLU<Matrix<double, input_dim, input_dim>> lu_value(A_value);
-    const double rcond = lu_value.rcond();
-    step.condition = rcond > 0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
+    Matrix<double, input_dim, input_dim> A_inv;
+    step.condition = std::numeric_limits<double>::infinity();
+    if (ctrlkit::detail::lu_inverse(lu_value, A_inv)) {
+      const double c =
+          A_value.cwiseAbs().colwise().sum().maxCoeff() * A_inv.cwiseAbs().colwise().sum().maxCoeff();
+      if (std::isfinite(c)) step.condition = c;
+    }
     if (!(step.condition <= options_.max_condition)) {
       step.status = Status::singular_decoupling;
       if (options_.singular_policy == SingularPolicy::report) {

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/autodiff/dual.hpp>
+#include <ctrlkit/autodiff/taylor.hpp>
 #include <ctrlkit/core/concepts.hpp>
 #include <ctrlkit/core/math.hpp>
 #include <ctrlkit/core/types.hpp>

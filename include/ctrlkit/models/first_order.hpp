@@ -133,11 +133,11 @@ class FirstOrder {
   template <Scalar S>
   [[nodiscard]] Matrix<S, state_dim, input_dim> input_matrix(const Vector<S, state_dim>& x) const {
     const Vector<S, dof> q = positions(x);
-    const Eigen::LLT<Matrix<S, dof, dof>> llt(model_.mass_matrix(q));
-    CTRLKIT_REQUIRE(llt.info() == Eigen::Success, "ctrlkit::models::FirstOrder::input_matrix",
+    Matrix<S, dof, dof> L = model_.mass_matrix(q);
+    CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), "ctrlkit::models::FirstOrder::input_matrix",
                     "the mass matrix is not positive definite");
     Matrix<S, dof, input_dim> mib = model_.input_map().template cast<S>();
-    ctrlkit::detail::cholesky_solve_in_place(llt.matrixLLT(), mib);
+    ctrlkit::detail::cholesky_solve_in_place(L, mib);
     Matrix<S, state_dim, input_dim> g = Matrix<S, state_dim, input_dim>::Constant(S(0));
     for (int i = 0; i < dof; ++i) g.row(velocity_index(Layout, dof, i)) = mib.row(i);
     return g;

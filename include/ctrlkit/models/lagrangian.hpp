@@ -50,8 +50,32 @@ template <class S, int N>
   return true;
 }
 
-/// Solves L Lᵀ X = B in place, with the Cholesky factor L in the lower triangle of `L` (as in
-/// `Eigen::LLT::matrixLLT()`), by plain substitution loops over all columns at once. For the small
+/// Cholesky factorisation A = L Lᵀ in place (L in the lower triangle, the strict upper triangle is left
+/// as it was), reading only the lower triangle of A. A plain fixed-size column algorithm: at the sizes of
+/// mechanical models several times cheaper than `Eigen::LLT`'s blocked-capable kernel.
+/// \return false if A is not positive definite (a pivot that is not > 0, e.g. NaN).
+template <class T, int N>
+[[nodiscard]] bool cholesky_factor_in_place(Matrix<T, N, N>& A) {
+  using std::sqrt;
+  const int n = static_cast<int>(A.rows());
+  for (int j = 0; j < n; ++j) {
+    T d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
+    if (!(d > T(0))) return false;
+    const T l = sqrt(d);
+    A(j, j) = l;
+    const T inv = T(1) / l;
+    for (int i = j + 1; i < n; ++i) {
+      T v = A(i, j);
+      for (int k = 0; k < j; ++k) v -= A(i, k) * A(j, k);
+      A(i, j) = v * inv;
+    }
+  }
+  return true;
+}
+
+/// Solves L Lᵀ X = B in place, with the Cholesky factor L in the lower triangle of `L` (as left by
+/// `cholesky_factor_in_place`), by plain substitution loops over all columns at once. For the small
 /// fixed sizes of mechanical models this is several times cheaper than Eigen's triangular solves
 /// (blocked with packing for a matrix right-hand side, one call per column otherwise).
 template <class T, int N, class S, int K>
@@ -299,21 +323,23 @@ template <LagrangianModel Model, Scalar S>
       for (int k = 0; k < N; ++k) R(i, k + 1) = rhs(i).derivative(k);
     }
     if (constant_q) {  // M has no derivative part
-      const Eigen::LLT<Matrix<T, n, n>> llt(model.mass_matrix(qv));
-      CTRLKIT_REQUIRE(llt.info() == Eigen::Success, func, "the mass matrix is not positive definite");
-      ctrlkit::detail::cholesky_solve_in_place(llt.matrixLLT(), R);
+      Matrix<T, n, n> L = model.mass_matrix(qv);
+      CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
+                      "the mass matrix is not positive definite");
+      ctrlkit::detail::cholesky_solve_in_place(L, R);
     } else {
       const Matrix<S, n, n> M = model.mass_matrix(q);
-      const Eigen::LLT<Matrix<T, n, n>> llt(M.unaryExpr([](const S& a) { return a.value(); }));
-      CTRLKIT_REQUIRE(llt.info() == Eigen::Success, func, "the mass matrix is not positive definite");
+      Matrix<T, n, n> L = M.unaryExpr([](const S& a) { return a.value(); });
+      CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
+                      "the mass matrix is not positive definite");
       Matrix<T, n, 1> x0 = R.col(0);
-      ctrlkit::detail::cholesky_solve_in_place(llt.matrixLLT(), x0);
+      ctrlkit::detail::cholesky_solve_in_place(L, x0);
       R.col(0) = x0;
       for (int k = 0; k < N; ++k)
         for (int i = 0; i < n; ++i)
           for (int j = 0; j < n; ++j) R(i, k + 1) -= M(i, j).derivative(k) * x0(j);
       Matrix<T, n, N> D = R.template rightCols<N>();
-      ctrlkit::detail::cholesky_solve_in_place(llt.matrixLLT(), D);
+      ctrlkit::detail::cholesky_solve_in_place(L, D);
       R.template rightCols<N>() = D;
     }
     Vector<S, n> qdd;
@@ -327,8 +353,9 @@ template <LagrangianModel Model, Scalar S>
     const Vector<S, n> rhs = model.input_map().template cast<S>() * u - model.bias_forces(q, qd);
     constexpr int K = S::degree;
     const Matrix<S, n, n> M = model.mass_matrix(q);
-    const Eigen::LLT<Matrix<T, n, n>> llt(M.unaryExpr([](const S& a) { return T(a[0]); }));
-    CTRLKIT_REQUIRE(llt.info() == Eigen::Success, func, "the mass matrix is not positive definite");
+    Matrix<T, n, n> L = M.unaryExpr([](const S& a) { return T(a[0]); });
+    CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
+                    "the mass matrix is not positive definite");
     Vector<S, n> qdd;
     for (int k = 0; k <= K; ++k) {  // M₀ x_k = r_k − Σ_(j=1..k) M_j x_(k−j)
       Matrix<T, n, 1> r;
@@ -338,15 +365,18 @@ template <LagrangianModel Model, Scalar S>
           for (int l = 0; l < n; ++l) v -= M(i, l)[j] * qdd(l)[k - j];
         r(i) = v;
       }
-      ctrlkit::detail::cholesky_solve_in_place(llt.matrixLLT(), r);
+      ctrlkit::detail::cholesky_solve_in_place(L, r);
       for (int i = 0; i < n; ++i) qdd(i)[k] = r(i);
     }
     return qdd;
   } else {
     const Vector<S, n> rhs = model.input_map().template cast<S>() * u - model.bias_forces(q, qd);
-    const Eigen::LLT<Matrix<S, n, n>> llt(model.mass_matrix(q));
-    CTRLKIT_REQUIRE(llt.info() == Eigen::Success, func, "the mass matrix is not positive definite");
-    return llt.solve(rhs);
+    Matrix<S, n, n> L = model.mass_matrix(q);
+    CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
+                    "the mass matrix is not positive definite");
+    Vector<S, n> qdd = rhs;
+    ctrlkit::detail::cholesky_solve_in_place(L, qdd);
+    return qdd;
   }
 }
 

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/autodiff/dual.hpp>
-#include <ctrlkit/core/math.hpp>
+#include <ctrlkit/autodiff/taylor.hpp>
 #include <ctrlkit/core/types.hpp>
 
 namespace ctrlkit::detail {
