@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Forward dynamics of the five-link biped: the closed form (Biped5) against the generic AD
 // derivation from its energies (LagrangianSystem<Biped5Energies>), and the pieces of each.
-// Run: build/release/tests/benchmarks/biped_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// Run: build/release/tests/benchmarks/biped_bench --benchmark_repetitions=5
+// --benchmark_report_aggregates_only=true
 #include <array>
 #include <random>
 
 #include <benchmark/benchmark.h>
+#include <Eigen/Core>
 
 #include <ctrlkit/autodiff/dual.hpp>
 #include <ctrlkit/models/biped5.hpp>
@@ -33,10 +35,26 @@ const States& states() {
   return s;
 }
 
+// Sanity check before timing: the result at the first state must be finite and agree with the
+// closed form (so that a benchmark can never silently time wrong code).
+template <class Derived, class Reference>
+bool agrees(benchmark::State& state, const Eigen::MatrixBase<Derived>& value,
+            const Eigen::MatrixBase<Reference>& reference) {
+  const double err = (value - reference).cwiseAbs().maxCoeff();
+  if (!value.allFinite() || !(err <= 1e-9 * (1.0 + reference.cwiseAbs().maxCoeff()))) {
+    state.SkipWithError("result is not finite or disagrees with the closed form");
+    return false;
+  }
+  return true;
+}
+
 template <class Model>
 void forward_dynamics(benchmark::State& state) {
   const Model model;
   const States& s = states();
+  if (!agrees(state, ctrlkit::models::forward_dynamics(model, s.q[0], s.qd[0], s.tau[0]),
+              ctrlkit::models::forward_dynamics(ctrlkit::models::Biped5{}, s.q[0], s.qd[0], s.tau[0])))
+    return;
   std::size_t k = 0;
   for (auto _ : state) {
     Vec5 qdd = ctrlkit::models::forward_dynamics(model, s.q[k], s.qd[k], s.tau[k]);
@@ -49,6 +67,7 @@ template <class Model>
 void mass_matrix(benchmark::State& state) {
   const Model model;
   const States& s = states();
+  if (!agrees(state, model.mass_matrix(s.q[0]), ctrlkit::models::Biped5{}.mass_matrix(s.q[0]))) return;
   std::size_t k = 0;
   for (auto _ : state) {
     ctrlkit::Matrix<double, 5, 5> M = model.mass_matrix(s.q[k]);
@@ -61,6 +80,9 @@ template <class Model>
 void bias_forces(benchmark::State& state) {
   const Model model;
   const States& s = states();
+  if (!agrees(state, model.bias_forces(s.q[0], s.qd[0]),
+              ctrlkit::models::Biped5{}.bias_forces(s.q[0], s.qd[0])))
+    return;
   std::size_t k = 0;
   for (auto _ : state) {
     Vec5 b = model.bias_forces(s.q[k], s.qd[k]);
@@ -76,6 +98,18 @@ void drift_jacobian(benchmark::State& state) {
   const ctrlkit::models::FirstOrder<Model> sys;
   const States& s = states();
   using D = ctrlkit::ad::Dual<double, 10>;
+  const auto jacobian = [&s](const auto& model) {  // f and its Jacobian at the first state, 10 x 11
+    Vector<D, 10> x;
+    for (int i = 0; i < 5; ++i) x(i) = D(s.q[0](i), i), x(5 + i) = D(s.qd[0](i), 5 + i);
+    const Vector<D, 10> f = model.drift(x);
+    ctrlkit::Matrix<double, 10, 11> J;
+    for (int i = 0; i < 10; ++i) {
+      J(i, 10) = f(i).value();
+      for (int j = 0; j < 10; ++j) J(i, j) = f(i).derivative(j);
+    }
+    return J;
+  };
+  if (!agrees(state, jacobian(sys), jacobian(ctrlkit::models::FirstOrder<ctrlkit::models::Biped5>{}))) return;
   std::size_t k = 0;
   for (auto _ : state) {
     Vector<D, 10> x;

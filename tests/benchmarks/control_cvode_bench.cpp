@@ -102,8 +102,30 @@ Vector<double, 10> test_state() {
   return x;
 }
 
+control::ComputedTorque<models::Biped5, Reference> computed_torque() {
+  return control::ComputedTorque<models::Biped5, Reference>(
+      models::Biped5{}, control::TrackingGains::uniform(5, Eigen::Vector2d(alpha1, alpha2), eps),
+      Reference(Vector<double, 5>::Zero()));
+}
+
+// The two paths compute the same torque (u = A^-1 (v - b) = D v + H + G); checked before timing so
+// that neither benchmark can silently time wrong code.
+bool paths_agree(benchmark::State& state) {
+  const Vector<double, 10> x = test_state();
+  Vector<double, 5> q, qd;
+  for (int i = 0; i < 5; ++i) q(i) = x(2 * i), qd(i) = x(2 * i + 1);
+  const Vector<double, 5> generic = controller()(0.0, x), closed = computed_torque().torque(0.0, q, qd);
+  const double err = (generic - closed).cwiseAbs().maxCoeff();
+  if (!generic.allFinite() || !(err <= 1e-9 * (1.0 + closed.cwiseAbs().maxCoeff()))) {
+    state.SkipWithError("generic and computed-torque controllers disagree (or a result is not finite)");
+    return false;
+  }
+  return true;
+}
+
 // One controller evaluation through the generic path: A(x), b(x) by nested AD, LU solve.
 void BM_Controller_GenericLie(benchmark::State& state) {
+  if (!paths_agree(state)) return;
   const Controller u = controller();
   Vector<double, 10> x = test_state();
   for (auto _ : state) {
@@ -116,9 +138,8 @@ BENCHMARK(BM_Controller_GenericLie);
 
 // The same torque through the computed-torque path: tau = D(q) v + H + G.
 void BM_Controller_ComputedTorque(benchmark::State& state) {
-  const control::ComputedTorque<models::Biped5, Reference> u(
-      models::Biped5{}, control::TrackingGains::uniform(5, Eigen::Vector2d(alpha1, alpha2), eps),
-      Reference(Vector<double, 5>::Zero()));
+  if (!paths_agree(state)) return;
+  const control::ComputedTorque<models::Biped5, Reference> u = computed_torque();
   const Vector<double, 10> x = test_state();
   Vector<double, 5> q, qd;
   for (int i = 0; i < 5; ++i) q(i) = x(2 * i), qd(i) = x(2 * i + 1);

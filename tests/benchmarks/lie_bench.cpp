@@ -11,6 +11,7 @@
 // packing kernels (avx512fintrin.h), reached here through LDLT solves with a matrix right-hand side.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
+#include <algorithm>
 #include <cmath>
 
 #include <benchmark/benchmark.h>
@@ -55,6 +56,15 @@ Vector<double, 10> biped_state() {
 void BM_Decoupling_Biped10(benchmark::State& state) {
   const BipedModel m;
   Vector<double, 10> x = biped_state();
+  {  // sanity check before timing: AD against the closed form
+    const auto d = ctrlkit::ad::decoupling<2>(m, x);
+    const ClosedForm c = biped_closed_form(m.model(), x);
+    const double err = std::max((d.A - c.A).cwiseAbs().maxCoeff(), (d.b - c.b).cwiseAbs().maxCoeff());
+    if (!d.A.allFinite() || !d.b.allFinite() || !(err <= 1e-9 * (1.0 + c.b.cwiseAbs().maxCoeff()))) {
+      state.SkipWithError("decoupling disagrees with the closed form (or is not finite)");
+      return;
+    }
+  }
   for (auto _ : state) {
     benchmark::DoNotOptimize(x.data());
     auto d = ctrlkit::ad::decoupling<2>(m, x);
