@@ -8,12 +8,14 @@
 
 #include <cmath>
 #include <concepts>
+#include <type_traits>
 #include <utility>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include <ctrlkit/autodiff/dual.hpp>
+#include <ctrlkit/autodiff/taylor.hpp>
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/concepts.hpp>
 #include <ctrlkit/core/math.hpp>
@@ -21,12 +23,88 @@
 #include <ctrlkit/models/concepts.hpp>
 #include <ctrlkit/models/detail/lagrangian_traits.hpp>
 
+namespace ctrlkit::detail {
+/// True if every component of x (value and derivatives, at every nesting level) is exactly zero;
+/// false for scalars it cannot look into.
+template <class S>
+[[nodiscard]] constexpr bool exactly_zero(const S& x) {
+  if constexpr (ad::DualNumber<S>) {
+    if (!exactly_zero(x.value())) return false;
+    for (int k = 0; k < S::directions; ++k)
+      if (!exactly_zero(x.derivative(k))) return false;
+    return true;
+  } else if constexpr (std::is_arithmetic_v<S>) {
+    return x == S(0);
+  } else {
+    return false;
+  }
+}
+
+/// True if the dual vector q carries no derivative (its outer derivative parts are exactly zero),
+/// as for the positions of x + Σ eps_j g_j(x) when g only moves the velocities.
+template <class S, int N>
+[[nodiscard]] bool constant_dual(const Vector<S, N>& q) {
+  for (int i = 0; i < N; ++i)
+    for (int k = 0; k < S::directions; ++k)
+      if (!exactly_zero(q(i).derivative(k))) return false;
+  return true;
+}
+
+/// Cholesky factorisation A = L Lᵀ in place (L in the lower triangle, the strict upper triangle is left
+/// as it was), reading only the lower triangle of A. A plain fixed-size column algorithm: at the sizes of
+/// mechanical models several times cheaper than `Eigen::LLT`'s blocked-capable kernel.
+/// \return false if A is not positive definite (a pivot that is not > 0, e.g. NaN).
+template <class T, int N>
+[[nodiscard]] bool cholesky_factor_in_place(Matrix<T, N, N>& A) {
+  using std::sqrt;
+  const int n = static_cast<int>(A.rows());
+  for (int j = 0; j < n; ++j) {
+    T d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
+    if (!(d > T(0))) return false;
+    const T l = sqrt(d);
+    A(j, j) = l;
+    const T inv = T(1) / l;
+    for (int i = j + 1; i < n; ++i) {
+      T v = A(i, j);
+      for (int k = 0; k < j; ++k) v -= A(i, k) * A(j, k);
+      A(i, j) = v * inv;
+    }
+  }
+  return true;
+}
+
+/// Solves L Lᵀ X = B in place, with the Cholesky factor L in the lower triangle of `L` (as left by
+/// `cholesky_factor_in_place`), by plain substitution loops over all columns at once. For the small
+/// fixed sizes of mechanical models this is several times cheaper than Eigen's triangular solves
+/// (blocked with packing for a matrix right-hand side, one call per column otherwise).
+template <class T, int N, class S, int K>
+void cholesky_solve_in_place(const Matrix<T, N, N>& L, Matrix<S, N, K>& B) {
+  const int n = static_cast<int>(L.rows()), m = static_cast<int>(B.cols());
+  for (int i = 0; i < n; ++i) {  // L Y = B
+    for (int k = 0; k < i; ++k)
+      for (int c = 0; c < m; ++c) B(i, c) -= L(i, k) * B(k, c);
+    const T inv = T(1) / L(i, i);
+    for (int c = 0; c < m; ++c) B(i, c) *= inv;
+  }
+  for (int i = n - 1; i >= 0; --i) {  // Lᵀ X = Y
+    for (int k = i + 1; k < n; ++k)
+      for (int c = 0; c < m; ++c) B(i, c) -= L(k, i) * B(k, c);
+    const T inv = T(1) / L(i, i);
+    for (int c = 0; c < m; ++c) B(i, c) *= inv;
+  }
+}
+}  // namespace ctrlkit::detail
+
 namespace ctrlkit::models {
 
 /// The energies of a mechanical system with `dof` generalized coordinates and `input_dim` inputs,
 /// as templates on the scalar (checked with `double` and `ad::Dual<double>`):
 /// `kinetic(q, qd)` is T(q, q') [J], which must be a quadratic form `T = ½ q'ᵀ M(q) q'` in q'
 /// (true for every scleronomic mechanism), and `potential(q)` is V(q) [J].
+/// `kinetic` may also accept q and q' of different scalar types (one a constant of the other, the
+/// result in the richer type); `LagrangianSystem` then keeps q plain where it differentiates in q' only
+/// and q' plain where it differentiates in q only, which is much cheaper (see `Biped5Energies`).
 /// Optional members: `generalized_force(q, qd)` (non-conservative forces Q(q, q') such as friction,
 /// on the right-hand side) and `input_map()` (the constant B, `dof` x `input_dim`; identity if absent).
 template <class E>
@@ -51,9 +129,14 @@ concept LagrangianEnergies = requires {
 /// Satisfies `LagrangianModel`; `bias_forces` is `h + G − Q`.
 /// \tparam E the energies, see `LagrangianEnergies`.
 ///
-/// Cost: `mass_matrix` evaluates T once in `Dual<Dual<S, dof>, dof>` (q' seeded at both levels),
-/// `velocity_terms` once in `Dual<Dual<S, 1>, 2 dof>` (outer: q and q'; inner: the direction q'
-/// of q, which turns the mixed Hessian into the product `(∂²T/∂q'∂q) q'` directly).
+/// Cost: `mass_matrix` evaluates T once with q' in `Dual<Dual<S, dof>, dof>` (seeded at both levels;
+/// value 0, T being quadratic in q'). `velocity_terms` differentiates T along the direction s of
+/// q(s) = q + s q' (an inner `Dual<S, 1>`), which turns the mixed Hessian into the product
+/// `(∂²T/∂q'∂q) q'` directly. If the energies accept mixed scalar types (`kinetic(q, qd)` with q plain
+/// and q' dual), q stays an `S` for the mass matrix, and `velocity_terms` is two evaluations: q in
+/// `Dual<S, 1>` with q' in `Dual<Dual<S, 1>, dof>` for `(∂²T/∂q'∂q) q'`, and q in `Dual<S, dof>` with
+/// q' plain for `∂T/∂q`. Otherwise q is promoted to the dual type, and `velocity_terms` is one
+/// evaluation in `Dual<Dual<S, 1>, 2 dof>` (outer: q and q').
 template <LagrangianEnergies E>
 class LagrangianSystem {
  public:
@@ -90,12 +173,17 @@ class LagrangianSystem {
   [[nodiscard]] Matrix<S, dof, dof> mass_matrix(const Vector<S, dof>& q) const {
     using Inner = ad::Dual<S, dof>;
     using Outer = ad::Dual<Inner, dof>;
-    Vector<Outer, dof> qo, qdo;
-    for (int i = 0; i < dof; ++i) {
-      qo(i) = Outer(Inner(q(i)));
-      qdo(i) = Outer(Inner(S(0), i), i);
-    }
-    const Outer t = energies_.kinetic(qo, qdo);
+    Vector<Outer, dof> qdo;
+    for (int i = 0; i < dof; ++i) qdo(i) = Outer(Inner(S(0), i), i);
+    const Outer t = [&] {
+      if constexpr (ctrlkit::detail::HasMixedKinetic<E>) {
+        return Outer(energies_.kinetic(q, qdo));  // q is a constant here: keep it plain
+      } else {
+        Vector<Outer, dof> qo;
+        for (int i = 0; i < dof; ++i) qo(i) = Outer(Inner(q(i)));
+        return Outer(energies_.kinetic(qo, qdo));
+      }
+    }();
     Matrix<S, dof, dof> M;
     for (int i = 0; i < dof; ++i)
       for (int j = 0; j < dof; ++j) M(i, j) = t.derivative(i).derivative(j);
@@ -105,19 +193,39 @@ class LagrangianSystem {
   /// Coriolis and centrifugal terms h(q, q') = (∂²T/∂q'∂q) q' − ∂T/∂q, `dof` entries.
   template <Scalar S>
   [[nodiscard]] Vector<S, dof> velocity_terms(const Vector<S, dof>& q, const Vector<S, dof>& qd) const {
-    using Inner = ad::Dual<S, 1>;  // the direction s: q(s) = q + s q'
-    using Outer = ad::Dual<Inner, 2 * dof>;
-    Vector<Outer, dof> qo, qdo;
-    for (int i = 0; i < dof; ++i) {
-      Inner qi(q(i));
-      qi.derivative(0) = qd(i);
-      qo(i) = Outer(qi, i);
-      qdo(i) = Outer(Inner(qd(i)), dof + i);
+    if constexpr (ctrlkit::detail::HasMixedKinetic<E>) {
+      using A = ad::Dual<S, 1>;    // the direction s: q(s) = q + s q'
+      using B = ad::Dual<A, dof>;  // ∂/∂q'
+      using C = ad::Dual<S, dof>;  // ∂/∂q
+      Vector<A, dof> qs;
+      Vector<B, dof> qdb;
+      Vector<C, dof> qc;
+      for (int i = 0; i < dof; ++i) {
+        qs(i) = A(q(i));
+        qs(i).derivative(0) = qd(i);
+        qdb(i) = B(A(qd(i)), i);
+        qc(i) = C(q(i), i);
+      }
+      const B mixed = energies_.kinetic(qs, qdb);  // ∂/∂q'_i d/ds T(q + s q', q') = ((∂²T/∂q'∂q) q')_i
+      const C grad = energies_.kinetic(qc, qd);  // ∂T/∂q_i
+      Vector<S, dof> h;
+      for (int i = 0; i < dof; ++i) h(i) = mixed.derivative(i).derivative(0) - grad.derivative(i);
+      return h;
+    } else {
+      using Inner = ad::Dual<S, 1>;  // the direction s: q(s) = q + s q'
+      using Outer = ad::Dual<Inner, 2 * dof>;
+      Vector<Outer, dof> qo, qdo;
+      for (int i = 0; i < dof; ++i) {
+        Inner qi(q(i));
+        qi.derivative(0) = qd(i);
+        qo(i) = Outer(qi, i);
+        qdo(i) = Outer(Inner(qd(i)), dof + i);
+      }
+      const Outer t = energies_.kinetic(qo, qdo);
+      Vector<S, dof> h;
+      for (int i = 0; i < dof; ++i) h(i) = t.derivative(dof + i).derivative(0) - t.derivative(i).value();
+      return h;
     }
-    const Outer t = energies_.kinetic(qo, qdo);
-    Vector<S, dof> h;
-    for (int i = 0; i < dof; ++i) h(i) = t.derivative(dof + i).derivative(0) - t.derivative(i).value();
-    return h;
   }
 
   /// Gravity (potential) forces G(q) = ∂V/∂q, `dof` entries.
@@ -173,21 +281,103 @@ class LagrangianSystem {
 /// \param u inputs (`input_dim`)
 /// \return the accelerations q'' (`dof`).
 /// \throws ctrlkit::invalid_argument if q, q' or u is not finite, or M(q) is not positive definite.
+///
+/// Cost: one `mass_matrix`, one `bias_forces` and one `dof` x `dof` Cholesky factorisation, always
+/// in the value scalar: for a dual or Taylor `S` the derivative parts follow from the same factor
+/// (x_k = M₀⁻¹ (r_k − Σ M_j x_(k−j)), forward-mode differentiation of the solve), never from a
+/// factorisation in AD arithmetic. When `S` is a dual whose q carries no derivative (exactly zero
+/// derivative parts, e.g. q of x + Σ eps_j g_j(x) in `ad::decoupling`), M(q) itself is evaluated in
+/// the value scalar, and so are the bias forces if the model accepts q and q' of different scalar
+/// types (as `Biped5` does).
 template <LagrangianModel Model, Scalar S>
 [[nodiscard]] Vector<S, Model::dof> forward_dynamics(const Model& model, const Vector<S, Model::dof>& q,
                                                      const Vector<S, Model::dof>& qd,
                                                      const Vector<S, Model::input_dim>& u) {
   constexpr const char* func = "ctrlkit::models::forward_dynamics";
+  constexpr int n = Model::dof;
   bool finite = true;
-  for (int i = 0; i < Model::dof; ++i)
+  for (int i = 0; i < n; ++i)
     finite = finite && std::isfinite(ad::scalar_value(q(i))) && std::isfinite(ad::scalar_value(qd(i)));
   for (int i = 0; i < Model::input_dim; ++i) finite = finite && std::isfinite(ad::scalar_value(u(i)));
   CTRLKIT_REQUIRE(finite, func, "q, qd and u must be finite");
-  const Matrix<S, Model::dof, Model::dof> M = model.mass_matrix(q);
-  const Vector<S, Model::dof> rhs = model.input_map().template cast<S>() * u - model.bias_forces(q, qd);
-  const Eigen::LLT<Matrix<S, Model::dof, Model::dof>> llt(M);
-  CTRLKIT_REQUIRE(llt.info() == Eigen::Success, func, "the mass matrix is not positive definite");
-  return llt.solve(rhs);
+  if constexpr (ad::DualNumber<S>) {
+    using T = typename S::value_type;
+    constexpr int N = S::directions;
+    const bool constant_q = ctrlkit::detail::constant_dual(q);
+    const Vector<T, n> qv = q.unaryExpr([](const S& a) { return a.value(); });
+    Vector<S, n> rhs = model.input_map().template cast<S>() * u;
+    if constexpr (requires {
+                    { model.bias_forces(qv, qd) } -> std::convertible_to<Vector<S, n>>;
+                  }) {
+      // The model accepts a plain q with dual q' (mixed scalar types): skip q's zero derivatives.
+      if (constant_q)
+        rhs -= model.bias_forces(qv, qd);
+      else
+        rhs -= model.bias_forces(q, qd);
+    } else {
+      rhs -= model.bias_forces(q, qd);
+    }
+    Matrix<T, n, N + 1> R;  // value and derivative parts of the right-hand side, one per column
+    for (int i = 0; i < n; ++i) {
+      R(i, 0) = rhs(i).value();
+      for (int k = 0; k < N; ++k) R(i, k + 1) = rhs(i).derivative(k);
+    }
+    if (constant_q) {  // M has no derivative part
+      Matrix<T, n, n> L = model.mass_matrix(qv);
+      CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
+                      "the mass matrix is not positive definite");
+      ctrlkit::detail::cholesky_solve_in_place(L, R);
+    } else {
+      const Matrix<S, n, n> M = model.mass_matrix(q);
+      Matrix<T, n, n> L = M.unaryExpr([](const S& a) { return a.value(); });
+      CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
+                      "the mass matrix is not positive definite");
+      Matrix<T, n, 1> x0 = R.col(0);
+      ctrlkit::detail::cholesky_solve_in_place(L, x0);
+      R.col(0) = x0;
+      for (int k = 0; k < N; ++k)
+        for (int i = 0; i < n; ++i)
+          for (int j = 0; j < n; ++j) R(i, k + 1) -= M(i, j).derivative(k) * x0(j);
+      Matrix<T, n, N> D = R.template rightCols<N>();
+      ctrlkit::detail::cholesky_solve_in_place(L, D);
+      R.template rightCols<N>() = D;
+    }
+    Vector<S, n> qdd;
+    for (int i = 0; i < n; ++i) {
+      qdd(i) = S(R(i, 0));
+      for (int k = 0; k < N; ++k) qdd(i).derivative(k) = R(i, k + 1);
+    }
+    return qdd;
+  } else if constexpr (ad::TaylorPolynomial<S>) {
+    using T = typename S::value_type;
+    const Vector<S, n> rhs = model.input_map().template cast<S>() * u - model.bias_forces(q, qd);
+    constexpr int K = S::degree;
+    const Matrix<S, n, n> M = model.mass_matrix(q);
+    Matrix<T, n, n> L = M.unaryExpr([](const S& a) { return T(a[0]); });
+    CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
+                    "the mass matrix is not positive definite");
+    Vector<S, n> qdd;
+    for (int k = 0; k <= K; ++k) {  // M₀ x_k = r_k − Σ_(j=1..k) M_j x_(k−j)
+      Matrix<T, n, 1> r;
+      for (int i = 0; i < n; ++i) {
+        T v = rhs(i)[k];
+        for (int j = 1; j <= k; ++j)
+          for (int l = 0; l < n; ++l) v -= M(i, l)[j] * qdd(l)[k - j];
+        r(i) = v;
+      }
+      ctrlkit::detail::cholesky_solve_in_place(L, r);
+      for (int i = 0; i < n; ++i) qdd(i)[k] = r(i);
+    }
+    return qdd;
+  } else {
+    const Vector<S, n> rhs = model.input_map().template cast<S>() * u - model.bias_forces(q, qd);
+    Matrix<S, n, n> L = model.mass_matrix(q);
+    CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
+                    "the mass matrix is not positive definite");
+    Vector<S, n> qdd = rhs;
+    ctrlkit::detail::cholesky_solve_in_place(L, qdd);
+    return qdd;
+  }
 }
 
 /// Inverse dynamics of any `LagrangianModel`: the generalized input forces
