@@ -28,6 +28,18 @@ const Eigen::MatrixXd& table(Eigen::Index n) {
   return n <= small.rows() ? small : big;
 }
 
+// The first n samples (u, y) of the record, or false (and the benchmark skipped) if it is not available.
+bool record(benchmark::State& state, Eigen::Index n, Eigen::MatrixXd& u, Eigen::MatrixXd& y) {
+  const Eigen::MatrixXd& t = table(n);
+  if (t.rows() < n) {
+    state.SkipWithError("set CTRLKIT_SYS4_EST to the 1e5-row est.csv");
+    return false;
+  }
+  u = t.topLeftCorner(n, 2);
+  y = t.block(0, 2, n, 2);
+  return true;
+}
+
 // Sanity check, so that a broken build cannot report a fast time: sys4's spectral radius is
 // |0.85 + 0.35i| = 0.919; every N here estimates it to better than 0.01.
 void check_model(benchmark::State& state, const id::SubspaceResult& r) {
@@ -36,12 +48,8 @@ void check_model(benchmark::State& state, const id::SubspaceResult& r) {
 
 void BM_Subspace_Identify(benchmark::State& state) {
   const Eigen::Index n = state.range(0);
-  const Eigen::MatrixXd& t = table(n);
-  if (t.rows() < n) {
-    state.SkipWithError("set CTRLKIT_SYS4_EST to the 1e5-row est.csv");
-    return;
-  }
-  const Eigen::MatrixXd u = t.topLeftCorner(n, 2), y = t.block(0, 2, n, 2);
+  Eigen::MatrixXd u, y;
+  if (!record(state, n, u, y)) return;
   id::SubspaceOptions o;
   o.order = 4;
   o.block_rows = 10;
@@ -58,12 +66,8 @@ BENCHMARK(BM_Subspace_Identify)
 // The two-pass streaming path, chunks of 4096 samples: memory independent of N.
 void BM_Subspace_IdentifyStreamed(benchmark::State& state) {
   const Eigen::Index n = state.range(0);
-  const Eigen::MatrixXd& t = table(n);
-  if (t.rows() < n) {
-    state.SkipWithError("set CTRLKIT_SYS4_EST to the 1e5-row est.csv");
-    return;
-  }
-  const Eigen::MatrixXd u = t.topLeftCorner(n, 2), y = t.block(0, 2, n, 2);
+  Eigen::MatrixXd u, y;
+  if (!record(state, n, u, y)) return;
   id::SubspaceOptions o;
   o.order = 4;
   const auto chunks = [&](const id::ChunkSink& sink) {
@@ -79,12 +83,8 @@ BENCHMARK(BM_Subspace_IdentifyStreamed)->Arg(1000)->Arg(10000)->Arg(100000)->Uni
 
 void BM_Subspace_HankelCorrelation(benchmark::State& state) {
   const Eigen::Index n = state.range(0);
-  const Eigen::MatrixXd& t = table(n);
-  if (t.rows() < n) {
-    state.SkipWithError("set CTRLKIT_SYS4_EST");
-    return;
-  }
-  const Eigen::MatrixXd u = t.topLeftCorner(n, 2), y = t.block(0, 2, n, 2);
+  Eigen::MatrixXd u, y;
+  if (!record(state, n, u, y)) return;
   for (auto _ : state) {
     id::HankelCorrelation c(2, 2, 10);
     c.push(u, y);
@@ -95,12 +95,8 @@ BENCHMARK(BM_Subspace_HankelCorrelation)->Arg(1000)->Arg(10000)->Arg(100000)->Un
 
 void BM_Subspace_BaselineQr(benchmark::State& state) {
   const Eigen::Index n = state.range(0);
-  const Eigen::MatrixXd& t = table(n);
-  if (t.rows() < n) {
-    state.SkipWithError("set CTRLKIT_SYS4_EST");
-    return;
-  }
-  const Eigen::MatrixXd u = t.topLeftCorner(n, 2), y = t.block(0, 2, n, 2);
+  Eigen::MatrixXd u, y;
+  if (!record(state, n, u, y)) return;
   for (auto _ : state) benchmark::DoNotOptimize(id::hankel_factor(u, y, 10, id::Factorization::qr));
 }
 BENCHMARK(BM_Subspace_BaselineQr)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);

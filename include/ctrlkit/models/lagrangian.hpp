@@ -50,9 +50,10 @@ template <class S, int N>
   return true;
 }
 
-/// Cholesky factorisation A = L Lᵀ in place (L in the lower triangle, the strict upper triangle is left
-/// as it was), reading only the lower triangle of A. A plain fixed-size column algorithm: at the sizes of
-/// mechanical models several times cheaper than `Eigen::LLT`'s blocked-capable kernel.
+/// Cholesky factorisation A = L Lᵀ in place, reading only the lower triangle of A: the strict lower
+/// triangle receives L's, the diagonal the **reciprocals** 1 / L_ii (so that the solves multiply instead
+/// of divide), the strict upper triangle is left as it was. A plain fixed-size column algorithm: at the
+/// sizes of mechanical models several times cheaper than `Eigen::LLT`'s blocked-capable kernel.
 /// \return false if A is not positive definite (a pivot that is not > 0, e.g. NaN).
 template <class T, int N>
 [[nodiscard]] bool cholesky_factor_in_place(Matrix<T, N, N>& A) {
@@ -62,9 +63,8 @@ template <class T, int N>
     T d = A(j, j);
     for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
     if (!(d > T(0))) return false;
-    const T l = sqrt(d);
-    A(j, j) = l;
-    const T inv = T(1) / l;
+    const T inv = T(1) / sqrt(d);
+    A(j, j) = inv;
     for (int i = j + 1; i < n; ++i) {
       T v = A(i, j);
       for (int k = 0; k < j; ++k) v -= A(i, k) * A(j, k);
@@ -74,8 +74,8 @@ template <class T, int N>
   return true;
 }
 
-/// Solves L Lᵀ X = B in place, with the Cholesky factor L in the lower triangle of `L` (as left by
-/// `cholesky_factor_in_place`), by plain substitution loops over all columns at once. For the small
+/// Solves L Lᵀ X = B in place, with the Cholesky factor in `L` as left by `cholesky_factor_in_place`
+/// (reciprocal diagonal), by plain substitution loops over all columns at once. For the small
 /// fixed sizes of mechanical models this is several times cheaper than Eigen's triangular solves
 /// (blocked with packing for a matrix right-hand side, one call per column otherwise).
 template <class T, int N, class S, int K>
@@ -84,14 +84,12 @@ void cholesky_solve_in_place(const Matrix<T, N, N>& L, Matrix<S, N, K>& B) {
   for (int i = 0; i < n; ++i) {  // L Y = B
     for (int k = 0; k < i; ++k)
       for (int c = 0; c < m; ++c) B(i, c) -= L(i, k) * B(k, c);
-    const T inv = T(1) / L(i, i);
-    for (int c = 0; c < m; ++c) B(i, c) *= inv;
+    for (int c = 0; c < m; ++c) B(i, c) *= L(i, i);
   }
   for (int i = n - 1; i >= 0; --i) {  // Lᵀ X = Y
     for (int k = i + 1; k < n; ++k)
       for (int c = 0; c < m; ++c) B(i, c) -= L(k, i) * B(k, c);
-    const T inv = T(1) / L(i, i);
-    for (int c = 0; c < m; ++c) B(i, c) *= inv;
+    for (int c = 0; c < m; ++c) B(i, c) *= L(i, i);
   }
 }
 }  // namespace ctrlkit::detail

@@ -50,11 +50,7 @@ struct KalmanDecomposition {
 [[nodiscard]] inline KalmanDecomposition kalman_decomposition(const StateSpaceModel& model,
                                                               double rank_tolerance = 1.5e-8) {
   constexpr const char* fn = "ctrlkit::identification::kalman_decomposition";
-  detail::check_model(model, fn);
-  CTRLKIT_REQUIRE(model.A.allFinite() && model.B.allFinite() && model.C.allFinite() && model.D.allFinite(),
-                  fn, "A, B, C, D: contain NaN or Inf");
-  CTRLKIT_REQUIRE(rank_tolerance > 0.0 && rank_tolerance < 1.0, fn,
-                  "rank_tolerance: expected in (0, 1), got ", rank_tolerance);
+  detail::check_realization_input(model, rank_tolerance, fn);
   const Eigen::Index n = model.states();
   CTRLKIT_REQUIRE(n >= 1, fn, "A: expected at least one state, got ", n);
   const Eigen::MatrixXd r = ::ctrlkit::detail::krylov_basis(model.A, model.B, rank_tolerance);

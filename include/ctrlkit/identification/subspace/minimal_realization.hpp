@@ -29,11 +29,7 @@ namespace ctrlkit::identification {
 [[nodiscard]] inline StateSpaceModel minimal_realization(const StateSpaceModel& model,
                                                          double rank_tolerance = 1.5e-8) {
   constexpr const char* fn = "ctrlkit::identification::minimal_realization";
-  detail::check_model(model, fn);
-  CTRLKIT_REQUIRE(model.A.allFinite() && model.B.allFinite() && model.C.allFinite() && model.D.allFinite(),
-                  fn, "A, B, C, D: contain NaN or Inf");
-  CTRLKIT_REQUIRE(rank_tolerance > 0.0 && rank_tolerance < 1.0, fn,
-                  "rank_tolerance: expected in (0, 1), got ", rank_tolerance);
+  detail::check_realization_input(model, rank_tolerance, fn);
   const Eigen::MatrixXd vr = ::ctrlkit::detail::krylov_basis(model.A, model.B, rank_tolerance);
   const Eigen::MatrixXd ar = vr.transpose() * model.A * vr;
   const Eigen::MatrixXd br = vr.transpose() * model.B;

@@ -49,6 +49,16 @@ inline void check_model(const StateSpaceModel& m, const char* fn) {
   CTRLKIT_REQUIRE(m.C.cols() == n, fn, "C: expected ", n, " columns, got ", m.C.cols());
   CTRLKIT_REQUIRE_SIZE(m.D, m.C.rows(), m.B.cols(), fn, "D");
 }
+
+/// `check_model`, finite A, B, C, D and a rank tolerance in (0, 1): the preconditions of the realization
+/// tools.
+inline void check_realization_input(const StateSpaceModel& m, double rank_tolerance, const char* fn) {
+  check_model(m, fn);
+  CTRLKIT_REQUIRE(m.A.allFinite() && m.B.allFinite() && m.C.allFinite() && m.D.allFinite(), fn,
+                  "A, B, C, D: contain NaN or Inf");
+  CTRLKIT_REQUIRE(rank_tolerance > 0.0 && rank_tolerance < 1.0, fn,
+                  "rank_tolerance: expected in (0, 1), got ", rank_tolerance);
+}
 }  // namespace detail
 
 /// Simulates the deterministic part `x_{k+1} = A x_k + B u_k`, `y_k = C x_k + D u_k`.
