@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
 
+#include <benchmarks/fail_on_error_main.hpp>
 #include <ctrlkit/autodiff/dual.hpp>
 #include <ctrlkit/models/biped5.hpp>
 #include <ctrlkit/models/biped5_kinematics.hpp>
@@ -143,4 +144,4 @@ BENCHMARK(BM_LagrangianBiped5_DriftJacobian);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return ctrlkit::bench::run(argc, argv); }

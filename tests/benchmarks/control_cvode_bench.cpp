@@ -18,6 +18,7 @@
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
 
+#include <benchmarks/fail_on_error_main.hpp>
 #include <ctrlkit/control/computed_torque.hpp>
 #include <ctrlkit/control/feedback_linearization.hpp>
 #include <ctrlkit/control/reference.hpp>
@@ -154,4 +155,4 @@ BENCHMARK(BM_Controller_ComputedTorque);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return ctrlkit::bench::run(argc, argv); }

@@ -18,6 +18,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include <benchmarks/fail_on_error_main.hpp>
 #include <ctrlkit/autodiff.hpp>
 #include <ctrlkit/control.hpp>
 #include <ctrlkit/models.hpp>
@@ -146,4 +147,4 @@ BENCHMARK(BM_ClosedForm_FlexibleJoint);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return ctrlkit::bench::run(argc, argv); }

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
+#include <benchmarks/fail_on_error_main.hpp>
 #include <ctrlkit/analysis/lyapunov.hpp>
 
 namespace {
@@ -75,4 +76,4 @@ void BM_Lyapunov_Discrete(benchmark::State& state) {
 BENCHMARK(BM_RealSchur_Decompose)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Lyapunov_Continuous)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Lyapunov_Discrete)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return ctrlkit::bench::run(argc, argv); }

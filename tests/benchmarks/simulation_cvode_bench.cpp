@@ -12,6 +12,7 @@
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
 
+#include <benchmarks/fail_on_error_main.hpp>
 #include <ctrlkit/simulation.hpp>
 
 namespace {
@@ -163,4 +164,4 @@ BENCHMARK_CAPTURE(BM_Cvode_ClosedLoop, bdf_ad_tight_tol, 1e-10, 1e-12)->Unit(ben
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return ctrlkit::bench::run(argc, argv); }

@@ -19,6 +19,7 @@
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
 
+#include <benchmarks/fail_on_error_main.hpp>
 #include <ctrlkit/identification/sindy.hpp>
 #include <ctrlkit/models/lorenz.hpp>
 
@@ -211,4 +212,4 @@ BENCHMARK(BM_Sindy_Rhs)->Unit(benchmark::kNanosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return ctrlkit::bench::run(argc, argv); }

@@ -13,6 +13,7 @@
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
 
+#include <benchmarks/fail_on_error_main.hpp>
 #include <ctrlkit/identification/sindy.hpp>
 #include <ctrlkit/models/lorenz.hpp>
 #include <ctrlkit/simulation.hpp>
@@ -69,4 +70,4 @@ BENCHMARK(BM_SimulateSindy_Lorenz10)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return ctrlkit::bench::run(argc, argv); }

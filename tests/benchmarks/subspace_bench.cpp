@@ -12,6 +12,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <benchmarks/fail_on_error_main.hpp>
 #include <ctrlkit/identification/subspace.hpp>
 
 namespace {
@@ -103,4 +104,4 @@ BENCHMARK(BM_Subspace_BaselineQr)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benc
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return ctrlkit::bench::run(argc, argv); }
