@@ -3,6 +3,7 @@
 // tests/data/biped5_reference.hpp) and against the generic Lagrangian derivation from its energies.
 #include <cmath>
 #include <random>
+#include <type_traits>
 
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
@@ -158,6 +159,39 @@ TEST(Biped5, ClosedFormAgreesWithGenericLagrangianAtRandomStates) {
     EXPECT_TRUE(near_rel(generic.bias_forces(q, qd), closed.bias_forces(q, qd), 1e-12));
     EXPECT_TRUE(near_rel(ctrlkit::models::forward_dynamics(generic, q, qd, tau),
                          ctrlkit::models::forward_dynamics(closed, q, qd, tau), 1e-12));
+  }
+}
+
+// The one-pass D(q) and H + G that forward_dynamics uses, against the generic AD derivation (an
+// independent route), in double and with a plain q and dual q' (as in a Lie-derivative sweep). Both
+// sides are ~1e-15 accurate; 1e-12 as in the test above.
+TEST(Biped5, MassMatrixAndBiasForcesAgreeWithGenericLagrangian) {
+  const Biped5 closed;
+  const LagrangianSystem<Biped5Energies> generic;
+  using D = Dual<double, 2>;
+  auto gen = ctrlkit::testing::rng(13);
+  for (int k = 0; k < 20; ++k) {
+    const Vec5 q = ctrlkit::testing::uniform_vector<5>(gen, -M_PI, M_PI);
+    const Vec5 qd = ctrlkit::testing::uniform_vector<5>(gen, -5, 5);
+    const auto mb = closed.mass_matrix_and_bias_forces(q, qd);
+    EXPECT_TRUE(near_rel(mb.mass_matrix, generic.mass_matrix(q), 1e-12));
+    EXPECT_TRUE(near_rel(mb.bias_forces, generic.bias_forces(q, qd), 1e-12));
+
+    const Vec5 dir0 = ctrlkit::testing::uniform_vector<5>(gen, -1, 1);
+    const Vec5 dir1 = ctrlkit::testing::uniform_vector<5>(gen, -1, 1);
+    Vector<D, 5> qda, qa;
+    for (int i = 0; i < 5; ++i) {
+      qda(i) = D(qd(i));
+      qda(i).derivative(0) = dir0(i), qda(i).derivative(1) = dir1(i);
+      qa(i) = D(q(i));
+    }
+    const auto mixed = closed.mass_matrix_and_bias_forces(q, qda);
+    static_assert(std::is_same_v<decltype(mixed.bias_forces), Vector<D, 5>>);
+    const Vector<D, 5> expected = generic.bias_forces(qa, qda);
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 2; ++j)
+        EXPECT_NEAR(mixed.bias_forces(i).derivative(j), expected(i).derivative(j),
+                    1e-12 * (1 + std::abs(expected(i).derivative(j))));
   }
 }
 

@@ -15,6 +15,14 @@
 
 #include <Eigen/Core>
 
+/// Forces inlining of the dual arithmetic: nested duals (e.g. `Dual<Dual<double, 1>, 5>`) exceed GCC's
+/// inlining limits, and an out-of-line call per `+=` costs more than the arithmetic it does.
+#if defined(__GNUC__)
+#define CTRLKIT_AD_INLINE [[gnu::always_inline]] inline
+#else
+#define CTRLKIT_AD_INLINE inline
+#endif
+
 namespace ctrlkit::ad {
 
 template <class T, int N = 1>
@@ -87,22 +95,22 @@ class Dual {
   /// Compound arithmetic with a dual or a constant; derivatives follow the sum, product and quotient rules.
   ///@{
 
-  constexpr Dual& operator+=(const Dual& b) {
+  CTRLKIT_AD_INLINE constexpr Dual& operator+=(const Dual& b) {
     value_ += b.value_;
     for (int k = 0; k < N; ++k) deriv_[k] += b.deriv_[k];
     return *this;
   }
-  constexpr Dual& operator-=(const Dual& b) {
+  CTRLKIT_AD_INLINE constexpr Dual& operator-=(const Dual& b) {
     value_ -= b.value_;
     for (int k = 0; k < N; ++k) deriv_[k] -= b.deriv_[k];
     return *this;
   }
-  constexpr Dual& operator*=(const Dual& b) {
+  CTRLKIT_AD_INLINE constexpr Dual& operator*=(const Dual& b) {
     for (int k = 0; k < N; ++k) deriv_[k] = deriv_[k] * b.value_ + value_ * b.deriv_[k];
     value_ *= b.value_;
     return *this;
   }
-  constexpr Dual& operator/=(const Dual& b) {
+  CTRLKIT_AD_INLINE constexpr Dual& operator/=(const Dual& b) {
     const T inv = T(1) / b.value_;
     value_ *= inv;
     for (int k = 0; k < N; ++k) deriv_[k] = (deriv_[k] - value_ * b.deriv_[k]) * inv;
@@ -110,8 +118,7 @@ class Dual {
   }
   // A constant deeper than T is applied level by level (never promoted to a full T first).
   template <class C>
-  requires DualConstant<C, T>
-  constexpr Dual& operator+=(const C& c) {
+  requires DualConstant<C, T> CTRLKIT_AD_INLINE constexpr Dual& operator+=(const C& c) {
     if constexpr (std::is_arithmetic_v<C> || std::same_as<C, T>)
       value_ += T(c);
     else
@@ -119,8 +126,7 @@ class Dual {
     return *this;
   }
   template <class C>
-  requires DualConstant<C, T>
-  constexpr Dual& operator-=(const C& c) {
+  requires DualConstant<C, T> CTRLKIT_AD_INLINE constexpr Dual& operator-=(const C& c) {
     if constexpr (std::is_arithmetic_v<C> || std::same_as<C, T>)
       value_ -= T(c);
     else
@@ -128,8 +134,7 @@ class Dual {
     return *this;
   }
   template <class C>
-  requires DualConstant<C, T>
-  constexpr Dual& operator*=(const C& c) {
+  requires DualConstant<C, T> CTRLKIT_AD_INLINE constexpr Dual& operator*=(const C& c) {
     if constexpr (std::is_arithmetic_v<T> || std::same_as<C, T>) {
       const T s(c);
       value_ *= s;
@@ -141,8 +146,7 @@ class Dual {
     return *this;
   }
   template <class C>
-  requires DualConstant<C, T>
-  constexpr Dual& operator/=(const C& c) {
+  requires DualConstant<C, T> CTRLKIT_AD_INLINE constexpr Dual& operator/=(const C& c) {
     if constexpr (std::is_arithmetic_v<C> || std::same_as<C, T>)
       return *this *= T(1) / T(c);
     else
@@ -160,55 +164,59 @@ class Dual {
 /// Arithmetic between duals, and between a dual and a constant (`T` or an arithmetic type).
 ///@{
 template <class T, int N>
-[[nodiscard]] constexpr Dual<T, N> operator+(const Dual<T, N>& a) {
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator+(const Dual<T, N>& a) {
   return a;
 }
 template <class T, int N>
-[[nodiscard]] constexpr Dual<T, N> operator-(const Dual<T, N>& a) {
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator-(const Dual<T, N>& a) {
   return Dual<T, N>(0) -= a;
 }
 
 template <class T, int N>
-[[nodiscard]] constexpr Dual<T, N> operator+(Dual<T, N> a, const Dual<T, N>& b) {
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator+(Dual<T, N> a, const Dual<T, N>& b) {
   return a += b;
 }
 template <class T, int N>
-[[nodiscard]] constexpr Dual<T, N> operator-(Dual<T, N> a, const Dual<T, N>& b) {
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator-(Dual<T, N> a, const Dual<T, N>& b) {
   return a -= b;
 }
 template <class T, int N>
-[[nodiscard]] constexpr Dual<T, N> operator*(Dual<T, N> a, const Dual<T, N>& b) {
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator*(Dual<T, N> a, const Dual<T, N>& b) {
   return a *= b;
 }
 template <class T, int N>
-[[nodiscard]] constexpr Dual<T, N> operator/(Dual<T, N> a, const Dual<T, N>& b) {
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator/(Dual<T, N> a, const Dual<T, N>& b) {
   return a /= b;
 }
 
 template <class T, int N, class C>
 requires DualConstant<C, T>
-[[nodiscard]] constexpr Dual<T, N> operator+(Dual<T, N> a, const C& c) { return a += c; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator+(Dual<T, N> a, const C& c) { return a += c; }
 template <class T, int N, class C>
 requires DualConstant<C, T>
-[[nodiscard]] constexpr Dual<T, N> operator+(const C& c, Dual<T, N> a) { return a += c; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator+(const C& c, Dual<T, N> a) { return a += c; }
 template <class T, int N, class C>
 requires DualConstant<C, T>
-[[nodiscard]] constexpr Dual<T, N> operator-(Dual<T, N> a, const C& c) { return a -= c; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator-(Dual<T, N> a, const C& c) { return a -= c; }
 template <class T, int N, class C>
 requires DualConstant<C, T>
-[[nodiscard]] constexpr Dual<T, N> operator-(const C& c, const Dual<T, N>& a) { return Dual<T, N>(c) -= a; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator-(const C& c, const Dual<T, N>& a) {
+  return Dual<T, N>(c) -= a;
+}
 template <class T, int N, class C>
 requires DualConstant<C, T>
-[[nodiscard]] constexpr Dual<T, N> operator*(Dual<T, N> a, const C& c) { return a *= c; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator*(Dual<T, N> a, const C& c) { return a *= c; }
 template <class T, int N, class C>
 requires DualConstant<C, T>
-[[nodiscard]] constexpr Dual<T, N> operator*(const C& c, Dual<T, N> a) { return a *= c; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator*(const C& c, Dual<T, N> a) { return a *= c; }
 template <class T, int N, class C>
 requires DualConstant<C, T>
-[[nodiscard]] constexpr Dual<T, N> operator/(Dual<T, N> a, const C& c) { return a /= c; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator/(Dual<T, N> a, const C& c) { return a /= c; }
 template <class T, int N, class C>
 requires DualConstant<C, T>
-[[nodiscard]] constexpr Dual<T, N> operator/(const C& c, const Dual<T, N>& a) { return Dual<T, N>(c) /= a; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Dual<T, N> operator/(const C& c, const Dual<T, N>& a) {
+  return Dual<T, N>(c) /= a;
+}
 
 ///@}
 

@@ -86,15 +86,15 @@ class Taylor {
 
   /// Compound arithmetic with a Taylor polynomial or a constant (`T` or an arithmetic type), modulo t^(K+1).
   ///@{
-  constexpr Taylor& operator+=(const Taylor& b) {
+  CTRLKIT_AD_INLINE constexpr Taylor& operator+=(const Taylor& b) {
     for (int k = 0; k <= K; ++k) c_[k] += b.c_[k];
     return *this;
   }
-  constexpr Taylor& operator-=(const Taylor& b) {
+  CTRLKIT_AD_INLINE constexpr Taylor& operator-=(const Taylor& b) {
     for (int k = 0; k <= K; ++k) c_[k] -= b.c_[k];
     return *this;
   }
-  constexpr Taylor& operator*=(const Taylor& b) {
+  CTRLKIT_AD_INLINE constexpr Taylor& operator*=(const Taylor& b) {
     // Descending k: c_k only reads a_j with j <= k, which are still the old values.
     for (int k = K; k >= 0; --k) {
       T s = c_[k] * b.c_[0];
@@ -103,7 +103,7 @@ class Taylor {
     }
     return *this;
   }
-  constexpr Taylor& operator/=(const Taylor& b) {
+  CTRLKIT_AD_INLINE constexpr Taylor& operator/=(const Taylor& b) {
     // c = a / b  <=>  c b = a:  c_k = (a_k - sum_{j<k} c_j b_{k-j}) / b_0.
     const T inv = T(1) / b.c_[0];
     for (int k = 0; k <= K; ++k) {
@@ -114,27 +114,25 @@ class Taylor {
     return *this;
   }
   template <class C>
-  requires TaylorConstant<C, T>
-  constexpr Taylor& operator+=(const C& a) {
+  requires TaylorConstant<C, T> CTRLKIT_AD_INLINE constexpr Taylor& operator+=(const C& a) {
     c_[0] += T(a);
     return *this;
   }
   template <class C>
-  requires TaylorConstant<C, T>
-  constexpr Taylor& operator-=(const C& a) {
+  requires TaylorConstant<C, T> CTRLKIT_AD_INLINE constexpr Taylor& operator-=(const C& a) {
     c_[0] -= T(a);
     return *this;
   }
   template <class C>
-  requires TaylorConstant<C, T>
-  constexpr Taylor& operator*=(const C& a) {
+  requires TaylorConstant<C, T> CTRLKIT_AD_INLINE constexpr Taylor& operator*=(const C& a) {
     const T s(a);
     for (auto& c : c_) c *= s;
     return *this;
   }
   template <class C>
-  requires TaylorConstant<C, T>
-  constexpr Taylor& operator/=(const C& a) { return *this *= T(T(1) / T(a)); }
+  requires TaylorConstant<C, T> CTRLKIT_AD_INLINE constexpr Taylor& operator/=(const C& a) {
+    return *this *= T(T(1) / T(a));
+  }
 
  private:
   std::array<T, K + 1> c_;
@@ -145,56 +143,70 @@ class Taylor {
 /// Arithmetic between Taylor polynomials, and with a constant (`T` or an arithmetic type).
 ///@{
 template <class T, int K>
-[[nodiscard]] constexpr Taylor<T, K> operator+(const Taylor<T, K>& a) {
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator+(const Taylor<T, K>& a) {
   return a;
 }
 template <class T, int K>
-[[nodiscard]] constexpr Taylor<T, K> operator-(const Taylor<T, K>& a) {
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator-(const Taylor<T, K>& a) {
   Taylor<T, K> r;
   for (int k = 0; k <= K; ++k) r[k] = -a[k];
   return r;
 }
 template <class T, int K>
-[[nodiscard]] constexpr Taylor<T, K> operator+(Taylor<T, K> a, const Taylor<T, K>& b) {
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator+(Taylor<T, K> a, const Taylor<T, K>& b) {
   return a += b;
 }
 template <class T, int K>
-[[nodiscard]] constexpr Taylor<T, K> operator-(Taylor<T, K> a, const Taylor<T, K>& b) {
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator-(Taylor<T, K> a, const Taylor<T, K>& b) {
   return a -= b;
 }
 template <class T, int K>
-[[nodiscard]] constexpr Taylor<T, K> operator*(Taylor<T, K> a, const Taylor<T, K>& b) {
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator*(Taylor<T, K> a, const Taylor<T, K>& b) {
   return a *= b;
 }
 template <class T, int K>
-[[nodiscard]] constexpr Taylor<T, K> operator/(Taylor<T, K> a, const Taylor<T, K>& b) {
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator/(Taylor<T, K> a, const Taylor<T, K>& b) {
   return a /= b;
 }
 
 template <class T, int K, class C>
 requires TaylorConstant<C, T>
-[[nodiscard]] constexpr Taylor<T, K> operator+(Taylor<T, K> a, const C& c) { return a += c; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator+(Taylor<T, K> a, const C& c) {
+  return a += c;
+}
 template <class T, int K, class C>
 requires TaylorConstant<C, T>
-[[nodiscard]] constexpr Taylor<T, K> operator+(const C& c, Taylor<T, K> a) { return a += c; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator+(const C& c, Taylor<T, K> a) {
+  return a += c;
+}
 template <class T, int K, class C>
 requires TaylorConstant<C, T>
-[[nodiscard]] constexpr Taylor<T, K> operator-(Taylor<T, K> a, const C& c) { return a -= c; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator-(Taylor<T, K> a, const C& c) {
+  return a -= c;
+}
 template <class T, int K, class C>
 requires TaylorConstant<C, T>
-[[nodiscard]] constexpr Taylor<T, K> operator-(const C& c, const Taylor<T, K>& a) { return -a + c; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator-(const C& c, const Taylor<T, K>& a) {
+  return -a + c;
+}
 template <class T, int K, class C>
 requires TaylorConstant<C, T>
-[[nodiscard]] constexpr Taylor<T, K> operator*(Taylor<T, K> a, const C& c) { return a *= c; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator*(Taylor<T, K> a, const C& c) {
+  return a *= c;
+}
 template <class T, int K, class C>
 requires TaylorConstant<C, T>
-[[nodiscard]] constexpr Taylor<T, K> operator*(const C& c, Taylor<T, K> a) { return a *= c; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator*(const C& c, Taylor<T, K> a) {
+  return a *= c;
+}
 template <class T, int K, class C>
 requires TaylorConstant<C, T>
-[[nodiscard]] constexpr Taylor<T, K> operator/(Taylor<T, K> a, const C& c) { return a /= c; }
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator/(Taylor<T, K> a, const C& c) {
+  return a /= c;
+}
 template <class T, int K, class C>
 requires TaylorConstant<C, T>
-[[nodiscard]] constexpr Taylor<T, K> operator/(const C& c, const Taylor<T, K>& a) {
+[[nodiscard]] CTRLKIT_AD_INLINE constexpr Taylor<T, K> operator/(const C& c, const Taylor<T, K>& a) {
   return Taylor<T, K>(c) /= a;
 }
 

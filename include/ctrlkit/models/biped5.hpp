@@ -152,17 +152,16 @@ class Biped5 {
   template <Scalar Q, Scalar V>
   [[nodiscard]] Vector<decltype(std::declval<Q>() * std::declval<V>()), dof> bias_forces(
       const Vector<Q, dof>& q, const Vector<V, dof>& qd) const {
-    using R = decltype(std::declval<Q>() * std::declval<V>());
+    return bias_forces_from(ctrlkit::detail::Biped5Trig<Q>(q), qd);
+  }
+
+  /// D(q) and H(q, q') + G(q) from one evaluation of the trigonometric terms, for `forward_dynamics`
+  /// (the sines and cosines are most of the cost of each). Scalar types as in `bias_forces`.
+  template <Scalar Q, Scalar V>
+  [[nodiscard]] MassMatrixAndBias<Q, decltype(std::declval<Q>() * std::declval<V>()), dof>
+  mass_matrix_and_bias_forces(const Vector<Q, dof>& q, const Vector<V, dof>& qd) const {
     const ctrlkit::detail::Biped5Trig<Q> t(q);
-    const Matrix<Q, dof, dof> H = velocity_coefficients_from(t);
-    const Vector<Q, dof> G = gravity_from(t);
-    Vector<R, dof> b;
-    for (int i = 0; i < dof; ++i) {
-      R bi(G(i));
-      for (int j = 0; j < dof; ++j) bi += H(i, j) * (qd(j) * qd(j));
-      b(i) = bi;
-    }
-    return b;
+    return {mass_matrix_from(t), bias_forces_from(t, qd)};
   }
 
   /// The input map: the identity (each torque acts on its own coordinate).
@@ -207,6 +206,21 @@ class Biped5 {
                                      const Vector<S, dof>& qd) const {
     const Vector<S, dof> w = qd.cwiseProduct(qd);
     return velocity_coefficients_from(t) * w;
+  }
+
+  template <class Q, class V>
+  Vector<decltype(std::declval<Q>() * std::declval<V>()), dof> bias_forces_from(
+      const ctrlkit::detail::Biped5Trig<Q>& t, const Vector<V, dof>& qd) const {
+    using R = decltype(std::declval<Q>() * std::declval<V>());
+    const Matrix<Q, dof, dof> H = velocity_coefficients_from(t);
+    const Vector<Q, dof> G = gravity_from(t);
+    Vector<R, dof> b;
+    for (int i = 0; i < dof; ++i) {
+      R bi(G(i));
+      for (int j = 0; j < dof; ++j) bi += H(i, j) * (qd(j) * qd(j));
+      b(i) = bi;
+    }
+    return b;
   }
 
   template <class S>

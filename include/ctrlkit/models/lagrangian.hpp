@@ -92,6 +92,18 @@ void cholesky_solve_in_place(const Matrix<T, N, N>& L, Matrix<S, N, K>& B) {
     for (int c = 0; c < m; ++c) B(i, c) *= L(i, i);
   }
 }
+
+/// M(q) and bias(q, q') of `model`, by its `mass_matrix_and_bias_forces` if it has one, else by the
+/// two members. q and q' may differ in scalar type only if the model accepts that.
+template <class Model, class Q, class V, int N>
+[[nodiscard]] auto mass_matrix_and_bias(const Model& model, const Vector<Q, N>& q, const Vector<V, N>& qd) {
+  if constexpr (requires { model.mass_matrix_and_bias_forces(q, qd); }) {
+    return model.mass_matrix_and_bias_forces(q, qd);
+  } else {
+    using B = typename decltype(model.bias_forces(q, qd))::Scalar;
+    return models::MassMatrixAndBias<Q, B, N>{model.mass_matrix(q), model.bias_forces(q, qd)};
+  }
+}
 }  // namespace ctrlkit::detail
 
 namespace ctrlkit::models {
@@ -280,7 +292,8 @@ class LagrangianSystem {
 /// \return the accelerations q'' (`dof`).
 /// \throws ctrlkit::invalid_argument if q, q' or u is not finite, or M(q) is not positive definite.
 ///
-/// Cost: one `mass_matrix`, one `bias_forces` and one `dof` x `dof` Cholesky factorisation, always
+/// Cost: one `mass_matrix`, one `bias_forces` (or one `mass_matrix_and_bias_forces` if the model has
+/// it, see `MassMatrixAndBias`) and one `dof` x `dof` Cholesky factorisation, always
 /// in the value scalar: for a dual or Taylor `S` the derivative parts follow from the same factor
 /// (x_k = M₀⁻¹ (r_k − Σ M_j x_(k−j)), forward-mode differentiation of the solve), never from a
 /// factorisation in AD arithmetic. When `S` is a dual whose q carries no derivative (exactly zero
@@ -304,29 +317,35 @@ template <LagrangianModel Model, Scalar S>
     const bool constant_q = ctrlkit::detail::constant_dual(q);
     const Vector<T, n> qv = q.unaryExpr([](const S& a) { return a.value(); });
     Vector<S, n> rhs = model.input_map().template cast<S>() * u;
-    if constexpr (requires {
-                    { model.bias_forces(qv, qd) } -> std::convertible_to<Vector<S, n>>;
-                  }) {
-      // The model accepts a plain q with dual q' (mixed scalar types): skip q's zero derivatives.
-      if (constant_q)
-        rhs -= model.bias_forces(qv, qd);
-      else
-        rhs -= model.bias_forces(q, qd);
-    } else {
-      rhs -= model.bias_forces(q, qd);
-    }
     Matrix<T, n, N + 1> R;  // value and derivative parts of the right-hand side, one per column
-    for (int i = 0; i < n; ++i) {
-      R(i, 0) = rhs(i).value();
-      for (int k = 0; k < N; ++k) R(i, k + 1) = rhs(i).derivative(k);
-    }
+    const auto split_rhs = [&] {
+      for (int i = 0; i < n; ++i) {
+        R(i, 0) = rhs(i).value();
+        for (int k = 0; k < N; ++k) R(i, k + 1) = rhs(i).derivative(k);
+      }
+    };
     if (constant_q) {  // M has no derivative part
-      Matrix<T, n, n> L = model.mass_matrix(qv);
+      Matrix<T, n, n> L;
+      if constexpr (requires {
+                      { model.bias_forces(qv, qd) } -> std::convertible_to<Vector<S, n>>;
+                    }) {
+        // The model accepts a plain q with dual q' (mixed scalar types): skip q's zero derivatives.
+        const auto mb = ctrlkit::detail::mass_matrix_and_bias(model, qv, qd);
+        rhs -= mb.bias_forces;
+        L = mb.mass_matrix;
+      } else {
+        rhs -= model.bias_forces(q, qd);
+        L = model.mass_matrix(qv);
+      }
+      split_rhs();
       CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
                       "the mass matrix is not positive definite");
       ctrlkit::detail::cholesky_solve_in_place(L, R);
     } else {
-      const Matrix<S, n, n> M = model.mass_matrix(q);
+      const auto mb = ctrlkit::detail::mass_matrix_and_bias(model, q, qd);
+      rhs -= mb.bias_forces;
+      split_rhs();
+      const Matrix<S, n, n>& M = mb.mass_matrix;
       Matrix<T, n, n> L = M.unaryExpr([](const S& a) { return a.value(); });
       CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
                       "the mass matrix is not positive definite");
@@ -348,9 +367,10 @@ template <LagrangianModel Model, Scalar S>
     return qdd;
   } else if constexpr (ad::TaylorPolynomial<S>) {
     using T = typename S::value_type;
-    const Vector<S, n> rhs = model.input_map().template cast<S>() * u - model.bias_forces(q, qd);
+    const auto mb = ctrlkit::detail::mass_matrix_and_bias(model, q, qd);
+    const Vector<S, n> rhs = model.input_map().template cast<S>() * u - mb.bias_forces;
     constexpr int K = S::degree;
-    const Matrix<S, n, n> M = model.mass_matrix(q);
+    const Matrix<S, n, n>& M = mb.mass_matrix;
     Matrix<T, n, n> L = M.unaryExpr([](const S& a) { return T(a[0]); });
     CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
                     "the mass matrix is not positive definite");
@@ -368,8 +388,9 @@ template <LagrangianModel Model, Scalar S>
     }
     return qdd;
   } else {
-    const Vector<S, n> rhs = model.input_map().template cast<S>() * u - model.bias_forces(q, qd);
-    Matrix<S, n, n> L = model.mass_matrix(q);
+    auto mb = ctrlkit::detail::mass_matrix_and_bias(model, q, qd);
+    const Vector<S, n> rhs = model.input_map().template cast<S>() * u - mb.bias_forces;
+    Matrix<S, n, n>& L = mb.mass_matrix;
     CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
                     "the mass matrix is not positive definite");
     Vector<S, n> qdd = rhs;
