@@ -49,6 +49,7 @@ void check_model(benchmark::State& state, const id::SubspaceResult& r) {
 
 void BM_Subspace_Identify(benchmark::State& state) {
   const Eigen::Index n = state.range(0);
+  state.SetComplexityN(n);  // also for a skipped run: the complexity fit needs N of every run
   Eigen::MatrixXd u, y;
   if (!record(state, n, u, y)) return;
   id::SubspaceOptions o;
@@ -56,7 +57,6 @@ void BM_Subspace_Identify(benchmark::State& state) {
   o.block_rows = 10;
   o.method = static_cast<id::SubspaceMethod>(state.range(1));
   for (auto _ : state) benchmark::DoNotOptimize(id::identify_subspace(u, y, o));
-  state.SetComplexityN(n);
   check_model(state, id::identify_subspace(u, y, o));
 }
 BENCHMARK(BM_Subspace_Identify)
