@@ -118,6 +118,9 @@ class CvodeIntegrator {
     const auto n = static_cast<sunindextype>(n_);
     ctx_ = detail::make_sun_context();
     y_ = detail::checked(detail::NVectorHandle(N_VNew_Serial(n, ctx_.get())), "N_VNew_Serial");
+    // Fused vector operations (CVODE clones every work vector from y_): the Nordsieck updates and the
+    // interpolation become one loop each instead of q + 1 calls, a large share of a step for small n.
+    detail::check_flag(N_VEnableFusedOps_Serial(y_.get(), SUNTRUE), "N_VEnableFusedOps_Serial");
     load(x0);
     mem_ = detail::checked(
         detail::CvodeMemoryHandle(CVodeCreate(options.method == Method::bdf ? CV_BDF : CV_ADAMS, ctx_.get())),
