@@ -321,6 +321,31 @@ TEST(CvodeIntegrator, ReinitRestartsAndAccumulatesStatistics) {
   EXPECT_TRUE(ctrlkit::testing::near(cv.state(), Eigen::Vector2d((f.A * 2.0).exp() * x0), 1e-8));
 }
 
+TEST(CvodeIntegrator, InterpolateInsideLastStepMatchesAnalytic) {
+  // Damped oscillator x' = A x, x(t) = e^(A t) x0; outputs interpolated inside each internal step.
+  const LinearRhs<2> f{(Matrix<double, 2, 2>() << 0.0, 1.0, -4.0, -0.4).finished()};
+  const Eigen::Vector2d x0(1.0, 0.0);
+  ctrlkit::simulation::CvodeIntegrator<2, LinearRhs<2>> cv(f, 0.0, x0, tight());
+  EXPECT_THROW((void)cv.interpolate(0.5), ctrlkit::invalid_argument);  // no step taken yet
+  double t_prev = 0.0;
+  int outputs = 0;
+  while (cv.time() < 2.0) {
+    ASSERT_GE(cv.advance(2.0, 2.0, true), 0);
+    for (const double s : {0.25, 0.5, 0.75}) {
+      const double t = t_prev + s * (cv.time() - t_prev);
+      // Global error of a rtol 1e-10 / atol 1e-12 run, as in the other tests of this file.
+      EXPECT_TRUE(ctrlkit::testing::near(cv.interpolate(t), Eigen::Vector2d((f.A * t).exp() * x0), 1e-8))
+          << "t = " << t;
+      ++outputs;
+    }
+    EXPECT_EQ(cv.interpolate(cv.time()), cv.state());
+    t_prev = cv.time();
+  }
+  EXPECT_EQ(cv.time(), 2.0);
+  EXPECT_GT(outputs, 30);
+  EXPECT_THROW((void)cv.interpolate(2.5), ctrlkit::invalid_argument);  // beyond the last step
+}
+
 TEST(Integrate, RejectsBadArguments) {
   const auto f = [](double, const auto& x) { return (-1.0 * x).eval(); };
   const Vector<double, 1> x0(1.0);

@@ -107,6 +107,34 @@ TEST(SimulateSindy, IdentifiedLorenzTracksTruthOverShortHorizon) {
   EXPECT_LT(err, 0.5);
 }
 
+TEST(SimulateSindy, DenseOutputMatchesOutputByOutputIntegration) {
+  // simulate_sindy steps with CV_ONE_STEP and interpolates the outputs inside each step; integrate()
+  // calls CVode once per output (CV_NORMAL). Both take the same steps and interpolate the same
+  // polynomial, so they agree to rounding, for both methods and a grid finer and coarser than the steps.
+  const sindy::SindyModel model(lorenz_library(), ctrlkit::models::Lorenz{}.polynomial_coefficients(), 3);
+  const auto f = [&model](double, const auto& x) {
+    using S = typename std::remove_cvref_t<decltype(x)>::Scalar;
+    return model.rhs<S>(x);
+  };
+  const VectorXd x0 = Vector<double, 3>(-8.0, 8.0, 27.0);
+  for (const ctrlkit::simulation::Method method :
+       {ctrlkit::simulation::Method::bdf, ctrlkit::simulation::Method::adams}) {
+    for (const int count : {11, 2001}) {
+      SindySimulationOptions o = tight();
+      o.integrator.method = method;
+      const std::vector<double> grid = time_grid(0.0, 2.0, count);
+      const auto r = simulate_sindy(model, x0, grid, o);
+      const auto ref = integrate(f, x0, grid, o.integrator);
+      ASSERT_TRUE(r.ok() && ref.ok()) << r.message << ref.message;
+      ASSERT_EQ(r.x.size(), grid.size());
+      EXPECT_EQ(r.t, grid);
+      EXPECT_EQ(r.stats.steps, ref.stats.steps);
+      for (std::size_t k = 0; k < grid.size(); ++k)
+        EXPECT_TRUE(ctrlkit::testing::near_rel(r.x[k], ref.x[k], 1e-12)) << "t = " << grid[k];
+    }
+  }
+}
+
 sindy::SindyModel square_model() {  // x' = x^2
   Eigen::MatrixXd xi(3, 1);
   xi << 0.0, 0.0, 1.0;

@@ -195,6 +195,18 @@ class CvodeIntegrator {
     return flag;
   }
 
+  /// The state at `t` inside the last internal step, `[time() - h_last, time()]`, from CVODE's
+  /// interpolating polynomial (`CVodeGetDky`); `time()` and `state()` are unchanged. With
+  /// `advance(tf, tf, true)` this gives dense output without one `CVode` call per output time.
+  /// \throws ctrlkit::invalid_argument if `t` is outside the last step (or no step was taken).
+  [[nodiscard]] Vector<double, N> interpolate(double t) {
+    if (!dky_) dky_ = detail::checked(detail::NVectorHandle(N_VClone(y_.get())), "N_VClone");
+    const int flag = CVodeGetDky(mem_.get(), t, 0, dky_.get());
+    CTRLKIT_REQUIRE(flag == CV_SUCCESS, "ctrlkit::simulation::CvodeIntegrator::interpolate", "t = ", t,
+                    " is outside the last internal step (ending at time() = ", t_, ")");
+    return Eigen::Map<const Vector<double, N>>(N_VGetArrayPointer(dky_.get()), n_);
+  }
+
   /// Restarts the integration at `(t0, x0)` (keeps options and solvers; adds the statistics so far
   /// to the running totals).
   void reinit(double t0, const Vector<double, N>& x0) {
@@ -320,6 +332,7 @@ class CvodeIntegrator {
   // Declaration order = reverse destruction order: CVODE memory goes first, the context last.
   detail::SunContextHandle ctx_;
   detail::NVectorHandle y_;
+  detail::NVectorHandle dky_;  // interpolate()'s output, made on first use
   detail::SunMatrixHandle A_;
   detail::SunLinearSolverHandle ls_;
   detail::SunNonlinearSolverHandle nls_;
@@ -327,6 +340,10 @@ class CvodeIntegrator {
 };
 
 namespace detail {
+
+/// CVODE's flag for "max_steps internal steps without reaching the output time", for loops that drive
+/// CVODE step by step and enforce `Options::max_steps` themselves.
+inline constexpr int cvode_too_much_work = CV_TOO_MUCH_WORK;
 
 /// A hint for each CVODE failure a user can act on.
 [[nodiscard]] inline const char* cvode_hint(int flag) noexcept {

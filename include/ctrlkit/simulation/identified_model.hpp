@@ -12,6 +12,7 @@
 #include <span>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -67,7 +68,9 @@ inline void validate_sindy_simulation(const SindyModel& model, const Vector<doub
   validate_grid(grid, func);
 }
 
-// Integrates `rhs` from grid[0] output time by output time, checking each sample for a blow-up.
+// Integrates `rhs` from grid[0] with CVODE's own steps (CV_ONE_STEP), interpolating every output time
+// inside each step (one CVode call per internal step, not per output), and checks each sample for a
+// blow-up. The samples are those CV_NORMAL would return output by output.
 template <class F>
 SindyTrajectory integrate_checked(const F& rhs, const Vector<double, dynamic>& x0,
                                   std::span<const double> grid, const SindySimulationOptions& options,
@@ -80,33 +83,58 @@ SindyTrajectory integrate_checked(const F& rhs, const Vector<double, dynamic>& x
   r.t.push_back(grid[0]);
   r.x.push_back(x0);
   r.t_reached = grid[0];
-  for (std::size_t k = 1; k < grid.size(); ++k) {
-    const int flag = cv.advance(grid[k], grid.back());
-    r.cvode_flag = flag;
-    const Vector<double, dynamic>& x = cv.state();
+  const double tf = grid.back();
+  // Records the sample (t, x); false when it ends the simulation (non-finite or beyond the bound).
+  const auto record = [&](double t, Vector<double, dynamic>&& x) {
     if (!x.allFinite()) {  // keep only finite samples; t_reached stays at the last finite one
       r.status = Status::integration_failure;
       r.stop = SindyStop::non_finite;
       r.message = ::ctrlkit::detail::concat(
           func, ": the identified model's state became non-finite after t = ", r.t_reached, " (it blows up)");
-      break;
+      return false;
     }
-    r.t.push_back(cv.time());
-    r.x.push_back(x);
-    r.t_reached = cv.time();
-    if (flag < 0) {
-      record_failure(r, cv, flag, func);
-      r.stop = SindyStop::integrator;
-      break;
-    }
-    if (const double m = x.cwiseAbs().maxCoeff(); m > options.state_bound) {
+    const double m = x.cwiseAbs().maxCoeff();
+    r.t.push_back(t);
+    r.x.push_back(std::move(x));
+    r.t_reached = t;
+    if (m > options.state_bound) {
       r.status = Status::integration_failure;
       r.stop = SindyStop::bound_exceeded;
       r.message =
           ::ctrlkit::detail::concat(func, ": max |x_i| = ", m, " exceeds state_bound = ", options.state_bound,
-                                    " at t = ", cv.time(), " (the identified model blows up)");
+                                    " at t = ", t, " (the identified model blows up)");
+      return false;
+    }
+    return true;
+  };
+  std::size_t k = 1;
+  long steps_since_output = 0;  // CV_NORMAL's limit of max_steps internal steps per output interval
+  while (k < grid.size()) {
+    // One internal step; the output time matters to CVODE only for its first-step estimate, as in
+    // CV_NORMAL mode.
+    const int flag = steps_since_output++ < options.integrator.max_steps
+                         ? cv.advance(grid[k], tf, /*one_step=*/true)
+                         : cvode_too_much_work;
+    r.cvode_flag = flag;
+    if (flag < 0) {  // the state where CVODE stopped is the last sample (unless it is not finite)
+      if (cv.state().allFinite()) {
+        if (cv.time() > r.t.back()) {  // else it is the sample just recorded
+          r.t.push_back(cv.time());
+          r.x.push_back(cv.state());
+        }
+        record_failure(r, cv, flag, func);
+        r.stop = SindyStop::integrator;
+      } else {
+        record(cv.time(), Vector<double, dynamic>(cv.state()));
+      }
       break;
     }
+    if (grid[k] <= cv.time()) steps_since_output = 0;
+    bool go_on = true;
+    for (; go_on && k < grid.size() && grid[k] <= cv.time(); ++k)
+      go_on = record(grid[k],
+                     grid[k] == cv.time() ? Vector<double, dynamic>(cv.state()) : cv.interpolate(grid[k]));
+    if (!go_on) break;
   }
   r.stats = cv.statistics();
   return r;
