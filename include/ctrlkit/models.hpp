@@ -8,6 +8,7 @@
 #include <ctrlkit/models/atan_system.hpp>
 #include <ctrlkit/models/flexible_joint.hpp>
 #include <ctrlkit/models/lagrangian.hpp>
+#include <ctrlkit/models/mass_matrix_and_bias.hpp>
 #include <ctrlkit/models/first_order.hpp>
 #include <ctrlkit/models/biped5.hpp>
 #include <ctrlkit/models/biped5_kinematics.hpp>

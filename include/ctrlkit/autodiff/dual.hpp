@@ -23,6 +23,14 @@
 #define CTRLKIT_AD_INLINE inline
 #endif
 
+/// Asks GCC to unroll the fixed-size loops over derivative components, so that they vectorise across
+/// components (left rolled, the loops over nested duals stay scalar).
+#if defined(__GNUC__) && !defined(__clang__)
+#define CTRLKIT_AD_UNROLL _Pragma("GCC unroll 16")
+#else
+#define CTRLKIT_AD_UNROLL
+#endif
+
 namespace ctrlkit::ad {
 
 template <class T, int N = 1>
@@ -97,15 +105,18 @@ class Dual {
 
   CTRLKIT_AD_INLINE constexpr Dual& operator+=(const Dual& b) {
     value_ += b.value_;
+    CTRLKIT_AD_UNROLL
     for (int k = 0; k < N; ++k) deriv_[k] += b.deriv_[k];
     return *this;
   }
   CTRLKIT_AD_INLINE constexpr Dual& operator-=(const Dual& b) {
     value_ -= b.value_;
+    CTRLKIT_AD_UNROLL
     for (int k = 0; k < N; ++k) deriv_[k] -= b.deriv_[k];
     return *this;
   }
   CTRLKIT_AD_INLINE constexpr Dual& operator*=(const Dual& b) {
+    CTRLKIT_AD_UNROLL
     for (int k = 0; k < N; ++k) deriv_[k] = deriv_[k] * b.value_ + value_ * b.deriv_[k];
     value_ *= b.value_;
     return *this;
@@ -113,6 +124,7 @@ class Dual {
   CTRLKIT_AD_INLINE constexpr Dual& operator/=(const Dual& b) {
     const T inv = T(1) / b.value_;
     value_ *= inv;
+    CTRLKIT_AD_UNROLL
     for (int k = 0; k < N; ++k) deriv_[k] = (deriv_[k] - value_ * b.deriv_[k]) * inv;
     return *this;
   }
@@ -138,9 +150,11 @@ class Dual {
     if constexpr (std::is_arithmetic_v<T> || std::same_as<C, T>) {
       const T s(c);
       value_ *= s;
+      CTRLKIT_AD_UNROLL
       for (auto& d : deriv_) d *= s;
     } else {
       value_ *= c;
+      CTRLKIT_AD_UNROLL
       for (auto& d : deriv_) d *= c;
     }
     return *this;

@@ -14,6 +14,7 @@
 #include <ctrlkit/core/types.hpp>
 #include <ctrlkit/models/concepts.hpp>
 #include <ctrlkit/models/detail/biped5_trig.hpp>
+#include <ctrlkit/models/mass_matrix_and_bias.hpp>
 
 namespace ctrlkit::models {
 

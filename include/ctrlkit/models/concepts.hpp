@@ -57,14 +57,3 @@ concept LagrangianModel = requires {
 &&LagrangianModelFor<M, double>&& LagrangianModelFor<M, ad::Dual<double>>;
 
 }  // namespace ctrlkit
-
-namespace ctrlkit::models {
-/// The mass matrix and the bias forces of a mechanical model at one state. A `LagrangianModel` may
-/// provide `mass_matrix_and_bias_forces(q, qd)` returning this when it can evaluate both for less than
-/// the two members separately (`forward_dynamics` then uses it); `Biped5` does.
-template <class SM, class SB, int N>
-struct MassMatrixAndBias {
-  Matrix<SM, N, N> mass_matrix;  ///< M(q)
-  Vector<SB, N> bias_forces;     ///< h(q, q') + G(q) − Q(q, q')
-};
-}  // namespace ctrlkit::models

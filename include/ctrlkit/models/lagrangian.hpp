@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/autodiff/dual.hpp>
+#include <ctrlkit/autodiff/hessian_dual.hpp>
 #include <ctrlkit/autodiff/taylor.hpp>
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/concepts.hpp>
@@ -22,6 +23,7 @@
 #include <ctrlkit/core/types.hpp>
 #include <ctrlkit/models/concepts.hpp>
 #include <ctrlkit/models/detail/lagrangian_traits.hpp>
+#include <ctrlkit/models/mass_matrix_and_bias.hpp>
 
 namespace ctrlkit::detail {
 /// True if every component of x (value and derivatives, at every nesting level) is exactly zero;
@@ -104,6 +106,22 @@ template <class Model, class Q, class V, int N>
     return models::MassMatrixAndBias<Q, B, N>{model.mass_matrix(q), model.bias_forces(q, qd)};
   }
 }
+
+/// M(q) in the value scalar and the bias forces, for a dual q that carries no derivative
+/// (`constant_dual(q)`): q stays plain for the bias forces too if the model accepts q and q' of
+/// different scalar types.
+template <class Model, class S, int N>
+[[nodiscard]] auto mass_matrix_and_bias_at_constant_q(const Model& model, const Vector<S, N>& q,
+                                                      const Vector<S, N>& qd) {
+  using T = typename S::value_type;
+  const Vector<T, N> qv = q.unaryExpr([](const S& a) { return a.value(); });
+  if constexpr (requires {
+                  { model.bias_forces(qv, qd) } -> std::convertible_to<Vector<S, N>>;
+                })
+    return mass_matrix_and_bias(model, qv, qd);
+  else
+    return models::MassMatrixAndBias<T, S, N>{model.mass_matrix(qv), model.bias_forces(q, qd)};
+}
 }  // namespace ctrlkit::detail
 
 namespace ctrlkit::models {
@@ -139,13 +157,15 @@ concept LagrangianEnergies = requires {
 /// Satisfies `LagrangianModel`; `bias_forces` is `h + G − Q`.
 /// \tparam E the energies, see `LagrangianEnergies`.
 ///
-/// Cost: `mass_matrix` evaluates T once with q' in `Dual<Dual<S, dof>, dof>` (seeded at both levels;
-/// value 0, T being quadratic in q'). `velocity_terms` differentiates T along the direction s of
+/// Cost: `mass_matrix` evaluates T once at q' = 0 (T being quadratic in q'), with q' second-order
+/// seeded: in `ad::HessianDual<S, dof>` (1 + dof + dof (dof + 1) / 2 numbers) with q plain if the
+/// energies accept mixed scalar types, else with q promoted and q' in `Dual<Dual<S, dof>, dof>`
+/// ((dof + 1)² numbers). `velocity_terms` differentiates T along the direction s of
 /// q(s) = q + s q' (an inner `Dual<S, 1>`), which turns the mixed Hessian into the product
 /// `(∂²T/∂q'∂q) q'` directly. If the energies accept mixed scalar types (`kinetic(q, qd)` with q plain
 /// and q' dual), q stays an `S` for the mass matrix, and `velocity_terms` is two evaluations: q in
 /// `Dual<S, 1>` with q' in `Dual<Dual<S, 1>, dof>` for `(∂²T/∂q'∂q) q'`, and q in `Dual<S, dof>` with
-/// q' plain for `∂T/∂q`. Otherwise q is promoted to the dual type, and `velocity_terms` is one
+/// q' plain for `∂T/∂q`. Otherwise `velocity_terms` is one
 /// evaluation in `Dual<Dual<S, 1>, 2 dof>` (outer: q and q').
 template <LagrangianEnergies E>
 class LagrangianSystem {
@@ -181,22 +201,26 @@ class LagrangianSystem {
   /// T is evaluated at q' = 0 (its Hessian in q' does not depend on q' for a quadratic T).
   template <Scalar S>
   [[nodiscard]] Matrix<S, dof, dof> mass_matrix(const Vector<S, dof>& q) const {
-    using Inner = ad::Dual<S, dof>;
-    using Outer = ad::Dual<Inner, dof>;
-    Vector<Outer, dof> qdo;
-    for (int i = 0; i < dof; ++i) qdo(i) = Outer(Inner(S(0), i), i);
-    const Outer t = [&] {
-      if constexpr (ctrlkit::detail::HasMixedKinetic<E>) {
-        return Outer(energies_.kinetic(q, qdo));  // q is a constant here: keep it plain
-      } else {
-        Vector<Outer, dof> qo;
-        for (int i = 0; i < dof; ++i) qo(i) = Outer(Inner(q(i)));
-        return Outer(energies_.kinetic(qo, qdo));
-      }
-    }();
     Matrix<S, dof, dof> M;
-    for (int i = 0; i < dof; ++i)
-      for (int j = 0; j < dof; ++j) M(i, j) = t.derivative(i).derivative(j);
+    if constexpr (ctrlkit::detail::HasHessianDualKinetic<E, S>) {
+      using H = ad::HessianDual<S, dof>;
+      Vector<H, dof> qdh;
+      for (int i = 0; i < dof; ++i) qdh(i) = H(S(0), i);
+      const H t = energies_.kinetic(q, qdh);  // q is a constant here: keep it plain
+      for (int i = 0; i < dof; ++i)
+        for (int j = 0; j < dof; ++j) M(i, j) = t.second_derivative(i, j);
+    } else {
+      using Inner = ad::Dual<S, dof>;
+      using Outer = ad::Dual<Inner, dof>;
+      Vector<Outer, dof> qdo, qo;
+      for (int i = 0; i < dof; ++i) {
+        qdo(i) = Outer(Inner(S(0), i), i);
+        qo(i) = Outer(Inner(q(i)));
+      }
+      const Outer t = energies_.kinetic(qo, qdo);
+      for (int i = 0; i < dof; ++i)
+        for (int j = 0; j < dof; ++j) M(i, j) = t.derivative(i).derivative(j);
+    }
     return M;
   }
 
@@ -314,51 +338,42 @@ template <LagrangianModel Model, Scalar S>
   if constexpr (ad::DualNumber<S>) {
     using T = typename S::value_type;
     constexpr int N = S::directions;
-    const bool constant_q = ctrlkit::detail::constant_dual(q);
-    const Vector<T, n> qv = q.unaryExpr([](const S& a) { return a.value(); });
     Vector<S, n> rhs = model.input_map().template cast<S>() * u;
     Matrix<T, n, N + 1> R;  // value and derivative parts of the right-hand side, one per column
-    const auto split_rhs = [&] {
+    // One solve for both sources of M: in the value scalar (no derivative part) or in S.
+    const auto solve = [&](const auto& mb) {
+      rhs -= mb.bias_forces;
       for (int i = 0; i < n; ++i) {
         R(i, 0) = rhs(i).value();
         for (int k = 0; k < N; ++k) R(i, k + 1) = rhs(i).derivative(k);
       }
-    };
-    if (constant_q) {  // M has no derivative part
+      const auto& M = mb.mass_matrix;
+      constexpr bool m_has_derivatives = std::is_same_v<typename std::decay_t<decltype(M)>::Scalar, S>;
       Matrix<T, n, n> L;
-      if constexpr (requires {
-                      { model.bias_forces(qv, qd) } -> std::convertible_to<Vector<S, n>>;
-                    }) {
-        // The model accepts a plain q with dual q' (mixed scalar types): skip q's zero derivatives.
-        const auto mb = ctrlkit::detail::mass_matrix_and_bias(model, qv, qd);
-        rhs -= mb.bias_forces;
-        L = mb.mass_matrix;
+      if constexpr (m_has_derivatives)
+        L = M.unaryExpr([](const S& a) { return a.value(); });
+      else
+        L = M;
+      CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
+                      "the mass matrix is not positive definite");
+      if constexpr (m_has_derivatives) {  // forward-mode differentiation of the solve
+        Matrix<T, n, 1> x0 = R.col(0);
+        ctrlkit::detail::cholesky_solve_in_place(L, x0);
+        R.col(0) = x0;
+        for (int k = 0; k < N; ++k)
+          for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) R(i, k + 1) -= M(i, j).derivative(k) * x0(j);
+        Matrix<T, n, N> D = R.template rightCols<N>();
+        ctrlkit::detail::cholesky_solve_in_place(L, D);
+        R.template rightCols<N>() = D;
       } else {
-        rhs -= model.bias_forces(q, qd);
-        L = model.mass_matrix(qv);
+        ctrlkit::detail::cholesky_solve_in_place(L, R);
       }
-      split_rhs();
-      CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
-                      "the mass matrix is not positive definite");
-      ctrlkit::detail::cholesky_solve_in_place(L, R);
-    } else {
-      const auto mb = ctrlkit::detail::mass_matrix_and_bias(model, q, qd);
-      rhs -= mb.bias_forces;
-      split_rhs();
-      const Matrix<S, n, n>& M = mb.mass_matrix;
-      Matrix<T, n, n> L = M.unaryExpr([](const S& a) { return a.value(); });
-      CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_factor_in_place(L), func,
-                      "the mass matrix is not positive definite");
-      Matrix<T, n, 1> x0 = R.col(0);
-      ctrlkit::detail::cholesky_solve_in_place(L, x0);
-      R.col(0) = x0;
-      for (int k = 0; k < N; ++k)
-        for (int i = 0; i < n; ++i)
-          for (int j = 0; j < n; ++j) R(i, k + 1) -= M(i, j).derivative(k) * x0(j);
-      Matrix<T, n, N> D = R.template rightCols<N>();
-      ctrlkit::detail::cholesky_solve_in_place(L, D);
-      R.template rightCols<N>() = D;
-    }
+    };
+    if (ctrlkit::detail::constant_dual(q))
+      solve(ctrlkit::detail::mass_matrix_and_bias_at_constant_q(model, q, qd));
+    else
+      solve(ctrlkit::detail::mass_matrix_and_bias(model, q, qd));
     Vector<S, n> qdd;
     for (int i = 0; i < n; ++i) {
       qdd(i) = S(R(i, 0));
