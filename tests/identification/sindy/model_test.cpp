@@ -56,6 +56,46 @@ TEST(SindyModel, RhsAndJacobianMatchLorenz) {
   EXPECT_TRUE(ctrlkit::testing::near(jac, expected, tol::exact * 100));
 }
 
+TEST(SindyModel, FixedSizeRhsMatchesXiTransposeTheta) {
+  // Lorenz plus a sine term, on a library with unused (zero-coefficient) features: the fixed-size,
+  // feature-by-feature rhs against Xi^T Theta(x) from the whole Theta vector (other summation order:
+  // a few ulps), and against the dynamic-size rhs.
+  const sindy::FeatureLibrary lib =
+      sindy::polynomial_library(3, {.degree = 2}) + sindy::fourier_library(3, 1);
+  Eigen::MatrixXd xi = Eigen::MatrixXd::Zero(lib.size(), 3);
+  xi.topRows(10) = Lorenz{}.polynomial_coefficients();
+  xi(10, 2) = 0.5;  // 0.5 sin(x0) in z'
+  const sindy::SindyModel model(lib, xi, 3);
+  const Eigen::Vector3d x(1.5, -2.0, 20.0);
+  const Eigen::Vector3d f = model.rhs<double>(x);
+  const Eigen::VectorXd reference = xi.transpose() * lib.evaluate_point<double>(Eigen::VectorXd(x));
+  EXPECT_TRUE(ctrlkit::testing::near_rel(f, reference, tol::exact));
+  EXPECT_TRUE(ctrlkit::testing::near_rel(f, model.rhs<double>(Eigen::VectorXd(x)), tol::exact));
+  // The Jacobian through Dual<double, 3> against the analytic one.
+  using D = ctrlkit::ad::Dual<double, 3>;
+  ctrlkit::Vector<D, 3> xd;
+  for (int i = 0; i < 3; ++i) xd(i) = D::variable(x(i), i);
+  const ctrlkit::Vector<D, 3> fd = model.rhs<D>(xd);
+  Eigen::Matrix3d jac, expected;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) jac(i, j) = fd(i).derivative(j);
+  expected << -10, 10, 0, 28 - x(2), -1, -x(0), x(1) + 0.5 * std::cos(x(0)), x(0), -8.0 / 3.0;
+  EXPECT_TRUE(ctrlkit::testing::near(jac, expected, tol::exact * 100));
+}
+
+TEST(SindyModel, SindycRhsTakesDoubleInputAsAdConstant) {
+  // x' = -x + x u + u^2 on the degree-2 library over (x, u): at x = 0.5, u = 2 the value is 4.5 and
+  // d/dx = -1 + u = 1 (analytic); u given in double is a constant for AD.
+  Eigen::MatrixXd xi(6, 1);  // features 1, x, u, x^2, x u, u^2
+  xi << 0.0, -1.0, 0.0, 0.0, 1.0, 1.0;
+  const sindy::SindyModel model(sindy::polynomial_library(2, {.degree = 2}), xi, 1);
+  using D = ctrlkit::ad::Dual<double, 1>;
+  const ctrlkit::Vector<D, 1> x(D::variable(0.5, 0));
+  const ctrlkit::Vector<D, 1> f = model.rhs<D>(x, Eigen::VectorXd::Constant(1, 2.0));
+  EXPECT_NEAR(f(0).value(), 4.5, tol::exact);
+  EXPECT_NEAR(f(0).derivative(0), 1.0, tol::exact);
+}
+
 TEST(SindyModel, PredictAndScoreOnTrueCoefficients) {
   const Eigen::MatrixXd x = lorenz_states();
   const sindy::SindyModel model(sindy::polynomial_library(3), Lorenz{}.polynomial_coefficients(), 3);

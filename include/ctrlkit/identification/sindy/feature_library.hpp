@@ -7,6 +7,7 @@
 /// (`a + b`) and tensor products (`a * b`).
 
 #include <cmath>
+#include <concepts>
 #include <functional>
 #include <memory>
 #include <string>
@@ -216,32 +217,46 @@ class FeatureLibrary {
   /// (their derivative comes from `CustomFunction::derivative`).
   template <class S>
   [[nodiscard]] Vector<S, Eigen::Dynamic> evaluate_point(const Vector<S, Eigen::Dynamic>& z) const {
-    using std::cos;
-    using std::sin;
     CTRLKIT_ASSERT(z.size() == inputs_, "FeatureLibrary::evaluate_point: size mismatch");
     Vector<S, Eigen::Dynamic> out(size());
-    for (int j = 0; j < size(); ++j) {
-      S v(1.0);
-      for (const Factor& fa : features_[std::size_t(j)]) {
-        const S& x = z(fa.var);
-        switch (fa.kind) {
-          case Factor::Kind::power:
-            for (int e = 0; e < fa.k; ++e) v = v * x;
-            break;
-          case Factor::Kind::sine:
-            v = v * sin(double(fa.k) * x);
-            break;
-          case Factor::Kind::cosine:
-            v = v * cos(double(fa.k) * x);
-            break;
-          case Factor::Kind::custom:
-            v = v * apply_custom<S>((*custom_)[std::size_t(fa.k)], x);
-            break;
-        }
-      }
-      out(j) = v;
-    }
+    for (int j = 0; j < size(); ++j) out(j) = evaluate_feature<S>(j, z);
     return out;
+  }
+
+  /// Feature j, Theta_j(z), at one point in scalar `S`: the product of its factors, left to right
+  /// (the value `evaluate_point` gives, bit for bit). Allocates nothing, so models evaluate their
+  /// right-hand side feature by feature without a Theta vector.
+  /// \param j feature index in [0, size()).
+  /// \param z the point: anything with `z(i)` convertible to `S` for each input i, e.g. a
+  /// `Vector<S, N>` or a function of the index.
+  /// \return Theta_j(z) (custom factors: as for `evaluate_point`).
+  template <class S, class Z>
+  requires requires(const Z& z, int i) {
+    { z(i) } -> std::convertible_to<S>;
+  }
+  [[nodiscard]] S evaluate_feature(int j, const Z& z) const {
+    using std::cos;
+    using std::sin;
+    CTRLKIT_ASSERT(j >= 0 && j < size(), "FeatureLibrary::evaluate_feature: feature index out of range");
+    S v(1.0);
+    for (const Factor& fa : features_[std::size_t(j)]) {
+      const S x = z(fa.var);
+      switch (fa.kind) {
+        case Factor::Kind::power:
+          for (int e = 0; e < fa.k; ++e) v = v * x;
+          break;
+        case Factor::Kind::sine:
+          v = v * sin(double(fa.k) * x);
+          break;
+        case Factor::Kind::cosine:
+          v = v * cos(double(fa.k) * x);
+          break;
+        case Factor::Kind::custom:
+          v = v * apply_custom<S>((*custom_)[std::size_t(fa.k)], x);
+          break;
+      }
+    }
+    return v;
   }
 
   /// Concatenation: the features of `a` followed by those of `b` (same inputs).

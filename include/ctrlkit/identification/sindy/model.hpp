@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -33,6 +34,8 @@ class SindyModel {
     CTRLKIT_REQUIRE(state_dim >= 1 && state_dim <= library_.inputs(), fn, "state_dim must be in [1, ",
                     library_.inputs(), "], got ", state_dim);
     CTRLKIT_REQUIRE_SIZE(xi_, library_.size(), state_dim, fn, "coefficients");
+    for (int j = 0; j < library_.size(); ++j)
+      if ((xi_.row(j).array() != 0.0).any()) active_.push_back(j);
   }
 
   /// Xi, p x state_dim (column t: the coefficients of target t; PySINDy's `coef_` is Xi^T).
@@ -47,26 +50,37 @@ class SindyModel {
   [[nodiscard]] bool discrete_time() const noexcept { return discrete_; }
 
   /// Right-hand side f(x) = Xi^T Theta(x) in scalar `S` (double or AD; see
-  /// `FeatureLibrary::evaluate_point`). Requires input_dim() == 0.
-  template <class S>
-  [[nodiscard]] Vector<S, Eigen::Dynamic> rhs(const Vector<S, Eigen::Dynamic>& x) const {
+  /// `FeatureLibrary::evaluate_point`), for a dynamic-size or a fixed-size state (`N == state_dim()`).
+  /// Only the features with a nonzero coefficient are evaluated, one at a time, so nothing is
+  /// allocated beyond a dynamic-size result; the sums are those of Xi^T Theta(x) term by term in
+  /// feature order. Requires input_dim() == 0.
+  /// \param x state, state_dim() entries.
+  /// \return dx/dt, state_dim() entries.
+  /// \throws ctrlkit::invalid_argument if the model has inputs or x has the wrong size.
+  template <class S, int N>
+  [[nodiscard]] Vector<S, N> rhs(const Vector<S, N>& x) const {
     CTRLKIT_REQUIRE(input_dim() == 0, "ctrlkit::sindy::SindyModel::rhs", "the model has ", input_dim(),
                     " inputs; pass u");
     CTRLKIT_REQUIRE(x.size() == state_dim_, "ctrlkit::sindy::SindyModel::rhs", "x: expected ", state_dim_,
                     " entries, got ", x.size());
-    return combine<S>(library_.evaluate_point<S>(x));
+    return combine<S, N>(x);
   }
 
-  /// Right-hand side f(x, u) = Xi^T Theta(x, u) in scalar `S` (SINDYc).
-  template <class S>
-  [[nodiscard]] Vector<S, Eigen::Dynamic> rhs(const Vector<S, Eigen::Dynamic>& x,
-                                              const Vector<S, Eigen::Dynamic>& u) const {
+  /// Right-hand side f(x, u) = Xi^T Theta(x, u) in scalar `S` (SINDYc), without allocation beyond a
+  /// dynamic-size result (as the overload without input).
+  /// \param x state, state_dim() entries, in scalar `S`.
+  /// \param u input, input_dim() entries, in scalar `S` or in `double` (then a constant for AD).
+  /// \return dx/dt, state_dim() entries.
+  /// \throws ctrlkit::invalid_argument if x or u has the wrong size.
+  template <class S, int N, class U>
+  [[nodiscard]] Vector<S, N> rhs(const Vector<S, N>& x, const Eigen::MatrixBase<U>& u) const {
+    static_assert(std::is_same_v<typename U::Scalar, S> || std::is_same_v<typename U::Scalar, double>,
+                  "ctrlkit::sindy::SindyModel::rhs: u must have the scalar of x or double");
     constexpr const char* fn = "ctrlkit::sindy::SindyModel::rhs";
     CTRLKIT_REQUIRE(x.size() == state_dim_, fn, "x: expected ", state_dim_, " entries, got ", x.size());
     CTRLKIT_REQUIRE(u.size() == input_dim(), fn, "u: expected ", input_dim(), " entries, got ", u.size());
-    Vector<S, Eigen::Dynamic> z(library_.inputs());
-    z << x, u;
-    return combine<S>(library_.evaluate_point<S>(z));
+    const auto z = [&x, &u, n = state_dim_](int i) -> S { return i < n ? x(i) : S(u(i - n)); };
+    return combine<S, N>(z);
   }
 
   /// Predicted derivatives (or next states) Theta(Z) Xi for samples Z = [X U] (rows = samples).
@@ -130,14 +144,18 @@ class SindyModel {
   }
 
  private:
-  template <class S>
-  Vector<S, Eigen::Dynamic> combine(const Vector<S, Eigen::Dynamic>& theta) const {
-    Vector<S, Eigen::Dynamic> f(state_dim_);
-    for (int t = 0; t < state_dim_; ++t) {
-      S acc(0.0);
-      for (int j = 0; j < library_.size(); ++j)
-        if (xi_(j, t) != 0.0) acc = acc + xi_(j, t) * theta(j);
-      f(t) = acc;
+  // f = Xi^T Theta(z) over the active features, with z(i) the value of library input i.
+  template <class S, int N, class Z>
+  Vector<S, N> combine(const Z& z) const {
+    Vector<S, N> f;
+    if constexpr (N == Eigen::Dynamic) f.resize(state_dim_);
+    for (int t = 0; t < state_dim_; ++t) f(t) = S(0.0);
+    for (const int j : active_) {
+      const S v = library_.evaluate_feature<S>(j, z);
+      for (int t = 0; t < state_dim_; ++t) {
+        const double c = xi_(j, t);
+        if (c != 0.0) f(t) = f(t) + c * v;
+      }
     }
     return f;
   }
@@ -146,6 +164,7 @@ class SindyModel {
   Eigen::MatrixXd xi_;
   int state_dim_;
   bool discrete_;
+  std::vector<int> active_;  // features with a nonzero coefficient, in order
 };
 
 }  // namespace ctrlkit::identification::sindy
