@@ -9,6 +9,8 @@
 // avx512fintrin.h while inlining Eigen kernels (not in ctrlkit code).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
+#include <cmath>
+#include <cstddef>
 #include <type_traits>
 #include <vector>
 
@@ -42,9 +44,9 @@ const sindy::SindyModel& identified_lorenz() {
   return model;
 }
 
-// x(10) of the identified model by output-by-output integration (`simulation::integrate`, CV_NORMAL,
-// fixed size) at rtol = atol = 1e-13: the reference of the 1e-12 runs, independent of simulate_sindy's
-// dense-output loop.
+// x(10) of the identified model by output-by-output integration (one CV_NORMAL `CvodeIntegrator::advance`
+// per output time, fixed size) at rtol = atol = 1e-13: the reference of the 1e-12 runs, independent of
+// the dense-output loop shared by `integrate` and `simulate_sindy`.
 const Eigen::Vector3d& reference_final_state() {
   static const Eigen::Vector3d x = [] {
     const sindy::SindyModel& model = identified_lorenz();
@@ -56,7 +58,11 @@ const Eigen::Vector3d& reference_final_state() {
     o.method = sim::Method::adams;
     o.rtol = o.atol = 1e-13;
     const std::vector<double> grid = sim::time_grid(0.0, 10.0, 5001);
-    return Eigen::Vector3d(sim::integrate(f, ctrlkit::Vector<double, 3>(-8.0, 8.0, 27.0), grid, o).x.back());
+    sim::CvodeIntegrator<3, decltype(f)> cv(f, grid[0], ctrlkit::Vector<double, 3>(-8.0, 8.0, 27.0), o);
+    for (std::size_t k = 1; k < grid.size(); ++k)
+      if (cv.advance(grid[k], grid.back()) < 0)
+        return Eigen::Vector3d(Eigen::Vector3d::Constant(NAN));  // fails the check
+    return Eigen::Vector3d(cv.state());
   }();
   return x;
 }

@@ -278,6 +278,57 @@ TEST(Integrate, TooFewStepsReportsTooMuchWork) {
   EXPECT_GT(r.t_reached, 0.0);
 }
 
+TEST(Integrate, MaxStepsLimitsInternalStepsPerOutputInterval) {
+  // integrate() takes CVODE's steps one at a time and enforces Options::max_steps itself. Reference:
+  // CVODE's own mxstep limit in one CV_NORMAL call, which fails after exactly max_steps steps.
+  LinearRhs<2> f{(Matrix<double, 2, 2>() << 0.0, 1.0, -1.0, 0.0).finished()};
+  const Eigen::Vector2d x0(1.0, 0.0);
+  Options o;
+  o.max_steps = 5;
+  const auto r = integrate(f, x0, time_grid(0.0, 100.0, 2), o);
+  ctrlkit::simulation::CvodeIntegrator<2, LinearRhs<2>> cv(f, 0.0, x0, o);
+  ASSERT_EQ(cv.advance(100.0, 100.0), CV_TOO_MUCH_WORK);
+  EXPECT_EQ(r.cvode_flag, CV_TOO_MUCH_WORK);
+  EXPECT_EQ(r.stats.steps, 5);
+  EXPECT_EQ(r.stats.steps, cv.statistics().steps);
+  EXPECT_EQ(r.t_reached, cv.time());  // same steps: identical times and states
+  EXPECT_EQ(r.t.back(), cv.time());
+  EXPECT_EQ(r.x.back(), cv.state());
+  // The limit is per output interval, not in total: on a grid whose intervals each need at most a few
+  // steps, the same limit is never hit, and the run is identical to one without a binding limit.
+  const std::vector<double> fine = time_grid(0.0, 10.0, 1001);
+  const auto limited = integrate(f, x0, fine, o);
+  const auto unlimited = integrate(f, x0, fine, Options{});
+  ASSERT_TRUE(limited.ok()) << limited.message;
+  EXPECT_GT(limited.stats.steps, 5 * o.max_steps);
+  EXPECT_EQ(limited.stats.steps, unlimited.stats.steps);
+  EXPECT_EQ(limited.x, unlimited.x);
+}
+
+TEST(Integrate, DenseOutputMatchesOneCvodeCallPerOutput) {
+  // integrate() interpolates the output times inside CVODE's own steps; the reference calls CVODE once
+  // per output time (CV_NORMAL). Same steps, same interpolating polynomial: equal to rounding (1e-12
+  // relative), for a grid finer and one coarser than the steps, with BDF and Adams.
+  const LinearRhs<2> f{(Matrix<double, 2, 2>() << 0.0, 1.0, -4.0, -0.4).finished()};
+  const Eigen::Vector2d x0(1.0, 0.0);
+  for (const Method method : {Method::bdf, Method::adams}) {
+    for (const int count : {7, 2001}) {
+      Options o = tight();
+      o.method = method;
+      const std::vector<double> grid = time_grid(0.0, 3.0, count);
+      const auto r = integrate(f, x0, grid, o);
+      ASSERT_TRUE(r.ok()) << r.message;
+      ASSERT_EQ(r.t, grid);
+      ctrlkit::simulation::CvodeIntegrator<2, LinearRhs<2>> cv(f, grid[0], x0, o);
+      for (std::size_t k = 1; k < grid.size(); ++k) {
+        ASSERT_GE(cv.advance(grid[k], grid.back()), 0);
+        EXPECT_TRUE(ctrlkit::testing::near_rel(r.x[k], cv.state(), 1e-12)) << "t = " << grid[k];
+      }
+      EXPECT_EQ(r.stats.steps, cv.statistics().steps);
+    }
+  }
+}
+
 TEST(Integrate, ExceptionFromRhsIsRethrown) {
   const auto f = [](double t, const auto& x) {
     if (t > 0.5) throw std::domain_error("model left its domain");

@@ -107,10 +107,11 @@ TEST(SimulateSindy, IdentifiedLorenzTracksTruthOverShortHorizon) {
   EXPECT_LT(err, 0.5);
 }
 
-TEST(SimulateSindy, DenseOutputMatchesOutputByOutputIntegration) {
-  // simulate_sindy steps with CV_ONE_STEP and interpolates the outputs inside each step; integrate()
-  // calls CVode once per output (CV_NORMAL). Both take the same steps and interpolate the same
-  // polynomial, so they agree to rounding, for both methods and a grid finer and coarser than the steps.
+TEST(SimulateSindy, DenseOutputMatchesOneCvodeCallPerOutput) {
+  // simulate_sindy steps with CV_ONE_STEP and interpolates the outputs inside each step (fixed-size
+  // state, N = 3); the reference calls CVode once per output (CV_NORMAL) on the dynamic-size rhs.
+  // Both take the same steps and interpolate the same polynomial, so they agree to rounding (1e-12
+  // relative), for both methods and a grid finer and coarser than the steps.
   const sindy::SindyModel model(lorenz_library(), ctrlkit::models::Lorenz{}.polynomial_coefficients(), 3);
   const auto f = [&model](double, const auto& x) {
     using S = typename std::remove_cvref_t<decltype(x)>::Scalar;
@@ -124,15 +125,59 @@ TEST(SimulateSindy, DenseOutputMatchesOutputByOutputIntegration) {
       o.integrator.method = method;
       const std::vector<double> grid = time_grid(0.0, 2.0, count);
       const auto r = simulate_sindy(model, x0, grid, o);
-      const auto ref = integrate(f, x0, grid, o.integrator);
-      ASSERT_TRUE(r.ok() && ref.ok()) << r.message << ref.message;
+      ASSERT_TRUE(r.ok()) << r.message;
       ASSERT_EQ(r.x.size(), grid.size());
       EXPECT_EQ(r.t, grid);
-      EXPECT_EQ(r.stats.steps, ref.stats.steps);
-      for (std::size_t k = 0; k < grid.size(); ++k)
-        EXPECT_TRUE(ctrlkit::testing::near_rel(r.x[k], ref.x[k], 1e-12)) << "t = " << grid[k];
+      ctrlkit::simulation::CvodeIntegrator<ctrlkit::dynamic, decltype(f)> cv(f, grid[0], x0, o.integrator);
+      for (std::size_t k = 1; k < grid.size(); ++k) {
+        ASSERT_GE(cv.advance(grid[k], grid.back()), 0);
+        EXPECT_TRUE(ctrlkit::testing::near_rel(r.x[k], cv.state(), 1e-12)) << "t = " << grid[k];
+      }
+      EXPECT_EQ(r.stats.steps, cv.statistics().steps);
     }
   }
+}
+
+TEST(SimulateSindy, ModelsBeyondTheFixedSizesUseDynamicSize) {
+  // Nine decoupled states (more than the fixed-size dispatch covers) x_i' = -(i + 1) x_i, x_i(0) = 1:
+  // x_i(t) = exp(-(i + 1) t). Global error of a rtol = atol = 1e-10 run: 1e-8 leaves a margin.
+  constexpr int n = 9;
+  const sindy::FeatureLibrary lib = sindy::polynomial_library(n, {.degree = 1});
+  Eigen::MatrixXd xi = Eigen::MatrixXd::Zero(lib.size(), n);
+  for (int i = 0; i < n; ++i) xi(1 + i, i) = -(i + 1.0);  // feature 0 is the constant
+  const sindy::SindyModel model(lib, xi, n);
+  const std::vector<double> grid = time_grid(0.0, 1.0, 21);
+  const auto r = simulate_sindy(model, VectorXd::Ones(n), grid, tight());
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(r.jacobian_by_ad);
+  ASSERT_EQ(r.x.size(), grid.size());
+  for (std::size_t k = 0; k < grid.size(); ++k)
+    for (int i = 0; i < n; ++i)
+      EXPECT_NEAR(r.x[k](i), std::exp(-(i + 1.0) * grid[k]), 1e-8) << k << ", " << i;
+}
+
+TEST(SimulateSindy, MaxStepsStopsAtTheSameStepAsCvode) {
+  // Options::max_steps per output interval, enforced by the shared output loop; reference: CVODE's
+  // own limit in one CV_NORMAL call to the final time, which stops after exactly max_steps steps.
+  const sindy::SindyModel model(lorenz_library(), ctrlkit::models::Lorenz{}.polynomial_coefficients(), 3);
+  SindySimulationOptions o = tight();
+  o.integrator.max_steps = 20;
+  const std::vector<double> grid{0.0, 2.0};
+  const VectorXd x0 = Vector<double, 3>(-8.0, 8.0, 27.0);
+  const auto r = simulate_sindy(model, x0, grid, o);
+  const auto f = [&model](double, const auto& x) {
+    using S = typename std::remove_cvref_t<decltype(x)>::Scalar;
+    return model.rhs<S>(x);
+  };
+  ctrlkit::simulation::CvodeIntegrator<ctrlkit::dynamic, decltype(f)> cv(f, 0.0, x0, o.integrator);
+  ASSERT_EQ(cv.advance(2.0, 2.0), CV_TOO_MUCH_WORK);
+  EXPECT_EQ(r.status, ctrlkit::Status::integration_failure);
+  EXPECT_EQ(r.stop, SindyStop::integrator);
+  EXPECT_EQ(r.cvode_flag, CV_TOO_MUCH_WORK);
+  EXPECT_EQ(r.stats.steps, 20);
+  EXPECT_EQ(r.t_reached, cv.time());
+  EXPECT_TRUE(ctrlkit::testing::near_rel(r.x.back(), cv.state(), 1e-12));
+  EXPECT_NE(r.message.find("max_steps"), std::string::npos) << r.message;
 }
 
 sindy::SindyModel square_model() {  // x' = x^2

@@ -230,6 +230,8 @@ class CvodeIntegrator {
   [[nodiscard]] bool jacobian_by_ad() const noexcept { return jacobian_by_ad_; }
   /// The right-hand side.
   [[nodiscard]] const F& rhs_function() const noexcept { return f_; }
+  /// The options the integrator was set up with.
+  [[nodiscard]] const Options& options() const noexcept { return options_; }
   /// The last error CVODE reported through its error handler ("" if none).
   [[nodiscard]] const std::string& cvode_message() const noexcept { return cvode_message_; }
 
@@ -341,10 +343,6 @@ class CvodeIntegrator {
 
 namespace detail {
 
-/// CVODE's flag for "max_steps internal steps without reaching the output time", for loops that drive
-/// CVODE step by step and enforce `Options::max_steps` themselves.
-inline constexpr int cvode_too_much_work = CV_TOO_MUCH_WORK;
-
 /// A hint for each CVODE failure a user can act on.
 [[nodiscard]] inline const char* cvode_hint(int flag) noexcept {
   switch (flag) {
@@ -396,6 +394,91 @@ inline void validate_grid(std::span<const double> grid, const char* func) {
   }
 }
 
+/// Appends the state `x` to a trajectory's samples, converting a fixed-size state to the samples'
+/// (dynamic) size entry by entry: a loop of known trip count, where Eigen's dynamic-size copy kernel
+/// makes GCC 12 at -O3 -march=native report a false -Warray-bounds on the fixed-size source.
+template <class Sample, int N>
+void append_sample(std::vector<Sample>& samples, const Vector<double, N>& x) {
+  if constexpr (std::is_same_v<Sample, Vector<double, N>>) {
+    samples.push_back(x);
+  } else {
+    Sample& y = samples.emplace_back(x.size());
+    for (Eigen::Index i = 0; i < x.size(); ++i) y(i) = x(i);
+  }
+}
+
+/// What the output loop does with a sample, as its per-sample hook decides.
+enum class SampleAction {
+  keep,           ///< Record the sample and go on.
+  keep_and_stop,  ///< Record the sample, then stop (the hook has set the status and message).
+  drop_and_stop,  ///< Stop without recording it (the hook has set the status and message).
+};
+
+/// The per-sample hook of `integrate`: keeps every sample.
+struct KeepEverySample {
+  template <class X>
+  SampleAction operator()(double /*t*/, const X& /*x*/) const noexcept {
+    return SampleAction::keep;
+  }
+};
+
+/// The output loop of every integration on a grid of output times. CVODE takes its own steps
+/// (`CV_ONE_STEP`, never past `grid.back()`), and every output time inside the step just taken is
+/// interpolated there (`CvodeIntegrator::interpolate`): one `CVode` call per internal step, however
+/// fine the grid. The samples are those of one `CV_NORMAL` call per output time (the same steps,
+/// the same interpolating polynomial).
+///
+/// `Options::max_steps` limits the internal steps between two output times, as CVODE's own mxstep
+/// does per `CV_NORMAL` call (CVODE does not count in `CV_ONE_STEP` mode, so the loop does): when
+/// `max_steps` steps have not reached the next output time, the loop stops with `CV_TOO_MUCH_WORK`
+/// at the last step taken.
+///
+/// `on_sample(t, x)` sees each output sample before it is recorded and returns a `SampleAction`;
+/// when it stops the loop it has set `r.status` and `r.message` itself. On a CVODE failure the state
+/// where CVODE stopped becomes the last sample (if it is later than the last one and finite), and
+/// `r` carries the flag and the diagnostic message (`record_failure`).
+/// \param cv integrator at `(grid[0], x0)`, with `r.t`/`r.x` holding that first sample.
+/// \param grid output times, strictly increasing, validated.
+/// \param r the result: `t`, `x`, `status`, `cvode_flag`, `t_reached`, `message` are written.
+/// \param on_sample the per-sample hook.
+/// \param func the public function's name, for messages.
+template <int N, class F, class Result, class OnSample>
+void run_output_loop(CvodeIntegrator<N, F>& cv, std::span<const double> grid, Result& r, OnSample&& on_sample,
+                     const char* func) {
+  const double tf = grid.back();
+  const long max_steps = cv.options().max_steps;
+  r.t_reached = grid[0];
+  std::size_t k = 1;
+  long steps_since_output = 0;
+  while (k < grid.size()) {
+    // The output time matters to CVODE only for its first-step estimate, as in CV_NORMAL mode.
+    const int flag =
+        steps_since_output < max_steps ? cv.advance(grid[k], tf, /*one_step=*/true) : CV_TOO_MUCH_WORK;
+    r.cvode_flag = flag;
+    if (flag < 0) {
+      if (cv.time() > r.t.back() && cv.state().allFinite()) {
+        r.t.push_back(cv.time());
+        append_sample(r.x, cv.state());
+      }
+      record_failure(r, cv, flag, func);
+      r.t_reached = r.t.back();
+      return;
+    }
+    ++steps_since_output;
+    if (grid[k] > cv.time()) continue;
+    steps_since_output = 0;
+    for (; k < grid.size() && grid[k] <= cv.time(); ++k) {
+      const Vector<double, N> x = grid[k] == cv.time() ? cv.state() : cv.interpolate(grid[k]);
+      const SampleAction action = on_sample(grid[k], x);
+      if (action == SampleAction::drop_and_stop) return;
+      r.t.push_back(grid[k]);
+      append_sample(r.x, x);
+      r.t_reached = grid[k];
+      if (action == SampleAction::keep_and_stop) return;
+    }
+  }
+}
+
 }  // namespace detail
 
 /// `count` equally spaced times from `t0` to `tf` (both included).
@@ -410,6 +493,9 @@ inline void validate_grid(std::span<const double> grid, const char* func) {
 }
 
 /// Integrates `dx/dt = F(t, x)` from `x(grid[0]) = x0` and returns the states at every time of `grid`.
+/// CVODE takes its own steps and the output times are interpolated inside them (one `CVode` call per
+/// internal step, not per output time), never stepping past `grid.back()`; the samples are those of
+/// one `CV_NORMAL` call per output time. `options.max_steps` bounds the steps between two output times.
 /// \param rhs right-hand side `F(t, x)`; templated on the scalar for AD Jacobians, else difference quotients.
 /// \param x0 initial state (n entries, finite).
 /// \param grid output times, strictly increasing, at least two; `grid[0]` is the initial time.
@@ -429,17 +515,7 @@ requires OdeRhs<F, N>
   r.x.reserve(grid.size());
   r.t.push_back(grid[0]);
   r.x.push_back(x0);
-  for (std::size_t k = 1; k < grid.size(); ++k) {
-    const int flag = cv.advance(grid[k], grid.back());
-    r.cvode_flag = flag;
-    r.t.push_back(cv.time());
-    r.x.push_back(cv.state());
-    if (flag < 0) {
-      detail::record_failure(r, cv, flag, func);
-      break;
-    }
-  }
-  if (r.ok()) r.t_reached = grid.back();
+  detail::run_output_loop(cv, grid, r, detail::KeepEverySample{}, func);
   r.stats = cv.statistics();
   return r;
 }

@@ -21,6 +21,7 @@
 #include <ctrlkit/core/types.hpp>
 #include <ctrlkit/identification/sindy/model.hpp>
 #include <ctrlkit/simulation/cvode.hpp>
+#include <ctrlkit/simulation/detail/static_dimension.hpp>
 #include <ctrlkit/simulation/options.hpp>
 #include <ctrlkit/simulation/trajectory.hpp>
 
@@ -68,74 +69,43 @@ inline void validate_sindy_simulation(const SindyModel& model, const Vector<doub
   validate_grid(grid, func);
 }
 
-// Integrates `rhs` from grid[0] with CVODE's own steps (CV_ONE_STEP), interpolating every output time
-// inside each step (one CVode call per internal step, not per output), and checks each sample for a
-// blow-up. The samples are those CV_NORMAL would return output by output.
-template <class F>
+// Identified models with up to this many states are integrated with fixed-size vectors (the CVODE
+// callbacks then allocate nothing); larger ones with dynamic size.
+inline constexpr int max_static_sindy_states = 8;
+
+// Integrates `rhs` (N states) on `grid` with the shared output loop, checking each sample for a blow-up.
+template <int N, class F>
 SindyTrajectory integrate_checked(const F& rhs, const Vector<double, dynamic>& x0,
                                   std::span<const double> grid, const SindySimulationOptions& options,
                                   const char* func) {
-  CvodeIntegrator<dynamic, const F&> cv(rhs, grid[0], x0, options.integrator);
+  CvodeIntegrator<N, const F&> cv(rhs, grid[0], Vector<double, N>(x0), options.integrator);
   SindyTrajectory r;
   r.jacobian_by_ad = cv.jacobian_by_ad();
   r.t.reserve(grid.size());
   r.x.reserve(grid.size());
   r.t.push_back(grid[0]);
   r.x.push_back(x0);
-  r.t_reached = grid[0];
-  const double tf = grid.back();
-  // Records the sample (t, x); false when it ends the simulation (non-finite or beyond the bound).
-  const auto record = [&](double t, Vector<double, dynamic>&& x) {
-    if (!x.allFinite()) {  // keep only finite samples; t_reached stays at the last finite one
+  // A non-finite sample is dropped (t_reached stays at the last finite one); one beyond the bound is
+  // kept and ends the simulation.
+  const auto check = [&](double t, const Vector<double, N>& x) {
+    if (!x.allFinite()) {
       r.status = Status::integration_failure;
       r.stop = SindyStop::non_finite;
       r.message = ::ctrlkit::detail::concat(
           func, ": the identified model's state became non-finite after t = ", r.t_reached, " (it blows up)");
-      return false;
+      return SampleAction::drop_and_stop;
     }
     const double m = x.cwiseAbs().maxCoeff();
-    r.t.push_back(t);
-    r.x.push_back(std::move(x));
-    r.t_reached = t;
-    if (m > options.state_bound) {
-      r.status = Status::integration_failure;
-      r.stop = SindyStop::bound_exceeded;
-      r.message =
-          ::ctrlkit::detail::concat(func, ": max |x_i| = ", m, " exceeds state_bound = ", options.state_bound,
-                                    " at t = ", t, " (the identified model blows up)");
-      return false;
-    }
-    return true;
+    if (!(m > options.state_bound)) return SampleAction::keep;
+    r.status = Status::integration_failure;
+    r.stop = SindyStop::bound_exceeded;
+    r.message =
+        ::ctrlkit::detail::concat(func, ": max |x_i| = ", m, " exceeds state_bound = ", options.state_bound,
+                                  " at t = ", t, " (the identified model blows up)");
+    return SampleAction::keep_and_stop;
   };
-  std::size_t k = 1;
-  long steps_since_output = 0;  // CV_NORMAL's limit of max_steps internal steps per output interval
-  while (k < grid.size()) {
-    // One internal step; the output time matters to CVODE only for its first-step estimate, as in
-    // CV_NORMAL mode.
-    const int flag = steps_since_output++ < options.integrator.max_steps
-                         ? cv.advance(grid[k], tf, /*one_step=*/true)
-                         : cvode_too_much_work;
-    r.cvode_flag = flag;
-    if (flag < 0) {  // the state where CVODE stopped is the last sample (unless it is not finite)
-      if (cv.state().allFinite()) {
-        if (cv.time() > r.t.back()) {  // else it is the sample just recorded
-          r.t.push_back(cv.time());
-          r.x.push_back(cv.state());
-        }
-        record_failure(r, cv, flag, func);
-        r.stop = SindyStop::integrator;
-      } else {
-        record(cv.time(), Vector<double, dynamic>(cv.state()));
-      }
-      break;
-    }
-    if (grid[k] <= cv.time()) steps_since_output = 0;
-    bool go_on = true;
-    for (; go_on && k < grid.size() && grid[k] <= cv.time(); ++k)
-      go_on = record(grid[k],
-                     grid[k] == cv.time() ? Vector<double, dynamic>(cv.state()) : cv.interpolate(grid[k]));
-    if (!go_on) break;
-  }
+  run_output_loop(cv, grid, r, check, func);
+  if (r.cvode_flag < 0) r.stop = SindyStop::integrator;
   r.stats = cv.statistics();
   return r;
 }
@@ -147,6 +117,9 @@ SindyTrajectory integrate_checked(const F& rhs, const Vector<double, dynamic>& x
 /// a non-finite state, max_i |x_i| > `options.state_bound` at an output time, or a CVODE failure
 /// (typically step-size underflow before a finite-time singularity). The samples up to the stop are
 /// kept (all finite), with `status`, `stop`, `t_reached` and `message` saying what happened.
+/// The output loop is that of `integrate` (CVODE's own steps, the output times interpolated inside
+/// them); a model with at most 8 states is integrated with a fixed-size state (`Vector<double, N>`,
+/// no allocation in CVODE's callbacks), a larger one with dynamic size.
 /// \param model identified model with `input_dim() == 0` and `discrete_time() == false`.
 /// \param x0 initial state (`model.state_dim()` entries, finite).
 /// \param grid output times, strictly increasing, at least two; `grid[0]` is the initial time.
@@ -164,9 +137,11 @@ SindyTrajectory integrate_checked(const F& rhs, const Vector<double, dynamic>& x
                   " inputs; pass an input signal u(t)");
   const auto rhs = [&model](double /*t*/, const auto& x) {
     using S = typename std::remove_cvref_t<decltype(x)>::Scalar;
-    return model.rhs<S>(x);
+    return model.rhs<S>(x);  // Vector<S, N> for the Vector<S, N> state CVODE's callbacks pass
   };
-  return detail::integrate_checked(rhs, x0, grid, options, func);
+  return detail::with_static_dimension<detail::max_static_sindy_states>(model.state_dim(), [&](auto n) {
+    return detail::integrate_checked<decltype(n)::value>(rhs, x0, grid, options, func);
+  });
 }
 
 /// Integrates an identified SINDYc model x' = Xi^T Theta(x, u(t)) with CVODE, as the overload
@@ -192,9 +167,11 @@ template <InputSignal U>
     const Vector<double, dynamic> ut = u(t);
     CTRLKIT_REQUIRE(ut.size() == model.input_dim(), "ctrlkit::simulation::simulate_sindy", "u(t): expected ",
                     model.input_dim(), " entries, got ", ut.size());
-    return model.rhs<S>(x, ut.cast<S>().eval());
+    return model.rhs<S>(x, ut);  // u enters as data (a constant for AD)
   };
-  return detail::integrate_checked(rhs, x0, grid, options, func);
+  return detail::with_static_dimension<detail::max_static_sindy_states>(model.state_dim(), [&](auto n) {
+    return detail::integrate_checked<decltype(n)::value>(rhs, x0, grid, options, func);
+  });
 }
 
 }  // namespace ctrlkit::simulation

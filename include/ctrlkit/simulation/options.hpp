@@ -49,10 +49,14 @@ struct Options {
   double rtol = default_rtol;               ///< Relative tolerance, > 0.
   double atol = default_atol;   ///< Scalar absolute tolerance, >= 0 (used when `atol_vector` is empty).
   Eigen::VectorXd atol_vector;  ///< Per-component absolute tolerances (size = state size), or empty.
-  long max_steps = 100000;      ///< Maximum internal steps between two outputs (CVODE's mxstep).
-  double initial_step = 0.0;    ///< First step size; 0 lets CVODE estimate it.
-  double max_step = 0.0;        ///< Upper bound on |h|; 0 means none.
-  int max_order = 0;            ///< Maximum method order; 0 keeps CVODE's default (5 for BDF, 12 for Adams).
+  /// Maximum internal steps between two output times (CVODE's mxstep): when that many steps have not
+  /// reached the next output time, the integration stops with `CV_TOO_MUCH_WORK`. In a sampled-data
+  /// loop the output times are the sample times; `integrate_steps` records every step, so it never
+  /// applies there.
+  long max_steps = 100000;
+  double initial_step = 0.0;  ///< First step size; 0 lets CVODE estimate it.
+  double max_step = 0.0;      ///< Upper bound on |h|; 0 means none.
+  int max_order = 0;          ///< Maximum method order; 0 keeps CVODE's default (5 for BDF, 12 for Adams).
 };
 
 /// Integrator statistics, summed over every CVODE run of one simulation (a sampled-data loop
