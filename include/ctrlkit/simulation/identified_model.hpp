@@ -127,17 +127,19 @@ SindyTrajectory integrate_checked(const F& rhs, const Vector<double, dynamic>& x
 /// \return the trajectory on `grid` (or up to the stop).
 /// \throws ctrlkit::invalid_argument for a discrete-time model, a model with inputs, a bad x0, grid or
 /// options.
-[[nodiscard]] inline SindyTrajectory simulate_sindy(const identification::sindy::SindyModel& model,
-                                                    const Vector<double, dynamic>& x0,
-                                                    std::span<const double> grid,
-                                                    const SindySimulationOptions& options = {}) {
+// A template only so that a file that includes this header without calling it does not instantiate the
+// fixed-size integrators.
+template <std::same_as<identification::sindy::SindyModel> Model>
+[[nodiscard]] SindyTrajectory simulate_sindy(const Model& model, const Vector<double, dynamic>& x0,
+                                             std::span<const double> grid,
+                                             const SindySimulationOptions& options = {}) {
   constexpr const char* func = "ctrlkit::simulation::simulate_sindy";
   detail::validate_sindy_simulation(model, x0, grid, options, func);
   CTRLKIT_REQUIRE(model.input_dim() == 0, func, "the model has ", model.input_dim(),
                   " inputs; pass an input signal u(t)");
   const auto rhs = [&model](double /*t*/, const auto& x) {
     using S = typename std::remove_cvref_t<decltype(x)>::Scalar;
-    return model.rhs<S>(x);  // Vector<S, N> for the Vector<S, N> state CVODE's callbacks pass
+    return model.template rhs<S>(x);  // Vector<S, N> for the Vector<S, N> state CVODE's callbacks pass
   };
   return detail::with_static_dimension<detail::max_static_sindy_states>(model.state_dim(), [&](auto n) {
     return detail::integrate_checked<decltype(n)::value>(rhs, x0, grid, options, func);
