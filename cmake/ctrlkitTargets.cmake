@@ -54,7 +54,7 @@ function(ctrlkit_add_example name)
   set_tests_properties(example.${name} PROPERTIES LABELS "${labels}")
 endfunction()
 
-# ctrlkit_add_benchmark(<name> SOURCES <files...> [SIMULATION]): a Google Benchmark program (not a test).
+# ctrlkit_add_benchmark(<name> SOURCES <files...> [SIMULATION]): a Google Benchmark program (tests/benchmarks adds its one-iteration ctest case).
 function(ctrlkit_add_benchmark name)
   cmake_parse_arguments(ARG "SIMULATION" "" "SOURCES" ${ARGN})
   set(lib ctrlkit::ctrlkit)

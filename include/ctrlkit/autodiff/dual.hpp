@@ -462,32 +462,41 @@ template <class T, int N>
 
 }  // namespace ctrlkit::ad
 
-namespace Eigen {
-
-/// Eigen traits of a dual number: a real, signed, non-integer scalar that costs about N+1 of T.
-template <class T, int N>
-struct NumTraits<ctrlkit::ad::Dual<T, N>> : NumTraits<T> {
-  using Real = ctrlkit::ad::Dual<T, N>;
-  using NonInteger = ctrlkit::ad::Dual<T, N>;
-  using Nested = ctrlkit::ad::Dual<T, N>;
-  using Literal = ctrlkit::ad::Dual<T, N>;
+namespace ctrlkit::ad::detail {
+/// `Eigen::NumTraits` of a real AD scalar `R` made of `T`s: a signed, non-integer scalar that costs
+/// `Components` T's to read and to add and `Products` T-multiplications to multiply. Shared by `Dual`,
+/// `HessianDual` and `Taylor`, which differ only in these costs.
+template <class R, class T, int Components, int Products>
+struct AdNumTraits : Eigen::NumTraits<T> {
+  using Real = R;
+  using NonInteger = R;
+  using Nested = R;
+  using Literal = R;
   enum {
     IsComplex = 0,
     IsInteger = 0,
     IsSigned = 1,
     RequireInitialization = 1,
-    ReadCost = (N + 1) * NumTraits<T>::ReadCost,
-    AddCost = (N + 1) * NumTraits<T>::AddCost,
-    MulCost = (2 * N + 1) * NumTraits<T>::MulCost,
+    ReadCost = Components * Eigen::NumTraits<T>::ReadCost,
+    AddCost = Components * Eigen::NumTraits<T>::AddCost,
+    MulCost = Products * Eigen::NumTraits<T>::MulCost,
   };
-  static inline Real epsilon() { return Real(NumTraits<T>::epsilon()); }
-  static inline Real dummy_precision() { return Real(NumTraits<T>::dummy_precision()); }
-  static inline Real highest() { return Real(NumTraits<T>::highest()); }
-  static inline Real lowest() { return Real(NumTraits<T>::lowest()); }
-  static inline int digits10() { return NumTraits<T>::digits10(); }
-  static inline Real infinity() { return Real(NumTraits<T>::infinity()); }
-  static inline Real quiet_NaN() { return Real(NumTraits<T>::quiet_NaN()); }
+  static inline R epsilon() { return R(Eigen::NumTraits<T>::epsilon()); }
+  static inline R dummy_precision() { return R(Eigen::NumTraits<T>::dummy_precision()); }
+  static inline R highest() { return R(Eigen::NumTraits<T>::highest()); }
+  static inline R lowest() { return R(Eigen::NumTraits<T>::lowest()); }
+  static inline int digits10() { return Eigen::NumTraits<T>::digits10(); }
+  static inline R infinity() { return R(Eigen::NumTraits<T>::infinity()); }
+  static inline R quiet_NaN() { return R(Eigen::NumTraits<T>::quiet_NaN()); }
 };
+}  // namespace ctrlkit::ad::detail
+
+namespace Eigen {
+
+/// Eigen traits of a dual number: a real scalar that costs about N+1 of T.
+template <class T, int N>
+struct NumTraits<ctrlkit::ad::Dual<T, N>>
+    : ctrlkit::ad::detail::AdNumTraits<ctrlkit::ad::Dual<T, N>, T, N + 1, 2 * N + 1> {};
 
 /// `Matrix<Dual<T, N>> op Matrix<T>` and the reverse yield duals.
 template <class T, int N, typename BinaryOp>

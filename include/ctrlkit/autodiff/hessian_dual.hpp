@@ -325,30 +325,11 @@ template <class T, int N>
 
 namespace Eigen {
 
-/// Eigen traits of a `HessianDual`: a real, signed, non-integer scalar of 1 + N + N (N + 1) / 2 T's.
+/// Eigen traits of a `HessianDual`: a real scalar of 1 + N + N (N + 1) / 2 T's.
 template <class T, int N>
-struct NumTraits<ctrlkit::ad::HessianDual<T, N>> : NumTraits<T> {
-  using Real = ctrlkit::ad::HessianDual<T, N>;
-  using NonInteger = Real;
-  using Nested = Real;
-  using Literal = Real;
-  enum {
-    IsComplex = 0,
-    IsInteger = 0,
-    IsSigned = 1,
-    RequireInitialization = 1,
-    ReadCost = (1 + N + N * (N + 1) / 2) * NumTraits<T>::ReadCost,
-    AddCost = (1 + N + N * (N + 1) / 2) * NumTraits<T>::AddCost,
-    MulCost = (1 + 2 * N + 2 * N * (N + 1)) * NumTraits<T>::MulCost,
-  };
-  static inline Real epsilon() { return Real(NumTraits<T>::epsilon()); }
-  static inline Real dummy_precision() { return Real(NumTraits<T>::dummy_precision()); }
-  static inline Real highest() { return Real(NumTraits<T>::highest()); }
-  static inline Real lowest() { return Real(NumTraits<T>::lowest()); }
-  static inline int digits10() { return NumTraits<T>::digits10(); }
-  static inline Real infinity() { return Real(NumTraits<T>::infinity()); }
-  static inline Real quiet_NaN() { return Real(NumTraits<T>::quiet_NaN()); }
-};
+struct NumTraits<ctrlkit::ad::HessianDual<T, N>>
+    : ctrlkit::ad::detail::AdNumTraits<ctrlkit::ad::HessianDual<T, N>, T, 1 + N + N*(N + 1) / 2,
+                                       1 + 2 * N + 2 * N*(N + 1)> {};
 
 /// `Matrix<HessianDual<T, N>> op Matrix<T>` and the reverse yield `HessianDual`s.
 template <class T, int N, typename BinaryOp>

@@ -552,31 +552,10 @@ template <class T, int K>
 
 namespace Eigen {
 
-/// Eigen traits of a Taylor polynomial: a real, signed, non-integer scalar costing about
-/// (K+1) of T to read and add and (K+1)(K+2)/2 of T to multiply.
+/// Eigen traits of a Taylor polynomial: (K+1) T's to read and add, (K+1)(K+2)/2 to multiply.
 template <class T, int K>
-struct NumTraits<ctrlkit::ad::Taylor<T, K>> : NumTraits<T> {
-  using Real = ctrlkit::ad::Taylor<T, K>;
-  using NonInteger = ctrlkit::ad::Taylor<T, K>;
-  using Nested = ctrlkit::ad::Taylor<T, K>;
-  using Literal = ctrlkit::ad::Taylor<T, K>;
-  enum {
-    IsComplex = 0,
-    IsInteger = 0,
-    IsSigned = 1,
-    RequireInitialization = 1,
-    ReadCost = (K + 1) * NumTraits<T>::ReadCost,
-    AddCost = (K + 1) * NumTraits<T>::AddCost,
-    MulCost = (K + 1) * (K + 2) / 2 * NumTraits<T>::MulCost,
-  };
-  static inline Real epsilon() { return Real(NumTraits<T>::epsilon()); }
-  static inline Real dummy_precision() { return Real(NumTraits<T>::dummy_precision()); }
-  static inline Real highest() { return Real(NumTraits<T>::highest()); }
-  static inline Real lowest() { return Real(NumTraits<T>::lowest()); }
-  static inline int digits10() { return NumTraits<T>::digits10(); }
-  static inline Real infinity() { return Real(NumTraits<T>::infinity()); }
-  static inline Real quiet_NaN() { return Real(NumTraits<T>::quiet_NaN()); }
-};
+struct NumTraits<ctrlkit::ad::Taylor<T, K>>
+    : ctrlkit::ad::detail::AdNumTraits<ctrlkit::ad::Taylor<T, K>, T, K + 1, (K + 1) * (K + 2) / 2> {};
 
 /// `Matrix<Taylor<T, K>> op Matrix<T>` and the reverse yield Taylor polynomials.
 template <class T, int K, typename BinaryOp>
