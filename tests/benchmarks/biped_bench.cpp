@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Forward dynamics of the five-link biped: the closed form (Biped5) against the generic AD
-// derivation from its energies (LagrangianSystem<Biped5Energies>), and the pieces of each.
+// derivations, from its link kinematics (LagrangianSystem<Biped5Energies>) and from its energies T
+// and V alone (the route for energies not built from links), and the pieces of each.
 // Run: build/release/tests/benchmarks/biped_bench --benchmark_repetitions=5
 // --benchmark_report_aggregates_only=true
 #include <array>
@@ -15,6 +16,7 @@
 #include <ctrlkit/models/biped5_kinematics.hpp>
 #include <ctrlkit/models/first_order.hpp>
 #include <ctrlkit/models/lagrangian.hpp>
+#include <support/energies_only.hpp>
 
 namespace {
 
@@ -123,22 +125,32 @@ void drift_jacobian(benchmark::State& state) {
 
 using Closed = ctrlkit::models::Biped5;
 using Generic = ctrlkit::models::LagrangianSystem<ctrlkit::models::Biped5Energies>;
+using FromEnergies =
+    ctrlkit::models::LagrangianSystem<ctrlkit::testing::EnergiesOnly<ctrlkit::models::Biped5Energies>>;
 
 void BM_Biped5_ForwardDynamics(benchmark::State& s) { forward_dynamics<Closed>(s); }
 void BM_LagrangianBiped5_ForwardDynamics(benchmark::State& s) { forward_dynamics<Generic>(s); }
+void BM_LagrangianBiped5FromEnergies_ForwardDynamics(benchmark::State& s) {
+  forward_dynamics<FromEnergies>(s);
+}
 void BM_Biped5_MassMatrix(benchmark::State& s) { mass_matrix<Closed>(s); }
 void BM_LagrangianBiped5_MassMatrix(benchmark::State& s) { mass_matrix<Generic>(s); }
+void BM_LagrangianBiped5FromEnergies_MassMatrix(benchmark::State& s) { mass_matrix<FromEnergies>(s); }
 void BM_Biped5_BiasForces(benchmark::State& s) { bias_forces<Closed>(s); }
 void BM_LagrangianBiped5_BiasForces(benchmark::State& s) { bias_forces<Generic>(s); }
+void BM_LagrangianBiped5FromEnergies_BiasForces(benchmark::State& s) { bias_forces<FromEnergies>(s); }
 void BM_Biped5_DriftJacobian(benchmark::State& s) { drift_jacobian<Closed>(s); }
 void BM_LagrangianBiped5_DriftJacobian(benchmark::State& s) { drift_jacobian<Generic>(s); }
 
 BENCHMARK(BM_Biped5_ForwardDynamics);
 BENCHMARK(BM_LagrangianBiped5_ForwardDynamics);
+BENCHMARK(BM_LagrangianBiped5FromEnergies_ForwardDynamics);
 BENCHMARK(BM_Biped5_MassMatrix);
 BENCHMARK(BM_LagrangianBiped5_MassMatrix);
+BENCHMARK(BM_LagrangianBiped5FromEnergies_MassMatrix);
 BENCHMARK(BM_Biped5_BiasForces);
 BENCHMARK(BM_LagrangianBiped5_BiasForces);
+BENCHMARK(BM_LagrangianBiped5FromEnergies_BiasForces);
 BENCHMARK(BM_Biped5_DriftJacobian);
 BENCHMARK(BM_LagrangianBiped5_DriftJacobian);
 

@@ -78,7 +78,7 @@ TEST(Biped5Kinematics, KineticEnergyIsQuadraticFormOfClosedFormMassMatrix) {
 // are ∂V/∂θ3 and ∂V/∂θ5: checked by AD of the potential (A11) built from (A1)–(A10).
 TEST(Biped5PaperTypos, GravityFormulasA14A16AreDerivativesWrtTheta3AndTheta5) {
   const Biped5Energies e;
-  const Biped5Params& p = e.params;
+  const Biped5Params& p = e.kinematics.params;
   const Vec5 q(0.3, -0.2, 0.5, 0.4, -0.6);
   using D = Dual<double, 5>;
   Vector<D, 5> qa;

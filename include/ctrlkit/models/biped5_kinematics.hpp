@@ -17,6 +17,7 @@
 #include <ctrlkit/core/math.hpp>
 #include <ctrlkit/core/types.hpp>
 #include <ctrlkit/models/biped5.hpp>
+#include <ctrlkit/models/planar_links.hpp>
 
 namespace ctrlkit::models {
 
@@ -66,71 +67,42 @@ template <Scalar S>
   return j;
 }
 
-/// The biped's energies, built from the kinematics alone: use as `LagrangianSystem<Biped5Energies>`
-/// for the generic (AD) derivation of the dynamics that `Biped5` gives in closed form.
-struct Biped5Energies {
+/// The biped as a planar mechanism of five links: masses, inertias, centres of mass (A1)–(A10), and
+/// absolute link angles (the coordinates themselves).
+struct Biped5Links {
   /// Number of generalized coordinates.
   static constexpr int dof = 5;
   /// Number of inputs (torques; B = I).
   static constexpr int input_dim = 5;
+  /// Number of links.
+  static constexpr int link_count = 5;
   /// Physical parameters.
   Biped5Params params{};
 
-  /// Kinetic energy T = Σ ½ m_i |v_ci|² + ½ i_i θi'² [J], the c.o.m. velocities v_ci by AD of
-  /// (A1)–(A10). q and q' may have different scalar types (one a constant of the other, e.g. `double`
-  /// and `ad::Dual<double>`), so that `LagrangianSystem` can keep q plain where it differentiates in q'
-  /// only. Two equivalent routes, chosen by type for cost: when q' is the richer type, v_ci = J_i(q) q'
-  /// with the Jacobian J_i = ∂c_i/∂q from one `Dual<Q, 5>` sweep; otherwise v_ci = d/ds c_i(q + s q')
-  /// by one directional dual.
-  /// \return T in the richer of the two scalar types.
-  template <Scalar Q, Scalar V>
-  [[nodiscard]] auto kinetic(const Vector<Q, 5>& q, const Vector<V, 5>& qd) const {
-    using R = decltype(std::declval<Q>() * std::declval<V>());
-    const double m[5] = {params.m1, params.m2, params.m3, params.m4, params.m5};
-    const double in[5] = {params.i1, params.i2, params.i3, params.i4, params.i5};
-    R t(0);
-    if constexpr (std::is_same_v<R, V> && !std::is_same_v<Q, V>) {
-      // q' carries derivatives that q does not (the mass matrix): v_ci = J_i(q) q' with J_i by a
-      // Dual<Q, 5> sweep, so the kinematics never see q' 's derivative directions.
-      using D = ad::Dual<Q, 5>;
-      Vector<D, 5> qa;
-      for (int i = 0; i < 5; ++i) qa(i) = D(q(i), i);
-      const Matrix<D, 2, 5> c = biped5_com_positions(params, qa);
-      for (int i = 0; i < 5; ++i) {
-        R vx(0), vy(0);
-        for (int j = 0; j < 5; ++j) {
-          vx += c(0, i).derivative(j) * qd(j);
-          vy += c(1, i).derivative(j) * qd(j);
-        }
-        t += 0.5 * m[i] * (vx * vx + vy * vy) + 0.5 * in[i] * (qd(i) * qd(i));
-      }
-    } else {
-      // Otherwise v_ci = d/ds c_i(q + s q'), one directional dual on top of R.
-      using D = ad::Dual<R, 1>;
-      Vector<D, 5> qt;
-      for (int i = 0; i < 5; ++i) {
-        qt(i) = D(R(q(i)));
-        qt(i).derivative(0) = R(qd(i));
-      }
-      const Matrix<D, 2, 5> c = biped5_com_positions(params, qt);
-      for (int i = 0; i < 5; ++i) {
-        const R& vx = c(0, i).derivative(0);
-        const R& vy = c(1, i).derivative(0);
-        t += 0.5 * m[i] * (vx * vx + vy * vy) + 0.5 * in[i] * (qd(i) * qd(i));
-      }
-    }
-    return t;
+  /// Link masses [kg].
+  [[nodiscard]] Vector<double, 5> masses() const {
+    return Vector<double, 5>(params.m1, params.m2, params.m3, params.m4, params.m5);
   }
-
-  /// Potential energy V = Σ m_i g y_ci [J], (A11).
+  /// Link inertias about their centres of mass [kg m²].
+  [[nodiscard]] Vector<double, 5> inertias() const {
+    return Vector<double, 5>(params.i1, params.i2, params.i3, params.i4, params.i5);
+  }
+  /// g [m/s²].
+  [[nodiscard]] double gravity() const { return params.g; }
+  /// Centres of mass, (A1)–(A10).
   template <Scalar S>
-  [[nodiscard]] S potential(const Vector<S, 5>& q) const {
-    const Matrix<S, 2, 5> c = biped5_com_positions(params, q);
-    const double m[5] = {params.m1, params.m2, params.m3, params.m4, params.m5};
-    S v(0);
-    for (int i = 0; i < 5; ++i) v += m[i] * params.g * c(1, i);
-    return v;
+  [[nodiscard]] Matrix<S, 2, 5> com_positions(const Vector<S, 5>& q) const {
+    return biped5_com_positions(params, q);
+  }
+  /// Absolute link angles: the coordinates.
+  template <Scalar S>
+  [[nodiscard]] Vector<S, 5> link_angles(const Vector<S, 5>& q) const {
+    return q;
   }
 };
+
+/// The biped's energies, built from the kinematics alone: use as `LagrangianSystem<Biped5Energies>`
+/// for the generic (AD) derivation of the dynamics that `Biped5` gives in closed form.
+using Biped5Energies = PlanarLinkEnergies<Biped5Links>;
 
 }  // namespace ctrlkit::models

@@ -24,6 +24,7 @@
 #include <ctrlkit/models/concepts.hpp>
 #include <ctrlkit/models/detail/lagrangian_traits.hpp>
 #include <ctrlkit/models/mass_matrix_and_bias.hpp>
+#include <ctrlkit/models/planar_links.hpp>
 
 namespace ctrlkit::detail {
 /// True if every component of x (value and derivatives, at every nesting level) is exactly zero;
@@ -132,7 +133,7 @@ namespace ctrlkit::models {
 /// (true for every scleronomic mechanism), and `potential(q)` is V(q) [J].
 /// `kinetic` may also accept q and q' of different scalar types (one a constant of the other, the
 /// result in the richer type); `LagrangianSystem` then keeps q plain where it differentiates in q' only
-/// and q' plain where it differentiates in q only, which is much cheaper (see `Biped5Energies`).
+/// and q' plain where it differentiates in q only, which is much cheaper (see `PlanarLinkEnergies`).
 /// Optional members: `generalized_force(q, qd)` (non-conservative forces Q(q, q') such as friction,
 /// on the right-hand side) and `input_map()` (the constant B, `dof` x `input_dim`; identity if absent).
 template <class E>
@@ -167,6 +168,13 @@ concept LagrangianEnergies = requires {
 /// `Dual<S, 1>` with q' in `Dual<Dual<S, 1>, dof>` for `(∂²T/∂q'∂q) q'`, and q in `Dual<S, dof>` with
 /// q' plain for `∂T/∂q`. Otherwise `velocity_terms` is one
 /// evaluation in `Dual<Dual<S, 1>, 2 dof>` (outer: q and q').
+///
+/// Energies built from link kinematics (`PlanarLinkEnergies`) take a cheaper route to the same
+/// equations: the link Jacobian J = ∂(c.o.m. positions, link angles)/∂q by one `Dual<S, dof>` sweep
+/// of the kinematics, the velocity-product accelerations J' q' by one `Dual<Dual<S, 1>, 1>` sweep,
+/// then M = Jᵀ W J, h = Jᵀ W J' q' and G = Jᵀ (0, m g) with W the masses and inertias.
+/// `mass_matrix_and_bias_forces` shares J between M and the bias forces (about 3x the closed form
+/// for the biped, against 7.5x from T and V; see docs/performance.md).
 template <LagrangianEnergies E>
 class LagrangianSystem {
  public:
@@ -202,7 +210,9 @@ class LagrangianSystem {
   template <Scalar S>
   [[nodiscard]] Matrix<S, dof, dof> mass_matrix(const Vector<S, dof>& q) const {
     Matrix<S, dof, dof> M;
-    if constexpr (ctrlkit::detail::HasHessianDualKinetic<E, S>) {
+    if constexpr (from_links) {
+      M = link_mass_matrix(energies_.jacobian(q));
+    } else if constexpr (ctrlkit::detail::HasHessianDualKinetic<E, S>) {
       using H = ad::HessianDual<S, dof>;
       Vector<H, dof> qdh;
       for (int i = 0; i < dof; ++i) qdh(i) = H(S(0), i);
@@ -227,7 +237,9 @@ class LagrangianSystem {
   /// Coriolis and centrifugal terms h(q, q') = (∂²T/∂q'∂q) q' − ∂T/∂q, `dof` entries.
   template <Scalar S>
   [[nodiscard]] Vector<S, dof> velocity_terms(const Vector<S, dof>& q, const Vector<S, dof>& qd) const {
-    if constexpr (ctrlkit::detail::HasMixedKinetic<E>) {
+    if constexpr (from_links) {
+      return link_forces(energies_.jacobian(q), velocity_forces(q, qd));
+    } else if constexpr (ctrlkit::detail::HasMixedKinetic<E>) {
       using A = ad::Dual<S, 1>;    // the direction s: q(s) = q + s q'
       using B = ad::Dual<A, dof>;  // ∂/∂q'
       using C = ad::Dual<S, dof>;  // ∂/∂q
@@ -265,6 +277,7 @@ class LagrangianSystem {
   /// Gravity (potential) forces G(q) = ∂V/∂q, `dof` entries.
   template <Scalar S>
   [[nodiscard]] Vector<S, dof> gravity(const Vector<S, dof>& q) const {
+    if constexpr (from_links) return link_forces(energies_.jacobian(q), gravity_forces<S>());
     using D = ad::Dual<S, dof>;
     Vector<D, dof> qa;
     for (int i = 0; i < dof; ++i) qa(i) = D(q(i), i);
@@ -287,9 +300,26 @@ class LagrangianSystem {
   /// All forces on the left-hand side except inertia: h(q, q') + G(q) − Q(q, q').
   template <Scalar S>
   [[nodiscard]] Vector<S, dof> bias_forces(const Vector<S, dof>& q, const Vector<S, dof>& qd) const {
-    Vector<S, dof> b = velocity_terms(q, qd) + gravity(q);
-    if constexpr (ctrlkit::detail::HasGeneralizedForce<E>) b -= energies_.generalized_force(q, qd);
-    return b;
+    if constexpr (from_links) {
+      return link_bias_forces(energies_.jacobian(q), q, qd);
+    } else {
+      Vector<S, dof> b = velocity_terms(q, qd) + gravity(q);
+      if constexpr (ctrlkit::detail::HasGeneralizedForce<E>) b -= energies_.generalized_force(q, qd);
+      return b;
+    }
+  }
+
+  /// M(q) and h(q, q') + G(q) − Q(q, q') together, as `forward_dynamics` needs them: for
+  /// `PlanarLinkEnergies` from one link Jacobian, otherwise the two members.
+  template <Scalar S>
+  [[nodiscard]] MassMatrixAndBias<S, S, dof> mass_matrix_and_bias_forces(const Vector<S, dof>& q,
+                                                                         const Vector<S, dof>& qd) const {
+    if constexpr (from_links) {
+      const Matrix<S, 3 * links, dof> J = energies_.jacobian(q);
+      return {link_mass_matrix(J), link_bias_forces(J, q, qd)};
+    } else {
+      return {mass_matrix(q), bias_forces(q, qd)};
+    }
   }
 
   /// The input map B (`dof` x `input_dim`): the energies' `input_map()`, or the identity.
@@ -304,6 +334,68 @@ class LagrangianSystem {
   }
 
  private:
+  // PlanarLinkEnergies: M, h and G from the link Jacobian J (rows: c.o.m. x, y per link, then the link
+  // angles) and the weights w of T = ½ (J q')ᵀ diag(w) (J q'). M = Jᵀ diag(w) J, and each generalized
+  // force is Jᵀ f for a force f on the rows (virtual work): f = w ∘ (J' q') for h, the weights m g on
+  // the heights for G.
+  static constexpr bool from_links = ctrlkit::detail::is_planar_link_energies<E>;
+  static constexpr int links = [] {
+    if constexpr (from_links)
+      return E::link_count;
+    else
+      return 1;
+  }();
+
+  template <class S>
+  [[nodiscard]] Matrix<S, dof, dof> link_mass_matrix(const Matrix<S, 3 * links, dof>& J) const {
+    const Vector<double, 3 * links> w = energies_.weights();
+    Matrix<S, 3 * links, dof> WJ;
+    for (int r = 0; r < 3 * links; ++r)
+      for (int j = 0; j < dof; ++j) WJ(r, j) = w(r) * J(r, j);
+    Matrix<S, dof, dof> M;
+    for (int i = 0; i < dof; ++i)
+      for (int j = 0; j <= i; ++j) {
+        S m(0);
+        for (int r = 0; r < 3 * links; ++r) m += J(r, i) * WJ(r, j);
+        M(i, j) = M(j, i) = m;
+      }
+    return M;
+  }
+  template <class S>
+  [[nodiscard]] static Vector<S, dof> link_forces(const Matrix<S, 3 * links, dof>& J,
+                                                  const Vector<S, 3 * links>& f) {
+    Vector<S, dof> b;
+    for (int j = 0; j < dof; ++j) {
+      S s(0);
+      for (int r = 0; r < 3 * links; ++r) s += J(r, j) * f(r);
+      b(j) = s;
+    }
+    return b;
+  }
+  template <class S>
+  [[nodiscard]] Vector<S, dof> link_bias_forces(const Matrix<S, 3 * links, dof>& J, const Vector<S, dof>& q,
+                                                const Vector<S, dof>& qd) const {
+    Vector<S, dof> b = link_forces(J, (velocity_forces(q, qd) + gravity_forces<S>()).eval());
+    if constexpr (ctrlkit::detail::HasGeneralizedForce<E>) b -= energies_.generalized_force(q, qd);
+    return b;
+  }
+  template <class S>
+  [[nodiscard]] Vector<S, 3 * links> velocity_forces(const Vector<S, dof>& q,
+                                                     const Vector<S, dof>& qd) const {
+    const Vector<S, 3 * links> a = energies_.velocity_accelerations(q, qd);
+    const Vector<double, 3 * links> w = energies_.weights();
+    Vector<S, 3 * links> f;
+    for (int r = 0; r < 3 * links; ++r) f(r) = w(r) * a(r);
+    return f;
+  }
+  template <class S>
+  [[nodiscard]] Vector<S, 3 * links> gravity_forces() const {
+    const Vector<double, 3 * links> w = energies_.weights();
+    Vector<S, 3 * links> f = Vector<S, 3 * links>::Constant(S(0));
+    for (int i = 0; i < links; ++i) f(2 * i + 1) = S(w(2 * i + 1) * energies_.kinematics.gravity());
+    return f;
+  }
+
   E energies_;
 };
 
