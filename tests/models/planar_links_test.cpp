@@ -182,6 +182,23 @@ TEST(PlanarLinks, DoublePendulumMatchesClosedForm) {
   }
 }
 
+// An underactuated variant (only the elbow driven, B = (0, 1)ᵀ): the link energies forward the
+// mechanism's input_map, and q'' = M⁻¹ (B u − b) equals the fully actuated arm's with torques B u.
+struct AcrobotLinks : ArmLinks {
+  static constexpr int input_dim = 1;
+  Matrix<double, 2, 1> input_map() const { return {0.0, 1.0}; }
+};
+
+TEST(PlanarLinks, ForwardsTheInputMap) {
+  const LagrangianSystem<PlanarLinkEnergies<AcrobotLinks>> acrobot;
+  const ctrlkit::models::TwoLinkArm arm;
+  EXPECT_TRUE(near_rel(acrobot.input_map(), Matrix<double, 2, 1>(0.0, 1.0), 0.0));
+  const Vector<double, 2> q(0.4, -0.9), qd(1.2, 0.3);
+  const Vector<double, 1> u(2.5);
+  EXPECT_TRUE(near_rel(forward_dynamics(acrobot, q, qd, u),
+                       forward_dynamics(arm, q, qd, Vector<double, 2>(0.0, 2.5)), 1e-11));
+}
+
 // T's two routes (Jacobian times q' when only q' carries derivatives, directional dual otherwise)
 // give the same number, and it is the quadratic form ½ q'ᵀ M q' of the link route's M.
 TEST(PlanarLinks, KineticEnergyRoutesAgreeAndMatchMassMatrix) {

@@ -173,8 +173,8 @@ concept LagrangianEnergies = requires {
 /// equations: the link Jacobian J = ∂(c.o.m. positions, link angles)/∂q by one `Dual<S, dof>` sweep
 /// of the kinematics, the velocity-product accelerations J' q' by one `Dual<Dual<S, 1>, 1>` sweep,
 /// then M = Jᵀ W J, h = Jᵀ W J' q' and G = Jᵀ (0, m g) with W the masses and inertias.
-/// `mass_matrix_and_bias_forces` shares J between M and the bias forces (about 3x the closed form
-/// for the biped, against 7.5x from T and V; see docs/performance.md).
+/// `mass_matrix_and_bias_forces` shares J between M and the bias forces (for the biped about 3x the
+/// closed form, against 9x from T and V alone; see docs/performance.md).
 template <LagrangianEnergies E>
 class LagrangianSystem {
  public:
@@ -277,14 +277,17 @@ class LagrangianSystem {
   /// Gravity (potential) forces G(q) = ∂V/∂q, `dof` entries.
   template <Scalar S>
   [[nodiscard]] Vector<S, dof> gravity(const Vector<S, dof>& q) const {
-    if constexpr (from_links) return link_forces(energies_.jacobian(q), gravity_forces<S>());
-    using D = ad::Dual<S, dof>;
-    Vector<D, dof> qa;
-    for (int i = 0; i < dof; ++i) qa(i) = D(q(i), i);
-    const D v = energies_.potential(qa);
-    Vector<S, dof> G;
-    for (int i = 0; i < dof; ++i) G(i) = v.derivative(i);
-    return G;
+    if constexpr (from_links) {
+      return link_forces(energies_.jacobian(q), gravity_forces<S>());
+    } else {
+      using D = ad::Dual<S, dof>;
+      Vector<D, dof> qa;
+      for (int i = 0; i < dof; ++i) qa(i) = D(q(i), i);
+      const D v = energies_.potential(qa);
+      Vector<S, dof> G;
+      for (int i = 0; i < dof; ++i) G(i) = v.derivative(i);
+      return G;
+    }
   }
 
   /// Non-conservative generalized forces Q(q, q') (zero unless the energies provide
