@@ -278,7 +278,7 @@ class LagrangianSystem {
   template <Scalar S>
   [[nodiscard]] Vector<S, dof> gravity(const Vector<S, dof>& q) const {
     if constexpr (from_links) {
-      return link_forces(energies_.jacobian(q), gravity_forces<S>());
+      return link_forces(energies_.jacobian(q), gravity_loads<S>());
     } else {
       using D = ad::Dual<S, dof>;
       Vector<D, dof> qa;
@@ -341,13 +341,8 @@ class LagrangianSystem {
   // angles) and the weights w of T = ½ (J q')ᵀ diag(w) (J q'). M = Jᵀ diag(w) J, and each generalized
   // force is Jᵀ f for a force f on the rows (virtual work): f = w ∘ (J' q') for h, the weights m g on
   // the heights for G.
-  static constexpr bool from_links = ctrlkit::detail::is_planar_link_energies<E>;
-  static constexpr int links = [] {
-    if constexpr (from_links)
-      return E::link_count;
-    else
-      return 1;
-  }();
+  static constexpr int links = ctrlkit::detail::planar_link_count<E>;
+  static constexpr bool from_links = links > 0;
 
   template <class S>
   [[nodiscard]] Matrix<S, dof, dof> link_mass_matrix(const Matrix<S, 3 * links, dof>& J) const {
@@ -378,7 +373,7 @@ class LagrangianSystem {
   template <class S>
   [[nodiscard]] Vector<S, dof> link_bias_forces(const Matrix<S, 3 * links, dof>& J, const Vector<S, dof>& q,
                                                 const Vector<S, dof>& qd) const {
-    Vector<S, dof> b = link_forces(J, (velocity_forces(q, qd) + gravity_forces<S>()).eval());
+    Vector<S, dof> b = link_forces(J, (velocity_forces(q, qd) + gravity_loads<S>()).eval());
     if constexpr (ctrlkit::detail::HasGeneralizedForce<E>) b -= energies_.generalized_force(q, qd);
     return b;
   }
@@ -392,11 +387,8 @@ class LagrangianSystem {
     return f;
   }
   template <class S>
-  [[nodiscard]] Vector<S, 3 * links> gravity_forces() const {
-    const Vector<double, 3 * links> w = energies_.weights();
-    Vector<S, 3 * links> f = Vector<S, 3 * links>::Constant(S(0));
-    for (int i = 0; i < links; ++i) f(2 * i + 1) = S(w(2 * i + 1) * energies_.kinematics.gravity());
-    return f;
+  [[nodiscard]] Vector<S, 3 * links> gravity_loads() const {
+    return energies_.gravity_loads().template cast<S>();
   }
 
   E energies_;

@@ -167,6 +167,15 @@ struct PlanarLinkEnergies {
     return a;
   }
 
+  /// The gravity loads on the rows of `jacobian`: m_i g on each height y_ci, zero elsewhere, so that
+  /// G = Jᵀ `gravity_loads()`.
+  [[nodiscard]] Vector<double, 3 * K::link_count> gravity_loads() const {
+    const Vector<double, K::link_count> m = kinematics.masses();
+    Vector<double, 3 * K::link_count> f = Vector<double, 3 * K::link_count>::Zero();
+    for (int i = 0; i < K::link_count; ++i) f(2 * i + 1) = m(i) * kinematics.gravity();
+    return f;
+  }
+
   /// The weights of T = ½ vᵀ diag(w) v in the rows of `jacobian`: (m_i, m_i) per link, then the I_i.
   [[nodiscard]] Vector<double, 3 * K::link_count> weights() const {
     constexpr int n = K::link_count;
@@ -180,8 +189,9 @@ struct PlanarLinkEnergies {
 }  // namespace ctrlkit::models
 
 namespace ctrlkit::detail {
+/// The number of links of `PlanarLinkEnergies`, 0 for other energies.
 template <class E>
-inline constexpr bool is_planar_link_energies = false;
+inline constexpr int planar_link_count = 0;
 template <class K>
-inline constexpr bool is_planar_link_energies<models::PlanarLinkEnergies<K>> = true;
+inline constexpr int planar_link_count<models::PlanarLinkEnergies<K>> = K::link_count;
 }  // namespace ctrlkit::detail
