@@ -1,6 +1,7 @@
 # Helpers for ctrlkit's own tests, examples and benchmarks (warnings are PRIVATE to them).
 
 set(CTRLKIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
+option(CTRLKIT_UNITY_TESTS "Compile each test suite as one translation unit (faster cold builds)" ON)
 
 # ctrlkit_add_test_suite(<module> SOURCES <files...> [SIMULATION])
 # One GoogleTest executable per module, ctrlkit_<module>_tests. SIMULATION links ctrlkit::simulation;
@@ -17,6 +18,15 @@ function(ctrlkit_add_test_suite module)
   endif()
   set(exe ctrlkit_${module}_tests)
   add_executable(${exe} ${ARG_SOURCES})
+  # One translation unit per suite: the test files of a module call the same heavy functions
+  # (identify_subspace, CVODE loops over AD types), and a unity build compiles each of them once
+  # instead of once per file (docs/contributing.md, "Build cost").
+  set_target_properties(${exe} PROPERTIES UNITY_BUILD ${CTRLKIT_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 0)
+  if(CTRLKIT_UNITY_TESTS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # The unity source includes the test files, so GCC takes them for headers and warns about their
+    # fixtures in anonymous namespaces; that warning is about headers shared between files.
+    target_compile_options(${exe} PRIVATE -Wno-subobject-linkage)
+  endif()
   target_link_libraries(${exe} PRIVATE ${lib} GTest::gtest_main)
   target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_options(${exe} PRIVATE ${CTRLKIT_WARNINGS})

@@ -21,7 +21,7 @@ using ctrlkit::control::PidParameters;
 using V1 = Vector<double, 1>;
 
 // The discrete recursions are a handful of flops on O(1) numbers: a few ulps.
-constexpr double tol = ctrlkit::testing::tol::exact;
+constexpr double pid_tol = ctrlkit::testing::tol::exact;
 
 TEST(DiscretePid, MatchesHandComputedSequence) {
   // kp = 2, ki = 1, kd = 0.5, Tf = 0.1, h = 0.1, r = 1, y = 0, 0.2, 0.5:
@@ -30,13 +30,13 @@ TEST(DiscretePid, MatchesHandComputedSequence) {
   // k = 2: e = 0.5, D = 0.5 * -0.5 - 2.5 * 0.3 = -1.0,     v = 1.0 + 0.18 - 1.0 = 0.18, I -> 0.23
   DiscretePid<1> pid(PidParameters<1>::uniform(2.0, 1.0, 0.5, 0.1), 0.1);
   const V1 r(1.0);
-  EXPECT_NEAR(pid.update(r, V1(0.0))(0), 2.0, tol);
-  EXPECT_NEAR(pid.integral()(0), 0.1, tol);
-  EXPECT_NEAR(pid.update(r, V1(0.2))(0), 1.2, tol);
-  EXPECT_NEAR(pid.derivative_term()(0), -0.5, tol);
-  EXPECT_NEAR(pid.update(r, V1(0.5))(0), 0.18, tol);
-  EXPECT_NEAR(pid.derivative_term()(0), -1.0, tol);
-  EXPECT_NEAR(pid.integral()(0), 0.23, tol);
+  EXPECT_NEAR(pid.update(r, V1(0.0))(0), 2.0, pid_tol);
+  EXPECT_NEAR(pid.integral()(0), 0.1, pid_tol);
+  EXPECT_NEAR(pid.update(r, V1(0.2))(0), 1.2, pid_tol);
+  EXPECT_NEAR(pid.derivative_term()(0), -0.5, pid_tol);
+  EXPECT_NEAR(pid.update(r, V1(0.5))(0), 0.18, pid_tol);
+  EXPECT_NEAR(pid.derivative_term()(0), -1.0, pid_tol);
+  EXPECT_NEAR(pid.integral()(0), 0.23, pid_tol);
 }
 
 TEST(DiscretePid, ChannelsAreIndependent) {
@@ -44,8 +44,8 @@ TEST(DiscretePid, ChannelsAreIndependent) {
   p.kp(1) = 3.0;
   DiscretePid<2> pid(p, 0.01);
   const Vector<double, 2> u = pid.update(Vector<double, 2>(1.0, 1.0), Vector<double, 2>(0.5, 0.0));
-  EXPECT_NEAR(u(0), 0.5, tol);
-  EXPECT_NEAR(u(1), 3.0, tol);
+  EXPECT_NEAR(u(0), 0.5, pid_tol);
+  EXPECT_NEAR(u(1), 3.0, pid_tol);
 }
 
 TEST(DiscretePid, ClampingStopsIntegrationWhileSaturatedOutward) {
@@ -60,12 +60,12 @@ TEST(DiscretePid, ClampingStopsIntegrationWhileSaturatedOutward) {
   }
   // The error changes sign: the increment points back inside, so integration resumes.
   (void)pid.update(V1(1.0), V1(1.5));
-  EXPECT_NEAR(pid.integral()(0), -0.05, tol);
+  EXPECT_NEAR(pid.integral()(0), -0.05, pid_tol);
 
   p.anti_windup = AntiWindup::none;
   DiscretePid<1> free(p, 0.1);
   for (int k = 0; k < 10; ++k) (void)free.update(V1(1.0), V1(0.0));
-  EXPECT_NEAR(free.integral()(0), 1.0, tol);  // winds up by ki h e = 0.1 per sample
+  EXPECT_NEAR(free.integral()(0), 1.0, pid_tol);  // winds up by ki h e = 0.1 per sample
 }
 
 TEST(DiscretePid, BackCalculationFollowsItsRecursion) {
@@ -99,7 +99,7 @@ TEST(DiscretePid, GainChangeIsBumpless) {
   // which has not been applied yet, so the outputs agree.
   const double u_changed = changed.update(V1(1.0), V1(0.7))(0);
   const double u_unchanged = unchanged.update(V1(1.0), V1(0.7))(0);
-  EXPECT_NEAR(u_changed, u_unchanged, tol);
+  EXPECT_NEAR(u_changed, u_unchanged, pid_tol);
   // Without the integrator shift the output would jump by (kp' - kp) e = 4 * 0.3.
   EXPECT_GT(std::abs((q.kp(0) - p.kp(0)) * 0.3), 1.0);
 }
@@ -110,7 +110,7 @@ TEST(ContinuousPid, GainChangeIsBumpless) {
   const Vector<double, 2> z(0.3, 0.35);
   const double v_before = pid.unsaturated_output(r, y, z)(0);
   const Vector<double, 2> z_new = pid.set_parameters(PidParameters<1>::uniform(6.0, 4.0, 0.9, 0.02), r, y, z);
-  EXPECT_NEAR(pid.unsaturated_output(r, y, z_new)(0), v_before, tol);
+  EXPECT_NEAR(pid.unsaturated_output(r, y, z_new)(0), v_before, pid_tol);
   EXPECT_EQ(z_new(1), z(1));  // the filter state is kept
 }
 
@@ -121,12 +121,12 @@ TEST(ContinuousPid, DerivativeOnMeasurementAndAdSensitivities) {
   // du/dy = -kp - kd/tf, and du/dr = kp (no derivative kick on a reference step).
   const Vector<D, 1> y(D(0.4, 0)), r(D(1.0));
   const Vector<D, 2> z(D(0.3), D(0.35));
-  EXPECT_NEAR(pid.output(r, y, z)(0).derivative(0), -kp - kd / tf, tol);
+  EXPECT_NEAR(pid.output(r, y, z)(0).derivative(0), -kp - kd / tf, pid_tol);
   const Vector<D, 1> r2(D(1.0, 0)), y2(D(0.4));
-  EXPECT_NEAR(pid.output(r2, y2, z)(0).derivative(0), kp, tol);
+  EXPECT_NEAR(pid.output(r2, y2, z)(0).derivative(0), kp, pid_tol);
   // z' = [ki e; (y - y_f)/tf].
   const Vector<double, 2> dz = pid.state_derivative(V1(1.0), V1(0.4), Vector<double, 2>(0.3, 0.35));
-  EXPECT_NEAR(dz(0), ki * 0.6, tol);
+  EXPECT_NEAR(dz(0), ki * 0.6, pid_tol);
   EXPECT_NEAR(dz(1), (0.4 - 0.35) / tf, 1e-12);
 }
 
@@ -138,7 +138,7 @@ TEST(ContinuousPid, SaturationAndClampingBranchOnValues) {
   EXPECT_EQ(pid.output(V1(1.0), V1(0.0), z)(0), 1.0);
   EXPECT_EQ(pid.state_derivative(V1(1.0), V1(0.0), z)(0), 0.0);  // clamped: v = 2 > 1 and ki e > 0
   EXPECT_NEAR(pid.state_derivative(V1(1.0), V1(0.8), z)(0), 1.0 * (1.0 - 0.8),
-              tol);  // v = 0.4 inside: integrates
+              pid_tol);  // v = 0.4 inside: integrates
 }
 
 TEST(Pid, RejectsBadParameters) {

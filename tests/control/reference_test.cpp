@@ -17,7 +17,7 @@ using ctrlkit::control::ConstantReference;
 using ctrlkit::control::MinimumJerkReference;
 using ctrlkit::control::SinusoidReference;
 using ctrlkit::control::TrackingGains;
-namespace tol = ctrlkit::testing::tol;
+namespace tol = ::ctrlkit::testing::tol;
 
 static_assert(control::ReferenceSignal<ConstantReference<2>, 2>);
 static_assert(control::ReferenceSignal<SinusoidReference<1>, 1>);

@@ -16,7 +16,7 @@ namespace {
 
 namespace ad = ctrlkit::ad;
 namespace control = ctrlkit::control;
-namespace tol = ctrlkit::testing::tol;
+namespace tol = ::ctrlkit::testing::tol;
 using ctrlkit::Status;
 using ctrlkit::Vector;
 

@@ -13,6 +13,7 @@
 #include <ctrlkit/control.hpp>
 #include <ctrlkit/models/concepts.hpp>
 #include <ctrlkit/simulation.hpp>
+#include <simulation/tight_options.hpp>
 #include <support/test_support.hpp>
 
 namespace {
@@ -92,12 +93,7 @@ struct Integrator {
   }
 };
 
-sim::Options tight() {
-  sim::Options o;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
-  return o;
-}
+using ctrlkit::testing::tight;
 
 // Global error at rtol 1e-10 on these O(1), well-damped loops over 5 s: observed ~1e-10; 1e-8 is
 // the ~100 rtol envelope used throughout the simulation tests.

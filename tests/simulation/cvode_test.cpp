@@ -13,6 +13,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <ctrlkit/simulation.hpp>
+#include <simulation/tight_options.hpp>
 #include <support/test_support.hpp>
 
 namespace {
@@ -35,12 +36,7 @@ struct LinearRhs {
   }
 };
 
-Options tight() {
-  Options o;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
-  return o;
-}
+using ctrlkit::testing::tight;
 
 TEST(Integrate, ScalarDecayMatchesExponential) {
   const auto f = [](double, const auto& x) { return (-2.0 * x).eval(); };

@@ -11,6 +11,7 @@
 
 #include <ctrlkit/control.hpp>
 #include <ctrlkit/simulation.hpp>
+#include <simulation/tight_options.hpp>
 #include <support/test_support.hpp>
 
 namespace {
@@ -43,12 +44,7 @@ std::pair<Eigen::Matrix2d, Eigen::Vector2d> zoh(const Oscillator& p, double h) {
   return {E.topLeftCorner<2, 2>(), E.topRightCorner<2, 1>()};
 }
 
-sim::Options tight() {
-  sim::Options o;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
-  return o;
-}
+using ctrlkit::testing::tight;
 
 TEST(SimulateSampled, StateFeedbackMatchesExactDiscretisation) {
   const Oscillator plant;

@@ -31,7 +31,7 @@ using VectorXd = Vector<double, ctrlkit::dynamic>;
 
 constexpr double lyapunov_exponent = 0.9;  // largest Lorenz exponent (0.906 for sigma 10, rho 28, beta 8/3)
 
-SindySimulationOptions tight() {
+SindySimulationOptions tight_sindy() {
   SindySimulationOptions o;
   o.integrator.rtol = 1e-10;
   o.integrator.atol = 1e-10;
@@ -45,7 +45,7 @@ Eigen::MatrixXd true_lorenz(const std::vector<double>& grid) {
     using S = typename std::remove_cvref_t<decltype(x)>::Scalar;
     return lorenz.drift<S>(x);
   };
-  const auto r = integrate(f, Vector<double, 3>(-8.0, 8.0, 27.0), grid, tight().integrator);
+  const auto r = integrate(f, Vector<double, 3>(-8.0, 8.0, 27.0), grid, tight_sindy().integrator);
   EXPECT_TRUE(r.ok()) << r.message;
   return r.states().transpose();  // rows = samples
 }
@@ -67,7 +67,7 @@ TEST(SimulateSindy, ExactCoefficientsReproduceLorenz) {
   // and the transient growth of the chaotic flow: 1e-6 leaves two digits of margin over what we see).
   const std::vector<double> grid = time_grid(0.0, 2.0, 1001);
   const sindy::SindyModel model(lorenz_library(), ctrlkit::models::Lorenz{}.polynomial_coefficients(), 3);
-  const auto r = simulate_sindy(model, VectorXd(Vector<double, 3>(-8.0, 8.0, 27.0)), grid, tight());
+  const auto r = simulate_sindy(model, VectorXd(Vector<double, 3>(-8.0, 8.0, 27.0)), grid, tight_sindy());
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.stop, SindyStop::none);
   EXPECT_TRUE(r.jacobian_by_ad);
@@ -98,7 +98,7 @@ TEST(SimulateSindy, IdentifiedLorenzTracksTruthOverShortHorizon) {
   // around the mean exponent by up to ~10x over a unit time, hence the factor 10.
   const double T = 1.0;
   const std::vector<double> grid = time_grid(0.0, T, 501);
-  const auto r = simulate_sindy(fit.model, x.row(0).transpose(), grid, tight());
+  const auto r = simulate_sindy(fit.model, x.row(0).transpose(), grid, tight_sindy());
   ASSERT_TRUE(r.ok()) << r.message;
   const double bound = 10.0 * delta * (std::exp(lyapunov_exponent * T) - 1.0) / lyapunov_exponent;
   const double err = max_abs_difference(r, true_lorenz(grid));
@@ -121,7 +121,7 @@ TEST(SimulateSindy, DenseOutputMatchesOneCvodeCallPerOutput) {
   for (const ctrlkit::simulation::Method method :
        {ctrlkit::simulation::Method::bdf, ctrlkit::simulation::Method::adams}) {
     for (const int count : {11, 2001}) {
-      SindySimulationOptions o = tight();
+      SindySimulationOptions o = tight_sindy();
       o.integrator.method = method;
       const std::vector<double> grid = time_grid(0.0, 2.0, count);
       const auto r = simulate_sindy(model, x0, grid, o);
@@ -147,7 +147,7 @@ TEST(SimulateSindy, ModelsBeyondTheFixedSizesUseDynamicSize) {
   for (int i = 0; i < n; ++i) xi(1 + i, i) = -(i + 1.0);  // feature 0 is the constant
   const sindy::SindyModel model(lib, xi, n);
   const std::vector<double> grid = time_grid(0.0, 1.0, 21);
-  const auto r = simulate_sindy(model, VectorXd::Ones(n), grid, tight());
+  const auto r = simulate_sindy(model, VectorXd::Ones(n), grid, tight_sindy());
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_TRUE(r.jacobian_by_ad);
   ASSERT_EQ(r.x.size(), grid.size());
@@ -160,7 +160,7 @@ TEST(SimulateSindy, MaxStepsStopsAtTheSameStepAsCvode) {
   // Options::max_steps per output interval, enforced by the shared output loop; reference: CVODE's
   // own limit in one CV_NORMAL call to the final time, which stops after exactly max_steps steps.
   const sindy::SindyModel model(lorenz_library(), ctrlkit::models::Lorenz{}.polynomial_coefficients(), 3);
-  SindySimulationOptions o = tight();
+  SindySimulationOptions o = tight_sindy();
   o.integrator.max_steps = 20;
   const std::vector<double> grid{0.0, 2.0};
   const VectorXd x0 = Vector<double, 3>(-8.0, 8.0, 27.0);
@@ -189,7 +189,7 @@ sindy::SindyModel square_model() {  // x' = x^2
 TEST(SimulateSindy, FiniteTimeBlowUpStopsCleanly) {
   // x' = x^2, x(0) = 1: x = 1 / (1 - t), infinite at t = 1. CVODE cannot pass t = 1.
   const std::vector<double> grid = time_grid(0.0, 2.0, 201);
-  SindySimulationOptions o = tight();
+  SindySimulationOptions o = tight_sindy();
   o.state_bound = std::numeric_limits<double>::infinity();
   const auto r = simulate_sindy(square_model(), VectorXd::Ones(1), grid, o);
   EXPECT_FALSE(r.ok());
@@ -211,7 +211,7 @@ TEST(SimulateSindy, FiniteTimeBlowUpStopsCleanly) {
 TEST(SimulateSindy, StateBoundStopsAtFirstSampleBeyondIt) {
   // With state_bound 40, the first grid time where 1 / (1 - t) > 40 is t = 0.98 (x = 50).
   const std::vector<double> grid = time_grid(0.0, 2.0, 101);
-  SindySimulationOptions o = tight();
+  SindySimulationOptions o = tight_sindy();
   o.state_bound = 40.0;
   const auto r = simulate_sindy(square_model(), VectorXd::Ones(1), grid, o);
   EXPECT_EQ(r.status, ctrlkit::Status::integration_failure);
@@ -235,7 +235,7 @@ TEST(SimulateSindy, SindycModelFollowsInputSignal) {
   };
   const double dt = 0.002;
   const std::vector<double> data_grid = time_grid(0.0, dt * 9999, 10000);
-  const auto truth = integrate(f, Vector<double, 3>(-8.0, 8.0, 27.0), data_grid, tight().integrator);
+  const auto truth = integrate(f, Vector<double, 3>(-8.0, 8.0, 27.0), data_grid, tight_sindy().integrator);
   ASSERT_TRUE(truth.ok()) << truth.message;
   Eigen::MatrixXd z(10000, 4);
   z.leftCols(3) = truth.states().transpose();
@@ -252,7 +252,7 @@ TEST(SimulateSindy, SindycModelFollowsInputSignal) {
 
   const double T = 1.0;
   const std::vector<double> grid = time_grid(0.0, T, 501);
-  const auto r = simulate_sindy(fit.model, z.row(0).head(3).transpose(), grid, u, tight());
+  const auto r = simulate_sindy(fit.model, z.row(0).head(3).transpose(), grid, u, tight_sindy());
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_TRUE(r.jacobian_by_ad);
   Eigen::MatrixXd ref = truth.states().transpose().topRows(Eigen::Index(grid.size()));

@@ -116,6 +116,7 @@ struct ConvergenceCertificate {
 
 namespace ctrlkit::detail {
 
+template <class CompiledOnUse = void>
 inline void check_certificate_design(const analysis::CertificateDesign& d, const char* func) {
   const std::size_t m = d.gains.size();
   CTRLKIT_REQUIRE(m >= 1, func, "gains: expected at least one output, got 0");
@@ -167,6 +168,7 @@ namespace ctrlkit::analysis {
 /// \return the certificate; `Status::not_hurwitz` if some A_L^i is not Hurwitz.
 /// \throws ctrlkit::invalid_argument if eps or k is not positive and finite, or the design breaks
 ///         a precondition (sizes of Φ^i, signs of the bounds, no outputs).
+template <class CompiledOnUse = void>
 [[nodiscard]] inline ConvergenceCertificate certify_convergence(const CertificateDesign& design, double eps,
                                                                 double k) {
   constexpr const char* func = "ctrlkit::certify_convergence";
@@ -268,6 +270,7 @@ namespace ctrlkit::analysis {
 /// \param k_of_eps k(ε) > 0, e.g. `[](double e) { return 200 * std::sqrt(e); }`.
 /// \return one certificate per ε, in order.
 /// \throws ctrlkit::invalid_argument as certify_convergence, or if k_of_eps is empty.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline std::vector<ConvergenceCertificate> sweep_convergence(
     const CertificateDesign& design, const std::vector<double>& eps,
     const std::function<double(double)>& k_of_eps) {
@@ -281,6 +284,7 @@ namespace ctrlkit::analysis {
 /// A printable multi-line report of every quantity of the certificate, with its equation.
 /// \param c the certificate.
 /// \return the report (ends with a newline).
+template <class CompiledOnUse = void>
 [[nodiscard]] inline std::string to_string(const ConvergenceCertificate& c) {
   std::ostringstream os;
   os.precision(6);
@@ -312,6 +316,7 @@ namespace ctrlkit::analysis {
 }
 
 /// Streams to_string(c).
+template <class CompiledOnUse = void>
 inline std::ostream& operator<<(std::ostream& os, const ConvergenceCertificate& c) {
   return os << to_string(c);
 }

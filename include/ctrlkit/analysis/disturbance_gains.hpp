@@ -147,6 +147,7 @@ requires DisturbedModelFor<M, double>
 /// \param gains α^i per output (length r_i, matching the rows of `phi.Phi[i]`).
 /// \param phi the disturbance gains. \param disturbance_bound w̄ = sup_t ‖w(t)‖ >= 0.
 /// \throws ctrlkit::invalid_argument if the sizes disagree (checked by certify_convergence too).
+template <class CompiledOnUse = void>
 [[nodiscard]] inline CertificateDesign make_certificate_design(std::vector<Eigen::VectorXd> gains,
                                                                const DisturbanceGains& phi,
                                                                double disturbance_bound) {

@@ -55,6 +55,7 @@ namespace ctrlkit::detail {
 inline constexpr double unit_roundoff = std::numeric_limits<double>::epsilon() / 2;
 
 /// Shared driver of the two Lyapunov solvers.
+template <class CompiledOnUse = void>
 inline analysis::LyapunovResult solve_lyapunov_impl(LyapunovKind kind, const char* func,
                                                     const Eigen::Ref<const Eigen::MatrixXd>& A,
                                                     const Eigen::Ref<const Eigen::MatrixXd>& Q) {
@@ -141,6 +142,7 @@ namespace ctrlkit::analysis {
 ///         a singular equation gives `Status::singular`, not an exception).
 /// \throws ctrlkit::invalid_argument if A is empty or not square, Q is not n x n, an entry is not
 ///         finite, or Q is not symmetric.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline LyapunovResult solve_lyapunov(Eigen::Ref<const Eigen::MatrixXd> A,
                                                    Eigen::Ref<const Eigen::MatrixXd> Q) {
   return detail::solve_lyapunov_impl(detail::LyapunovKind::continuous, "ctrlkit::solve_lyapunov", A, Q);
@@ -155,6 +157,7 @@ namespace ctrlkit::analysis {
 /// \param Q n x n, finite, symmetric (to 1e-10 relative).
 /// \return X with its diagnostics (see LyapunovResult).
 /// \throws ctrlkit::invalid_argument as for solve_lyapunov.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline LyapunovResult solve_discrete_lyapunov(Eigen::Ref<const Eigen::MatrixXd> A,
                                                             Eigen::Ref<const Eigen::MatrixXd> Q) {
   return detail::solve_lyapunov_impl(detail::LyapunovKind::discrete, "ctrlkit::solve_discrete_lyapunov", A,

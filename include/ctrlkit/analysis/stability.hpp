@@ -39,6 +39,7 @@ struct StabilityReport {
 namespace ctrlkit::detail {
 
 /// Eigenvalues of a finite square matrix; `ok` is false if the QR iteration failed.
+template <class CompiledOnUse = void>
 inline bool eigenvalues_of(const Eigen::Ref<const Eigen::MatrixXd>& A, Eigen::VectorXcd& ev,
                            const char* func) {
   CTRLKIT_REQUIRE(A.rows() >= 1, func, "A: expected a non-empty square matrix, got ", A.rows(), "x",
@@ -61,6 +62,7 @@ namespace ctrlkit::analysis {
 /// \return the verdict, the spectral abscissa, the margin -max Re λ and the eigenvalues.
 /// \throws ctrlkit::invalid_argument if A is empty, not square or not finite, or the margin is
 ///         negative or not finite.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline StabilityReport check_hurwitz(Eigen::Ref<const Eigen::MatrixXd> A,
                                                    double required_margin = 0.0) {
   constexpr const char* func = "ctrlkit::check_hurwitz";
@@ -86,6 +88,7 @@ namespace ctrlkit::analysis {
 /// \return the verdict, the spectral radius, the margin 1 - max |λ| and the eigenvalues.
 /// \throws ctrlkit::invalid_argument if A is empty, not square or not finite, or the margin is
 ///         outside [0, 1).
+template <class CompiledOnUse = void>
 [[nodiscard]] inline StabilityReport check_schur(Eigen::Ref<const Eigen::MatrixXd> A,
                                                  double required_margin = 0.0) {
   constexpr const char* func = "ctrlkit::check_schur";
@@ -112,6 +115,7 @@ namespace ctrlkit::analysis {
 /// \param alpha r >= 1 finite gains.
 /// \return the r x r companion matrix.
 /// \throws ctrlkit::invalid_argument if alpha is empty or not finite.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd companion_matrix(Eigen::Ref<const Eigen::VectorXd> alpha) {
   constexpr const char* func = "ctrlkit::companion_matrix";
   CTRLKIT_REQUIRE(alpha.size() >= 1, func, "alpha: expected at least one gain, got 0");
@@ -129,6 +133,7 @@ namespace ctrlkit::analysis {
 /// \return the r poles.
 /// \throws ctrlkit::invalid_argument if alpha is empty or not finite;
 ///         ctrlkit::numerical_error if the eigenvalue iteration fails (it has no status to carry).
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::VectorXcd poles_from_gains(Eigen::Ref<const Eigen::VectorXd> alpha) {
   const Eigen::MatrixXd AL = companion_matrix(alpha);
   Eigen::VectorXcd ev;
@@ -148,6 +153,7 @@ namespace ctrlkit::analysis {
 /// \return the r real gains.
 /// \throws ctrlkit::invalid_argument if poles is empty, not finite, has a pole with Re p >= 0, or
 ///         is not closed under conjugation.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::VectorXd gains_from_poles(Eigen::Ref<const Eigen::VectorXcd> poles) {
   constexpr const char* func = "ctrlkit::gains_from_poles";
   const Eigen::Index r = poles.size();

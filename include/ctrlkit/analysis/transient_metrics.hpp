@@ -53,6 +53,7 @@ struct TransientMetrics {
 namespace ctrlkit::detail {
 
 /// Metrics of z = (y - y_initial) / (y_final - y_initial), which goes from 0 to 1.
+template <class CompiledOnUse = void>
 inline analysis::TransientMetrics transient_metrics_impl(const char* func,
                                                          const Eigen::Ref<const Eigen::VectorXd>& t,
                                                          const Eigen::Ref<const Eigen::VectorXd>& y,
@@ -119,6 +120,7 @@ namespace ctrlkit::analysis {
 /// \return the metrics; `Status::no_convergence` if the record ends too early.
 /// \throws ctrlkit::invalid_argument on size mismatch, non-finite data, non-increasing t, a bad
 ///         option, or y_final == y_initial.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline TransientMetrics step_info(Eigen::Ref<const Eigen::VectorXd> t,
                                                 Eigen::Ref<const Eigen::VectorXd> y,
                                                 const TransientOptions& options = {}) {
@@ -144,6 +146,7 @@ namespace ctrlkit::analysis {
 /// \param options band, rise levels, y_final (default 0), y_initial (default y(0)).
 /// \return the metrics; `Status::no_convergence` if the record ends too early.
 /// \throws ctrlkit::invalid_argument as step_info, in particular if y0 == y_final.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline TransientMetrics regulation_info(Eigen::Ref<const Eigen::VectorXd> t,
                                                       Eigen::Ref<const Eigen::VectorXd> y,
                                                       const TransientOptions& options = {}) {

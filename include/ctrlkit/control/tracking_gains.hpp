@@ -29,6 +29,7 @@ class TrackingGains {
   /// \param eps the scale eps > 0 (small eps: fast, high-gain tracking).
   /// \throws invalid_argument if eps <= 0, a vector is empty or longer than max_reference_order, an entry
   ///         is not finite, or a polynomial is not Hurwitz (the message gives the offending roots).
+  template <class CompiledOnUse = void>
   TrackingGains(std::vector<Eigen::VectorXd> alpha, double eps) : alpha_(std::move(alpha)), eps_(eps) {
     const char* f = "ctrlkit::control::TrackingGains";
     CTRLKIT_REQUIRE(eps > 0 && std::isfinite(eps), f, "eps: expected > 0, got ", eps);
@@ -45,6 +46,7 @@ class TrackingGains {
   }
 
   /// The same coefficients for `outputs` outputs (the paper: alpha = (1000, 1000) for all five joints).
+  template <class CompiledOnUse = void>
   [[nodiscard]] static TrackingGains uniform(int outputs, const Eigen::VectorXd& alpha, double eps) {
     return TrackingGains(std::vector<Eigen::VectorXd>(static_cast<std::size_t>(outputs), alpha), eps);
   }
@@ -52,6 +54,7 @@ class TrackingGains {
   /// Gains placing the error poles of output i at `poles[i]` (for eps = 1; they scale as 1/eps).
   /// \throws invalid_argument if a pole set is not closed under conjugation or not in the open left
   ///         half-plane (see `analysis::gains_from_poles`).
+  template <class CompiledOnUse = void>
   [[nodiscard]] static TrackingGains from_poles(const std::vector<Eigen::VectorXcd>& poles, double eps) {
     std::vector<Eigen::VectorXd> alpha;
     for (const auto& p : poles) alpha.push_back(analysis::gains_from_poles(p));

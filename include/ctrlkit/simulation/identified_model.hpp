@@ -58,6 +58,7 @@ namespace detail {
 
 using identification::sindy::SindyModel;
 
+template <class CompiledOnUse = void>
 inline void validate_sindy_simulation(const SindyModel& model, const Vector<double, dynamic>& x0,
                                       std::span<const double> grid, const SindySimulationOptions& options,
                                       const char* func) {

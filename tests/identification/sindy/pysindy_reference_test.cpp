@@ -15,7 +15,7 @@ namespace {
 
 namespace sindy = ctrlkit::identification::sindy;
 namespace data = ctrlkit::testing::sindy;
-constexpr double dt = 0.002;
+constexpr double reference_dt = 0.002;
 
 // Entrywise relative agreement on the support, and an identical support.
 ::testing::AssertionResult same_coefficients(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected,
@@ -38,7 +38,7 @@ constexpr double dt = 0.002;
 TEST(FiniteDifference, EqualsPysindyDerivativesOnLorenz) {
   const Eigen::MatrixXd d = data::read_csv(data::data_path("lorenz_N10000.csv"));
   ASSERT_EQ(d.rows(), 10000);
-  const Eigen::MatrixXd dx = sindy::finite_difference(d.middleCols(1, 3), dt);
+  const Eigen::MatrixXd dx = sindy::finite_difference(d.middleCols(1, 3), reference_dt);
   // Same formula, possibly other operation order: rounding of x (|x| < 50, eps |x| ~ 1e-14) divided by
   // 2 dt gives ~3e-12 absolute; 1e-11 leaves a margin (|dx| reaches ~300).
   EXPECT_TRUE(ctrlkit::testing::near(dx, d.middleCols(4, 3), 1e-11));
@@ -55,7 +55,7 @@ TEST_P(PysindyLorenz, StlsqCoefficientsEqualPysindy) {
   ASSERT_EQ(expected.rows(), 10);
   const sindy::FeatureLibrary lib = sindy::polynomial_library(3, {.degree = 2});
   const sindy::SindyFit f =
-      sindy::fit(lib, d.middleCols(1, 3), 3, dt, sindy::Stlsq{.threshold = 0.1, .alpha = 0.05});
+      sindy::fit(lib, d.middleCols(1, 3), 3, reference_dt, sindy::Stlsq{.threshold = 0.1, .alpha = 0.05});
   EXPECT_EQ(f.optimizer.status, ctrlkit::Status::success);
   // 1e-8 relative (the requirement): PySINDy solves the final refit by SVD, ctrlkit by the
   // scaled normal equations; they differ by ~cond(Theta_S)^2 eps ~ 1e-11 here.
@@ -70,8 +70,8 @@ TEST(SindyStream, ChunkedSamplesEqualBatchFit) {
   const Eigen::MatrixXd d = data::read_csv(data::data_path("lorenz_N10000.csv"));
   const Eigen::MatrixXd x = d.middleCols(1, 3);
   const sindy::FeatureLibrary lib = sindy::polynomial_library(3);
-  const sindy::SindyFit batch = sindy::fit(lib, x, 3, dt);
-  sindy::SindyStream stream(lib, 3, dt);
+  const sindy::SindyFit batch = sindy::fit(lib, x, 3, reference_dt);
+  sindy::SindyStream stream(lib, 3, reference_dt);
   // Uneven chunks, including 1- and 2-row ones, so the difference stencil straddles boundaries.
   Eigen::Index r = 0;
   for (Eigen::Index len : {1, 2, 777, 1, 5000}) {

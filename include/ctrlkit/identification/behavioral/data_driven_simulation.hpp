@@ -54,6 +54,7 @@ struct DataDrivenResult {
 /// rows). \param u_ini, y_ini initial trajectory, T_ini x m and T_ini x p; \param u future input, τ x m.
 /// \throws ctrlkit::invalid_argument on inconsistent dimensions, NaN/Inf, λ < 0, T_ini < 1, τ < 1, or data
 /// shorter than T_ini + τ.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline DataDrivenResult simulate_data_driven(Eigen::Ref<const Eigen::MatrixXd> ud,
                                                            Eigen::Ref<const Eigen::MatrixXd> yd,
                                                            Eigen::Ref<const Eigen::MatrixXd> u_ini,

@@ -14,6 +14,7 @@ namespace ctrlkit::identification {
 /// Depth-L block Hankel matrix of the trajectory w_k = [u_k; y_k]: (L (m + p)) x (N - L + 1), block (i, k) =
 /// w_{i+k}. \param u N x m, \param y N x p (samples as rows), \param depth L >= 1. \throws
 /// ctrlkit::invalid_argument on mismatched lengths or N < L.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd trajectory_hankel(Eigen::Ref<const Eigen::MatrixXd> u,
                                                        Eigen::Ref<const Eigen::MatrixXd> y,
                                                        Eigen::Index depth) {

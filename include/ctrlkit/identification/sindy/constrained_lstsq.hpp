@@ -33,6 +33,7 @@ struct ConstrainedLstsq {
   int max_iter = 20;       ///< thresholding iterations
 
   /// Solves on `ne`. \throws ctrlkit::invalid_argument if C or d have the wrong size or threshold < 0.
+  template <class CompiledOnUse = void>
   [[nodiscard]] OptimizerResult operator()(const NormalEquations& ne) const {
     constexpr const char* fn = "ctrlkit::sindy::ConstrainedLstsq";
     const int p = ne.features(), m = ne.targets(), nv = p * m;

@@ -14,6 +14,7 @@ namespace ctrlkit::identification::sindy {
 /// For each function f (in order) and each variable i: the feature f(x_i), named by the function's
 /// pattern (PySINDy's `CustomLibrary` with one-argument functions).
 /// \throws ctrlkit::invalid_argument if a function has no value.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline FeatureLibrary custom_library(int inputs, const std::vector<CustomFunction>& functions,
                                                    std::vector<std::string> names = {}) {
   FeatureLibrary lib(inputs, std::move(names));

@@ -156,6 +156,7 @@ class FeatureLibrary {
 
   /// Theta for a block of samples: `theta(i, j)` = feature j at sample row `z.row(i)`.
   /// \param z samples x inputs. \param theta samples x size(), written (no allocation).
+  template <class CompiledOnUse = void>
   void evaluate(const Eigen::Ref<const Eigen::MatrixXd>& z, Eigen::Ref<Eigen::MatrixXd> theta) const {
     CTRLKIT_ASSERT(z.cols() == inputs_ && theta.rows() == z.rows() && theta.cols() == size(),
                    "FeatureLibrary::evaluate: shape mismatch");
@@ -204,6 +205,7 @@ class FeatureLibrary {
 
   /// Theta for all samples (allocates samples x size()). \throws ctrlkit::invalid_argument on a column
   /// mismatch.
+  template <class CompiledOnUse = void>
   [[nodiscard]] Eigen::MatrixXd evaluate(const Eigen::Ref<const Eigen::MatrixXd>& z) const {
     CTRLKIT_REQUIRE(z.cols() == inputs_, "ctrlkit::sindy::FeatureLibrary::evaluate", "data: expected ",
                     inputs_, " columns, got ", z.cols());

@@ -72,6 +72,7 @@ void stencil_derivative(const Eigen::Ref<const Eigen::MatrixXd>& x,
 /// and the 5-point central / one-sided formulas for order 4.
 /// \throws ctrlkit::invalid_argument if `dt <= 0`, `order` is not 2 or 4, there are fewer than
 /// order + 1 samples, or `x` is not finite.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd finite_difference(const Eigen::Ref<const Eigen::MatrixXd>& x, double dt,
                                                        int order = 2) {
   constexpr const char* fn = "ctrlkit::sindy::finite_difference";
@@ -106,6 +107,7 @@ void stencil_derivative(const Eigen::Ref<const Eigen::MatrixXd>& x,
 /// of 3 (order 2) or 5 (order 4) neighbouring points, centred inside and one-sided at the ends.
 /// \throws ctrlkit::invalid_argument if `t` has not one entry per row of `x`, is not strictly
 /// increasing, `order` is not 2 or 4, or there are too few samples.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd finite_difference(const Eigen::Ref<const Eigen::MatrixXd>& x,
                                                        const Eigen::Ref<const Eigen::VectorXd>& t,
                                                        int order = 2) {

@@ -54,6 +54,7 @@ struct SindyFit {
 namespace detail {
 
 /// Adds Theta(z) and y to `ne` in chunks.
+template <class CompiledOnUse = void>
 inline void accumulate(NormalEquations& ne, const FeatureLibrary& lib,
                        const Eigen::Ref<const Eigen::MatrixXd>& z, const Eigen::Ref<const Eigen::MatrixXd>& y,
                        Eigen::Index chunk) {
@@ -70,6 +71,7 @@ inline void accumulate(NormalEquations& ne, const FeatureLibrary& lib,
 /// chunk by chunk, without forming the N x n derivative matrix: the formulas of `finite_difference(.,
 /// dt, 2)` (central inside, 3-point one-sided at the two ends), evaluated on the chunk while its
 /// samples are in cache. Requires z.rows() >= 3.
+template <class CompiledOnUse = void>
 inline void accumulate_differences(NormalEquations& ne, const FeatureLibrary& lib,
                                    const Eigen::Ref<const Eigen::MatrixXd>& z, int n, double dt,
                                    Eigen::Index chunk) {
@@ -95,6 +97,7 @@ inline void accumulate_differences(NormalEquations& ne, const FeatureLibrary& li
 }
 
 /// Whether some target's final support is conditioned badly enough for `qr_refit`.
+template <class CompiledOnUse = void>
 inline bool refit_needed(const OptimizerResult& r, const NormalEquations& ne, double rcond_limit) {
   if (rcond_limit <= 0.0) return false;
   const Eigen::MatrixXd g = ne.gram();
@@ -108,6 +111,7 @@ inline bool refit_needed(const OptimizerResult& r, const NormalEquations& ne, do
 
 /// Rejects data that cannot identify the library: fewer samples than features, non-finite features,
 /// and a constant feature next to another constant feature (e.g. the bias) — an exact duplicate.
+template <class CompiledOnUse = void>
 inline void check_statistics(const NormalEquations& ne, const FeatureLibrary& lib, const char* fn) {
   CTRLKIT_REQUIRE(ne.rows() >= ne.features(), fn, "fewer samples (", ne.rows(), ") than library features (",
                   ne.features(), ")");
@@ -124,6 +128,7 @@ inline void check_statistics(const NormalEquations& ne, const FeatureLibrary& li
 }
 
 /// QR refit of ill-conditioned supports on the data (batch only).
+template <class CompiledOnUse = void>
 inline bool qr_refit(OptimizerResult& r, const NormalEquations& ne, const FeatureLibrary& lib,
                      const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& zs,
                      const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& ys, double rcond_limit) {

@@ -15,6 +15,7 @@ namespace ctrlkit::identification::sindy {
 /// For k = 1..`frequencies` and each variable i: sin(k x_i) then cos(k x_i) (PySINDy's
 /// `FourierLibrary(n_frequencies)` order). \throws ctrlkit::invalid_argument if `frequencies < 1`
 /// or both kinds are disabled.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline FeatureLibrary fourier_library(int inputs, int frequencies, bool include_sin = true,
                                                     bool include_cos = true,
                                                     std::vector<std::string> names = {}) {

@@ -85,6 +85,7 @@ class SindyModel {
 
   /// Predicted derivatives (or next states) Theta(Z) Xi for samples Z = [X U] (rows = samples).
   /// Evaluated in chunks, so memory is O(chunk p). \throws ctrlkit::invalid_argument on a column mismatch.
+  template <class CompiledOnUse = void>
   [[nodiscard]] Eigen::MatrixXd predict(const Eigen::Ref<const Eigen::MatrixXd>& z) const {
     CTRLKIT_REQUIRE(z.cols() == library_.inputs(), "ctrlkit::sindy::SindyModel::predict", "data: expected ",
                     library_.inputs(), " columns (states and inputs), got ", z.cols());

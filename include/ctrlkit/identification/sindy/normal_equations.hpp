@@ -103,6 +103,7 @@ class NormalEquations {
   /// Adds a chunk of samples: `theta` (rows x p) and `y` (rows x m). O(rows (p + m)^2) flops, one pass:
   /// blocks of 256 samples [Theta | Y] are copied into a small cache-resident workspace and their Gram
   /// matrix accumulated at once (G, B and the target energies all come out of it).
+  template <class CompiledOnUse = void>
   void add(const Eigen::Ref<const Eigen::MatrixXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& y) {
     CTRLKIT_ASSERT(theta.cols() == features() && y.cols() == targets() && theta.rows() == y.rows(),
                    "NormalEquations::add: shape mismatch");
@@ -111,6 +112,7 @@ class NormalEquations {
 
   /// Adds a chunk with per-sample weights `w` (rows), e.g. bootstrap counts: G += Theta^T W Theta,
   /// B += Theta^T W Y. Samples of weight 0 do not count for the feature ranges.
+  template <class CompiledOnUse = void>
   void add_weighted(const Eigen::Ref<const Eigen::MatrixXd>& theta,
                     const Eigen::Ref<const Eigen::MatrixXd>& y, const Eigen::Ref<const Eigen::VectorXd>& w) {
     CTRLKIT_ASSERT(w.size() == theta.rows() && theta.cols() == features() && y.cols() == targets() &&
@@ -121,6 +123,7 @@ class NormalEquations {
 
   /// The statistics of the sub-library `keep` (feature indices, increasing): the Gram matrix and
   /// moments restricted to those features (e.g. for library bagging).
+  template <class CompiledOnUse = void>
   [[nodiscard]] NormalEquations select(const std::vector<int>& keep) const {
     NormalEquations o(int(keep.size()), targets());
     for (std::size_t i = 0; i < keep.size(); ++i) {
@@ -140,6 +143,7 @@ class NormalEquations {
   }
 
   /// Adds another accumulator's statistics (e.g. another trajectory, or another thread's chunk).
+  template <class CompiledOnUse = void>
   void merge(const NormalEquations& o) {
     CTRLKIT_ASSERT(o.features() == features() && o.targets() == targets(),
                    "NormalEquations::merge: shape mismatch");
@@ -162,6 +166,7 @@ class NormalEquations {
   /// Total weight (equals rows() without weights).
   [[nodiscard]] double weight() const noexcept { return weight_; }
   /// G = Theta^T Theta, full symmetric p x p.
+  template <class CompiledOnUse = void>
   [[nodiscard]] Eigen::MatrixXd gram() const {
     Eigen::MatrixXd g = gram_.selfadjointView<Eigen::Lower>();
     return g;
@@ -178,6 +183,7 @@ class NormalEquations {
   [[nodiscard]] const Eigen::VectorXd& feature_max() const noexcept { return hi_; }
 
   /// Residual sum of squares ||Y - Theta Xi||^2 per target, from the statistics alone.
+  template <class CompiledOnUse = void>
   [[nodiscard]] Eigen::VectorXd residual_energy(const Eigen::Ref<const Eigen::MatrixXd>& xi) const {
     const Eigen::MatrixXd g = gram();
     Eigen::VectorXd r(targets());

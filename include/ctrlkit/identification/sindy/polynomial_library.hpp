@@ -23,6 +23,7 @@ struct PolynomialOptions {
 /// degree and then lexicographically on the variable indices: 1, x0, x1, x2, x0^2, x0 x1, ... —
 /// exactly the column order of PySINDy's `PolynomialLibrary(degree)`.
 /// \throws ctrlkit::invalid_argument if `degree < 1` (or `inputs < 1`).
+template <class CompiledOnUse = void>
 [[nodiscard]] inline FeatureLibrary polynomial_library(int inputs, const PolynomialOptions& opt = {},
                                                        std::vector<std::string> names = {}) {
   CTRLKIT_REQUIRE(opt.degree >= 1, "ctrlkit::sindy::polynomial_library", "degree must be >= 1, got ",

@@ -20,6 +20,7 @@ namespace ctrlkit::identification::sindy {
 /// surrounding samples. The first and last window/2 samples take the polynomial fitted to the
 /// first (last) full window, as SciPy's `savgol_filter(mode="interp")`.
 /// \throws ctrlkit::invalid_argument unless `window` is odd, polyorder < window <= rows.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd savitzky_golay_smooth(const Eigen::Ref<const Eigen::MatrixXd>& x,
                                                            int window = 11, int polyorder = 3) {
   constexpr const char* fn = "ctrlkit::sindy::savitzky_golay_smooth";
@@ -47,6 +48,7 @@ namespace ctrlkit::identification::sindy {
 /// PySINDy's `SmoothedFiniteDifference()`: `savitzky_golay_smooth(x, window, polyorder)` (PySINDy's
 /// defaults 11 and 3), then `finite_difference(., dt, order)`. For noisy data.
 /// \throws ctrlkit::invalid_argument as the two steps do.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd smoothed_finite_difference(const Eigen::Ref<const Eigen::MatrixXd>& x,
                                                                 double dt, int window = 11, int polyorder = 3,
                                                                 int order = 2) {

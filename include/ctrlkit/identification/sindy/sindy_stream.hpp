@@ -41,6 +41,7 @@ class SindyStream {
 
   /// Adds samples `z` (rows = samples, library inputs) with their derivatives `dx` (rows x state_dim).
   /// \throws ctrlkit::invalid_argument on shape mismatch or non-finite data.
+  template <class CompiledOnUse = void>
   void add(const Eigen::Ref<const Eigen::MatrixXd>& z, const Eigen::Ref<const Eigen::MatrixXd>& dx) {
     constexpr const char* fn = "ctrlkit::sindy::SindyStream::add";
     CTRLKIT_REQUIRE(z.cols() == lib_.inputs(), fn, "data: expected ", lib_.inputs(), " columns, got ",
@@ -54,6 +55,7 @@ class SindyStream {
   /// Adds consecutive samples `z` (rows) of the trajectory, spaced `dt`; derivatives of the state
   /// columns come from second-order differences (one-sided at the trajectory's ends, central inside).
   /// \throws ctrlkit::invalid_argument if dt <= 0, after `finish`, or on bad data.
+  template <class CompiledOnUse = void>
   void add_samples(const Eigen::Ref<const Eigen::MatrixXd>& z) {
     constexpr const char* fn = "ctrlkit::sindy::SindyStream::add_samples";
     CTRLKIT_REQUIRE(dt_ > 0.0 && std::isfinite(dt_), fn, "needs dt > 0 (given at construction), got ", dt_);
@@ -89,6 +91,7 @@ class SindyStream {
 
   /// Ends a trajectory fed by `add_samples`: the last sample gets its one-sided difference.
   /// \throws ctrlkit::invalid_argument if fewer than 3 samples were streamed.
+  template <class CompiledOnUse = void>
   void finish() {
     if (finished_ || (!started_ && buf_.rows() == 0)) {
       finished_ = true;
@@ -121,6 +124,7 @@ class SindyStream {
   }
 
  private:
+  template <class CompiledOnUse = void>
   void emit(const Eigen::Ref<const Eigen::MatrixXd>& z, const Eigen::Ref<const Eigen::MatrixXd>& dx) {
     detail::accumulate(ne_, lib_, z, dx, 4096);
   }

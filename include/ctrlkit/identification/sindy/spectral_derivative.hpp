@@ -22,6 +22,7 @@ namespace ctrlkit::identification::sindy {
 /// transform back (the Nyquist mode of an even N is dropped). Spectrally accurate for smooth
 /// periodic data; wrong (Gibbs oscillations) for non-periodic data (PySINDy's `SpectralDerivative`).
 /// \throws ctrlkit::invalid_argument if dt <= 0, fewer than 4 samples or non-finite data.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd spectral_derivative(const Eigen::Ref<const Eigen::MatrixXd>& x,
                                                          double dt) {
   constexpr const char* fn = "ctrlkit::sindy::spectral_derivative";

@@ -40,6 +40,7 @@ struct Sr3 {
   bool unbias = true;             ///< least-squares refit on the final support
 
   /// Runs SR3 on `ne`. \throws ctrlkit::invalid_argument on a bad option.
+  template <class CompiledOnUse = void>
   [[nodiscard]] OptimizerResult operator()(const NormalEquations& ne) const {
     constexpr const char* fn = "ctrlkit::sindy::Sr3";
     CTRLKIT_REQUIRE(threshold >= 0.0, fn, "threshold must be >= 0, got ", threshold);

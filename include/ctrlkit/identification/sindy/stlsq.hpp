@@ -22,6 +22,7 @@ namespace ctrlkit::identification::sindy {
 namespace detail {
 
 /// Least-squares refit (alpha = 0) of every target on its support (`unbias`); updates `r`.
+template <class CompiledOnUse = void>
 inline void unbias(const Eigen::MatrixXd& g, const Eigen::MatrixXd& b, OptimizerResult& r) {
   for (int t = 0; t < int(b.cols()); ++t) {
     const std::vector<int> idx = ctrlkit::detail::support_indices(r.support.col(t));
@@ -35,6 +36,7 @@ inline void unbias(const Eigen::MatrixXd& g, const Eigen::MatrixXd& b, Optimizer
 }
 
 /// Column norms ||Theta_j|| from the Gram diagonal; throws on a zero column (normalize_columns).
+template <class CompiledOnUse = void>
 inline Eigen::VectorXd column_norms(const Eigen::MatrixXd& g, const char* fn) {
   Eigen::VectorXd n = g.diagonal().cwiseMax(0.0).cwiseSqrt();
   for (Eigen::Index j = 0; j < n.size(); ++j)
@@ -66,6 +68,7 @@ struct Stlsq {
 
   /// Runs STLSQ on the statistics `ne`. \throws ctrlkit::invalid_argument on negative threshold or
   /// alpha, `max_iter < 1`, or (with `normalize_columns`) an identically zero feature.
+  template <class CompiledOnUse = void>
   [[nodiscard]] OptimizerResult operator()(const NormalEquations& ne) const {
     constexpr const char* fn = "ctrlkit::sindy::Stlsq";
     CTRLKIT_REQUIRE(threshold >= 0.0 && std::isfinite(threshold), fn, "threshold must be >= 0, got ",

@@ -13,6 +13,7 @@
 namespace ctrlkit::identification {
 
 namespace detail {
+template <class CompiledOnUse = void>
 inline void check_pair(Eigen::Ref<const Eigen::MatrixXd> a, Eigen::Ref<const Eigen::MatrixXd> b, bool b_right,
                        const char* fn) {
   const Eigen::Index n = a.rows();
@@ -28,6 +29,7 @@ inline void check_pair(Eigen::Ref<const Eigen::MatrixXd> a, Eigen::Ref<const Eig
 /// Controllability matrix `[B, A B, ..., A^{k-1} B]` (n x k m).
 /// \param A n x n, \param B n x m, \param blocks k (0 means n).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf or a negative k.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd controllability_matrix(Eigen::Ref<const Eigen::MatrixXd> A,
                                                             Eigen::Ref<const Eigen::MatrixXd> B,
                                                             Eigen::Index blocks = 0) {
@@ -45,6 +47,7 @@ inline void check_pair(Eigen::Ref<const Eigen::MatrixXd> a, Eigen::Ref<const Eig
 /// of subspace identification.
 /// \param A n x n, \param C p x n, \param blocks k (0 means n).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf or a negative k.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd observability_matrix(Eigen::Ref<const Eigen::MatrixXd> A,
                                                           Eigen::Ref<const Eigen::MatrixXd> C,
                                                           Eigen::Index blocks = 0) {
@@ -62,6 +65,7 @@ inline void check_pair(Eigen::Ref<const Eigen::MatrixXd> a, Eigen::Ref<const Eig
 /// from the rank of `controllability_matrix` (whose powers of A lose small directions).
 /// \param rtol relative rank threshold (default √ε, as MATLAB's `minreal`).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes or NaN/Inf.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::Index controllable_dimension(Eigen::Ref<const Eigen::MatrixXd> A,
                                                          Eigen::Ref<const Eigen::MatrixXd> B,
                                                          double rtol = 1.5e-8) {
@@ -71,6 +75,7 @@ inline void check_pair(Eigen::Ref<const Eigen::MatrixXd> a, Eigen::Ref<const Eig
 
 /// Dimension of the observable subspace of (A, C) (the dual of `controllable_dimension`).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes or NaN/Inf.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::Index observable_dimension(Eigen::Ref<const Eigen::MatrixXd> A,
                                                        Eigen::Ref<const Eigen::MatrixXd> C,
                                                        double rtol = 1.5e-8) {

@@ -23,6 +23,7 @@ namespace ctrlkit::identification {
 /// \param rows  number of block rows (>= 1).
 /// \param cols  number of columns; -1 (default) uses all N - rows + 1.
 /// \throws ctrlkit::invalid_argument if rows < 1, the signal is too short or cols is too large.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd block_hankel(Eigen::Ref<const Eigen::MatrixXd> w, Eigen::Index rows,
                                                   Eigen::Index cols = -1) {
   constexpr const char* fn = "ctrlkit::identification::block_hankel";

@@ -76,6 +76,7 @@ class HankelCorrelation {
 
   /// The (2s d) x (2s d) matrix `H Hᵀ / j`, rows in sample order `[w_0; w_1; ...; w_{2s-1}]`.
   /// \throws ctrlkit::invalid_argument if fewer than 2s samples were pushed.
+  template <class CompiledOnUse = void>
   [[nodiscard]] Eigen::MatrixXd correlation() const {
     const Eigen::Index d = m_ + p_, r = 2 * s_, j = columns();
     CTRLKIT_REQUIRE(j >= 1, "ctrlkit::identification::HankelCorrelation::correlation",

@@ -79,6 +79,7 @@ struct FactorRows {
 
 /// Coefficients (in the Q basis of H = L Qᵀ) of the Kalman-filter state estimate at sample i:
 /// X̂_i = Γ_{2s-i}^+ (Y_{i..2s-1} /_{U_{i..2s-1}} W_{0..i-1}).
+template <class CompiledOnUse = void>
 inline Eigen::MatrixXd state_coefficients(const HankelFactor& f, const Eigen::MatrixXd& gamma, Eigen::Index i,
                                           double rtol) {
   const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows, t = f.L.rows();
@@ -120,6 +121,7 @@ struct SubspaceStep {
 /// CVA `(L32 L32ᵀ + L33 L33ᵀ)^{-1/2} L32 L22^+ L22` (Γ is then un-weighted by the inverse root).
 /// \param f the factor, \param options method, order, stability and rank tolerance.
 /// \throws ctrlkit::invalid_argument if the order is not admissible (1 <= n <= p (s - 1)).
+template <class CompiledOnUse = void>
 [[nodiscard]] inline SubspaceStep subspace_step(const HankelFactor& f, const SubspaceOptions& options) {
   constexpr const char* fn = "ctrlkit::identification::subspace_step";
   const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows;
@@ -174,6 +176,7 @@ struct SubspaceStep {
 /// (least squares, one pass; memory independent of N).
 /// \param model A, B, C, D; \param u N x m, \param y N x p (samples as rows).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes or non-finite data.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::VectorXd estimate_initial_state(const StateSpaceModel& model,
                                                             Eigen::Ref<const Eigen::MatrixXd> u,
                                                             Eigen::Ref<const Eigen::MatrixXd> y,
@@ -197,6 +200,7 @@ struct SubspaceStep {
 
 namespace detail {
 
+template <class CompiledOnUse = void>
 inline void check_io(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y,
                      const SubspaceOptions& o, const char* fn) {
   CTRLKIT_REQUIRE(u.cols() >= 1, fn, "u: expected at least one input column, got ", u.cols());
@@ -215,6 +219,7 @@ inline void check_io(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen
 }
 
 /// Throws unless the input rows [U_f; U_p] of the factor have full rank 2 s m.
+template <class CompiledOnUse = void>
 inline void check_excitation(const HankelFactor& f, double rtol, const char* fn) {
   const Eigen::Index k = 2 * f.block_rows * f.inputs;
   const Eigen::MatrixXd lu = f.L.topLeftCorner(k, k);
@@ -228,6 +233,7 @@ inline void check_excitation(const HankelFactor& f, double rtol, const char* fn)
 
 /// K and the noise covariances from the residuals of the state-sequence regression
 /// `[X̂_{s+1}; Y_s] = [A B; C D] [X̂_s; U_s] + [w; v]`, all in the Q basis (so covariances are L-products).
+template <class CompiledOnUse = void>
 inline void estimate_noise(const HankelFactor& f, const SubspaceStep& st, SubspaceResult& res, double rtol) {
   const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows, n = st.order;
   StateSpaceModel& mod = res.model;
@@ -299,6 +305,7 @@ SubspaceResult finish(const HankelFactor& f, const SubspaceOptions& o, EstimateI
 /// \return model, singular values and diagnostics.
 /// \throws ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf, N < 2s(m+p) + 2s - 1, an order outside
 /// 0..p(s-1), or an input that is not persistently exciting of order 2s.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline SubspaceResult identify_subspace(Eigen::Ref<const Eigen::MatrixXd> u,
                                                       Eigen::Ref<const Eigen::MatrixXd> y,
                                                       const SubspaceOptions& options = {}) {

@@ -90,6 +90,7 @@ class InputMatrixAccumulator {
   /// Adds the next chunk of the record.
   /// \param u rows x m inputs, \param y rows x p outputs (samples as rows).
   /// \throws ctrlkit::invalid_argument on inconsistent sizes or NaN/Inf.
+  template <class CompiledOnUse = void>
   void push(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y) {
     constexpr const char* fn = "ctrlkit::identification::InputMatrixAccumulator::push";
     CTRLKIT_REQUIRE(u.cols() == m_, fn, "u: expected ", m_, " columns, got ", u.cols());
@@ -105,6 +106,7 @@ class InputMatrixAccumulator {
   /// The least-squares B, D, x0 of the samples pushed so far.
   /// \param rank_tolerance relative pivot threshold of the orthogonal decomposition.
   /// \throws ctrlkit::invalid_argument if fewer output values than unknowns were pushed.
+  template <class CompiledOnUse = void>
   [[nodiscard]] InputMatrices solve(double rank_tolerance = 1e-10) const {
     const Eigen::Index n = a_.rows(), p = c_.rows(), q = gram_.rows(), nb = n * m_;
     CTRLKIT_REQUIRE(samples_ * p >= q, "ctrlkit::identification::InputMatrixAccumulator::solve",
@@ -186,6 +188,7 @@ class InputMatrixAccumulator {
 /// \param estimate_d false forces D = 0, \param estimate_x0 false forces x0 = 0.
 /// \param rank_tolerance relative pivot threshold of the solve.
 /// \throws ctrlkit::invalid_argument on inconsistent sizes, non-finite data or too few samples.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline InputMatrices estimate_bd_x0(Eigen::Ref<const Eigen::MatrixXd> A,
                                                   Eigen::Ref<const Eigen::MatrixXd> C,
                                                   Eigen::Ref<const Eigen::MatrixXd> u,

@@ -26,6 +26,7 @@ namespace ctrlkit::identification {
 /// \param rank_tolerance relative threshold of the rank decisions (default √ε, as MATLAB's `minreal`).
 /// \return the minimal model; its order is `states()` (0 for a pure feedthrough).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf or a tolerance outside (0, 1).
+template <class CompiledOnUse = void>
 [[nodiscard]] inline StateSpaceModel minimal_realization(const StateSpaceModel& model,
                                                          double rank_tolerance = 1.5e-8) {
   constexpr const char* fn = "ctrlkit::identification::minimal_realization";

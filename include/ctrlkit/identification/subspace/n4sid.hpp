@@ -11,6 +11,7 @@ namespace ctrlkit::identification {
 /// N4SID identification (see `identify_subspace`; `options.method` is overridden).
 /// \param u N x m, \param y N x p (samples as rows), \param options block rows, order, ...
 /// \throws ctrlkit::invalid_argument as `identify_subspace`.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline SubspaceResult n4sid(Eigen::Ref<const Eigen::MatrixXd> u,
                                           Eigen::Ref<const Eigen::MatrixXd> y, SubspaceOptions options = {}) {
   options.method = SubspaceMethod::n4sid;

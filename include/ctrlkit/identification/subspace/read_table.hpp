@@ -20,6 +20,7 @@ namespace ctrlkit::identification {
 /// \param path file to read.
 /// \return rows x columns matrix.
 /// \throws ctrlkit::invalid_argument if the file cannot be opened, is empty, or rows differ in length.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd read_table(const std::string& path) {
   constexpr const char* fn = "ctrlkit::identification::read_table";
   std::ifstream in(path);

@@ -42,6 +42,7 @@ struct StateSpaceModel {
 };
 
 namespace detail {
+template <class CompiledOnUse = void>
 inline void check_model(const StateSpaceModel& m, const char* fn) {
   const Eigen::Index n = m.A.rows();
   CTRLKIT_REQUIRE_SIZE(m.A, n, n, fn, "A");
@@ -52,6 +53,7 @@ inline void check_model(const StateSpaceModel& m, const char* fn) {
 
 /// `check_model`, finite A, B, C, D and a rank tolerance in (0, 1): the preconditions of the realization
 /// tools.
+template <class CompiledOnUse = void>
 inline void check_realization_input(const StateSpaceModel& m, double rank_tolerance, const char* fn) {
   check_model(m, fn);
   CTRLKIT_REQUIRE(m.A.allFinite() && m.B.allFinite() && m.C.allFinite() && m.D.allFinite(), fn,
@@ -67,6 +69,7 @@ inline void check_realization_input(const StateSpaceModel& m, double rank_tolera
 /// \param x0    initial state (n); an empty vector means zero.
 /// \return N x p output, samples as rows.
 /// \throws ctrlkit::invalid_argument on inconsistent dimensions.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd simulate(const StateSpaceModel& model,
                                               Eigen::Ref<const Eigen::MatrixXd> u,
                                               Eigen::Ref<const Eigen::VectorXd> x0 = Eigen::VectorXd()) {
@@ -93,6 +96,7 @@ inline void check_realization_input(const StateSpaceModel& m, double rank_tolera
 /// \param x0    initial estimate (empty = zero).
 /// \return N x p predictions ŷ_k.
 /// \throws ctrlkit::invalid_argument if K is missing or dimensions disagree.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd predict(const StateSpaceModel& model,
                                              Eigen::Ref<const Eigen::MatrixXd> u,
                                              Eigen::Ref<const Eigen::MatrixXd> y,
@@ -120,6 +124,7 @@ inline void check_realization_input(const StateSpaceModel& m, double rank_tolera
 /// \param y measured N x p, \param yhat model output N x p (samples as rows).
 /// \return p fits in percent.
 /// \throws ctrlkit::invalid_argument on shape mismatch or a constant output column.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::VectorXd fit_percent(Eigen::Ref<const Eigen::MatrixXd> y,
                                                  Eigen::Ref<const Eigen::MatrixXd> yhat) {
   constexpr const char* fn = "ctrlkit::identification::fit_percent";
@@ -136,6 +141,7 @@ inline void check_realization_input(const StateSpaceModel& m, double rank_tolera
 
 /// Markov parameters `h_0 = D`, `h_k = C A^{k-1} B` (k >= 1), stacked as a (count p) x m matrix.
 /// \param count number of parameters (>= 1).
+template <class CompiledOnUse = void>
 [[nodiscard]] inline Eigen::MatrixXd markov_parameters(const StateSpaceModel& model, Eigen::Index count) {
   constexpr const char* fn = "ctrlkit::identification::markov_parameters";
   detail::check_model(model, fn);
@@ -154,6 +160,7 @@ inline void check_realization_input(const StateSpaceModel& m, double rank_tolera
 /// Frequency response `G(e^{jω Ts}) = C (e^{jω Ts} I - A)^{-1} B + D` at each ω [rad/s].
 /// \param omega angular frequencies [rad/s]; \param ts sampling time [s] (> 0).
 /// \return one p x m complex matrix per frequency.
+template <class CompiledOnUse = void>
 [[nodiscard]] inline std::vector<Eigen::MatrixXcd> frequency_response(const StateSpaceModel& model,
                                                                       Eigen::Ref<const Eigen::VectorXd> omega,
                                                                       double ts = 1.0) {

@@ -22,6 +22,7 @@ struct SubsetSolve {
 };
 
 /// Indices j with mask(j) true.
+template <class CompiledOnUse = void>
 inline std::vector<int> support_indices(const Eigen::Ref<const Eigen::Array<bool, Eigen::Dynamic, 1>>& mask) {
   std::vector<int> idx;
   for (int j = 0; j < int(mask.size()); ++j)
@@ -35,6 +36,7 @@ inline std::vector<int> support_indices(const Eigen::Ref<const Eigen::Array<bool
 /// leaves the solution unchanged in exact arithmetic and makes the Cholesky factor's accuracy
 /// depend on the features' collinearity only, not on their magnitudes. A singular scaled matrix
 /// falls back to the minimum-norm solution (complete orthogonal decomposition).
+template <class CompiledOnUse = void>
 inline SubsetSolve solve_subset(const Eigen::Ref<const Eigen::MatrixXd>& gram,
                                 const Eigen::Ref<const Eigen::VectorXd>& b, const std::vector<int>& idx,
                                 double alpha) {
