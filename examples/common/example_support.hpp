@@ -5,6 +5,7 @@
 // for bad ones), a JSON object writer for --json, CSV output and gnuplot rendering. Not library API.
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +21,11 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+extern char** environ;  // POSIX: the environment passed on to spawned programs
 
 namespace example {
 
@@ -225,24 +231,54 @@ double median_seconds(int repeats, F&& f) {
   return s[s.size() / 2];
 }
 
-/// True when gnuplot is on the PATH.
-inline bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+/// Runs `argv[0]` (searched on the PATH) with the arguments `argv`, without a shell: every argument
+/// reaches the program as it is, whatever characters it holds. Waits for it.
+/// \return its exit status (128 + signal if it was killed), or nullopt if it could not be started.
+inline std::optional<int> run_program(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return std::nullopt;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return std::nullopt;
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
 
-/// Renders `script` (a gnuplot file of the repository) with the given `-e` variable definitions.
-/// Prints what it made, or why it made nothing; returns false only if gnuplot ran and failed.
-inline bool render(const std::filesystem::path& script, const std::map<std::string, std::string>& vars,
+/// `value` as a gnuplot string literal: single quotes, with a quote inside written twice, so that a
+/// file name can never end the string and run gnuplot commands. A newline cannot be written inside
+/// such a literal: nullopt then.
+inline std::optional<std::string> gnuplot_string(const std::string& value) {
+  if (value.find('\n') != std::string::npos) return std::nullopt;
+  std::string quoted = "'";
+  for (char c : value) quoted += c == '\'' ? std::string("''") : std::string(1, c);
+  return quoted + "'";
+}
+
+/// Renders `script` (a gnuplot file of the repository) with the given string variables (`-e`
+/// definitions; `outfile` is set to `png`). gnuplot runs without a shell. Prints what it made, or why
+/// it made nothing; returns false only if gnuplot ran and failed.
+inline bool render(const std::filesystem::path& script, std::map<std::string, std::string> vars,
                    const std::filesystem::path& png, std::ostream& log) {
-  if (!have_gnuplot()) {
+  vars["outfile"] = png.string();
+  std::string defs;
+  for (const auto& [k, v] : vars) {
+    const std::optional<std::string> literal = gnuplot_string(v);
+    if (!literal) {
+      log << "plot skipped: " << k << " holds a newline, which gnuplot cannot take as a string\n";
+      return true;
+    }
+    defs += k + "=" + *literal + ";";
+  }
+  const std::optional<int> rc = run_program({"gnuplot", "-e", defs, script.string()});
+  if (!rc) {
     log << "plot skipped: gnuplot not found (Debian: apt-get install gnuplot-nox)\n";
     return true;
   }
-  std::string defs;
-  for (const auto& [k, v] : vars) defs += k + "='" + v + "';";
-  defs += "outfile='" + png.string() + "'";
-  const std::string cmd = "gnuplot -e \"" + defs + "\" '" + script.string() + "'";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    log << "plot failed: " << cmd << "\n";
+  if (*rc != 0) {
+    log << "plot failed: gnuplot exited with status " << *rc << " on " << script.string() << "\n";
     return false;
   }
   log << "plot: " << png.string() << "\n";

@@ -10,3 +10,11 @@ if(TARGET lorenz_sindy)
   set_tests_properties(example.lorenz_sindy_bad_option PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(example.lorenz_sindy_noise example.lorenz_sindy_bad_option PROPERTIES LABELS example)
 endif()
+if(TARGET identify_sys4)
+  # Plots on, into a folder named in shell and gnuplot syntax: gnuplot runs without a shell and the
+  # name reaches it as a quoted string, so it is written literally and nothing runs.
+  add_test(NAME example.identify_sys4_literal_out_dir
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:identify_sys4> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/literal_out_dir
+                   -DPNG=sys4_output.png -P ${PROJECT_SOURCE_DIR}/examples/no_shell_check.cmake)
+  set_tests_properties(example.identify_sys4_literal_out_dir PROPERTIES LABELS example)
+endif()

@@ -14,6 +14,8 @@
 
 #include <ctrlkit/identification/subspace.hpp>
 
+#include "common/example_support.hpp"
+
 namespace example {
 
 namespace id = ctrlkit::identification;
@@ -223,16 +225,11 @@ inline int run(int argc, char** argv, Settings s) {
     }
     std::string plot_note;
     if (s.plot) {
-      if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
-        const std::string cmd = "gnuplot -e \"prefix='" + prefix + "'; outputs=" + std::to_string(p) +
-                                "\" '" + std::string(CTRLKIT_SOURCE_DIR) +
-                                "/examples/identification/plot_identification.gp'";
-        plot_note = std::system(cmd.c_str()) == 0
-                        ? "plots: " + prefix + "_output.png, " + prefix + "_singular_values.png"
-                        : "plots: gnuplot failed";
-      } else {
-        plot_note = "plots skipped: gnuplot not found";
-      }
+      std::ostringstream log;
+      example::render(
+          std::filesystem::path(CTRLKIT_SOURCE_DIR) / "examples/identification/plot_identification.gp",
+          {{"prefix", prefix}, {"outputs", std::to_string(p)}}, prefix + "_output.png", log);
+      plot_note = log.str();  // one line ending in a newline; kept off stdout under --json
     }
     if (s.json) {
       std::ostringstream os;
@@ -262,7 +259,7 @@ inline int run(int argc, char** argv, Settings s) {
                 << "validation fit [%]: " << fit.transpose() << "\n"
                 << "time: identify " << ms_id << " ms, validate " << ms_val << " ms\n"
                 << "CSV: " << prefix << "_output.csv, " << prefix << "_singular_values.csv\n";
-      if (!plot_note.empty()) std::cout << plot_note << "\n";
+      std::cout << plot_note;
     }
     if (fit.minCoeff() < s.min_fit) {
       std::fprintf(stderr, "sanity check failed: fit %.3f %% below %.3f %%\n", fit.minCoeff(), s.min_fit);

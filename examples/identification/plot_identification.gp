@@ -1,6 +1,8 @@
 # Renders measured vs simulated output and the singular values of an identification run.
-# Called as: gnuplot -e "prefix='DIR/name'; outputs=P" plot_identification.gp
+# Called as: gnuplot -e "prefix='DIR/name'; outputs='P'" plot_identification.gp (examples pass every
+# variable as a string literal, so that no value can run gnuplot commands).
 # Reads prefix_output.csv (k, y1..yp, yhat1..yhatp) and prefix_singular_values.csv (i, sigma_i).
+outputs = outputs + 0  # the count, as a number
 set datafile separator ","
 set terminal pngcairo size 1000,400 * outputs noenhanced
 set output prefix."_output.png"

@@ -2,8 +2,10 @@
 # The compile cost a user pays: CPU time and peak memory of `g++ -std=c++20 -O2 -c` on one-function
 # user programs (tests/compile_cost/*.cpp) and on every example program, each against its budget
 # (docs/performance.md, "Compile cost"). Fails when a figure exceeds its budget by more than 50 %.
+# Each user program is also linked and run: it checks its one call against an independent reference
+# (a closed form, the system that made the data), and a wrong result always fails the check.
 # Usage: tests/compile_cost/check.sh [--report-only] [CXX]   (needs GNU time: Debian package `time`)
-# --report-only prints the same table but exits 0 (for rows still known to be over budget).
+# --report-only prints the same table but does not fail on a budget (for rows still known to be over).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 report_only=0
@@ -13,42 +15,46 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 
 # name | source | CPU budget [s] | memory budget [MB]
-budgets=(
+programs=(
   "include_only|tests/compile_cost/include_only.cpp|10|1000"
   "tv_closed_loop|tests/compile_cost/tv_closed_loop.cpp|60|1500"
   "identify_subspace|tests/compile_cost/subspace_call.cpp|30|1500"
   "sindy_fit|tests/compile_cost/sindy_call.cpp|30|1500"
   "solve_lyapunov|tests/compile_cost/lyapunov_call.cpp|30|1500"
 )
+rows=("${programs[@]}")
 for src in "$root"/examples/*/*.cpp; do
-  budgets+=("example $(basename "$src" .cpp)|${src#"$root"/}|60|2000")
+  rows+=("example_$(basename "$src" .cpp)|${src#"$root"/}|60|2000")
 done
 
-measure() {  # name source -> "name cpu_seconds peak_MB" in $out
-  local name=$1 src=$2 log="$out/$(echo "$1" | tr ' ' '_').time"
-  /usr/bin/time -f "%U %S %M" -o "$log" "$cxx" -std=c++20 -O2 -DNDEBUG -I"$root/include" -I"$root/examples" \
-    -I/usr/include/eigen3 -DCTRLKIT_DATA_DIR='""' -DCTRLKIT_SOURCE_DIR="\"$root\"" \
-    -c "$root/$src" -o "$out/$(echo "$1" | tr ' ' '_').o"
+measure() {  # name source: compiles source to $out/name.o, CPU and memory in $out/name.time
+  /usr/bin/time -f "%U %S %M" -o "$out/$1.time" "$cxx" -std=c++20 -O2 -DNDEBUG -I"$root/include" \
+    -I"$root/examples" -I/usr/include/eigen3 -DCTRLKIT_DATA_DIR='""' -DCTRLKIT_SOURCE_DIR="\"$root\"" \
+    -c "$root/$2" -o "$out/$1.o"
 }
 export -f measure
 export cxx root out
-printf '%s\n' "${budgets[@]}" | cut -d'|' -f1,2 | tr '|' '\n' | xargs -d '\n' -n 2 -P "$(nproc)" bash -c 'measure "$0" "$1"'
+printf '%s\n' "${rows[@]}" | cut -d'|' -f1,2 | tr '|' '\n' | xargs -d '\n' -n 2 -P "$(nproc)" bash -c 'measure "$0" "$1"'
 
 status=0
-printf '| program | CPU [s] | budget [s] | peak memory [MB] | budget [MB] | |\n|---|---|---|---|---|---|\n'
-for row in "${budgets[@]}"; do
+echo "| program | CPU [s] | budget [s] | peak memory [MB] | budget [MB] | |"
+echo "|---|---|---|---|---|---|"
+for row in "${rows[@]}"; do
   IFS='|' read -r name src cpu_budget mem_budget <<<"$row"
-  read -r user sys kb <"$out/$(echo "$name" | tr ' ' '_').time"
-  cpu=$(awk -v u="$user" -v s="$sys" 'BEGIN { printf "%.1f", u + s }')
-  mb=$((kb / 1024))
-  verdict=met
-  awk -v c="$cpu" -v b="$cpu_budget" 'BEGIN { exit !(c > b) }' && verdict="over budget"
-  [ "$mb" -gt "$mem_budget" ] && verdict="over budget"
-  if awk -v c="$cpu" -v b="$cpu_budget" -v m="$mb" -v mb="$mem_budget" 'BEGIN { exit !(c > 1.5 * b || m > 1.5 * mb) }'; then
-    verdict="FAILS (over 1.5x budget)"
-    status=1
-  fi
-  printf '| %s | %s | %s | %s | %s | %s |\n' "$name" "$cpu" "$cpu_budget" "$mb" "$mem_budget" "$verdict"
+  read -r user sys kb <"$out/$name.time"
+  verdict=$(awk -v u="$user" -v s="$sys" -v kb="$kb" -v cb="$cpu_budget" -v mb="$mem_budget" 'BEGIN {
+    cpu = u + s; mem = int(kb / 1024)
+    v = (cpu > 1.5 * cb || mem > 1.5 * mb) ? "FAILS (over 1.5x budget)" : (cpu > cb || mem > mb) ? "over budget" : "met"
+    printf "%.1f | %s | %d | %s | %s", cpu, cb, mem, mb, v }')
+  echo "| $name | $verdict |"
+  case "$verdict" in *FAILS*) [ "$report_only" -eq 1 ] || status=1 ;; esac
 done
-[ "$report_only" -eq 1 ] && exit 0
+
+# The user programs' own checks (the simulation one links SUNDIALS CVODE).
+for row in "${programs[@]}"; do
+  name=${row%%|*}
+  "$cxx" "$out/$name.o" -o "$out/$name" -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
+    -lsundials_sunlinsoldense
+  "$out/$name" || { echo "compile_cost: $name computed a wrong result" >&2; status=1; }
+done
 exit $status

@@ -1,4 +1,4 @@
-// Compile cost: one SINDy fit with a polynomial library.
+// Compile cost: one SINDy fit with a polynomial library, checked against the exact model.
 #include <cmath>
 #include <cstdio>
 
@@ -6,13 +6,18 @@
 #include <ctrlkit/identification/sindy/polynomial_library.hpp>
 
 int main() {
+  namespace sindy = ctrlkit::identification::sindy;
+  // x' = -2 x with exact derivatives: the library (1, x, x^2) must give Xi = (0, -2, 0).
   const int n = 200;
   Eigen::MatrixXd z(n, 1), dx(n, 1);
   for (int k = 0; k < n; ++k) {
     z(k, 0) = std::exp(-0.01 * k);
     dx(k, 0) = -2.0 * z(k, 0);
   }
-  const auto r = ctrlkit::identification::sindy::fit(ctrlkit::identification::sindy::polynomial_library(1), z, dx);
-  std::printf("%s\n", ctrlkit::to_string(r.optimizer.status).data());
-  return r.optimizer.status == ctrlkit::Status::success ? 0 : 1;
+  const sindy::SindyFit r = sindy::fit(sindy::polynomial_library(1), z, dx);
+  if (r.optimizer.status != ctrlkit::Status::success) return 1;
+  const Eigen::Vector3d expected(0.0, -2.0, 0.0);
+  const double error = (r.optimizer.coefficients.col(0) - expected).cwiseAbs().maxCoeff();
+  std::printf("SINDy fit: max |Xi - exact| = %.1e\n", error);
+  return error < 1e-9 ? 0 : 1;  // noise-free data: only rounding in a 3x3 normal system
 }

@@ -1,9 +1,12 @@
-// Compile cost: one call of identify_subspace.
+// Compile cost: one call of identify_subspace, checked against the system that made the data.
+#include <cmath>
 #include <cstdio>
 
 #include <ctrlkit/identification/subspace/identify.hpp>
 
 int main() {
+  // y_k = x_k, x_{k+1} = 0.9 x_k + u_k, noise-free, with a random (persistently exciting) input: the
+  // identified model must be first order with its pole at 0.9.
   Eigen::MatrixXd u = Eigen::MatrixXd::Random(400, 1), y(400, 1);
   double x = 0.0;
   for (Eigen::Index k = 0; k < u.rows(); ++k) {
@@ -11,6 +14,8 @@ int main() {
     x = 0.9 * x + u(k, 0);
   }
   const auto r = ctrlkit::identification::identify_subspace(u, y);
-  std::printf("n = %ld\n", static_cast<long>(r.model.states()));
-  return r.model.states() == 1 ? 0 : 1;
+  if (r.model.states() != 1) return 1;
+  const double pole = r.model.A(0, 0);
+  std::printf("identify_subspace: n = 1, pole %.12f (exact 0.9)\n", pole);
+  return std::abs(pole - 0.9) < 1e-8 ? 0 : 1;  // exact data: rounding in the SVDs only
 }

@@ -1,43 +1,38 @@
-// Compile cost: a two-link arm defined by its energies T and V (LagrangianSystem), in a
-// feedback-linearized closed loop integrated by CVODE with the AD Jacobian.
+// Compile cost: the two-link arm defined by its energies T and V (`models::TwoLinkArm`, a
+// LagrangianSystem), in a feedback-linearized closed loop integrated by CVODE with the AD Jacobian.
+// Checked against the closed-loop error dynamics the controller imposes.
+#include <cmath>
 #include <cstdio>
 
-#include <ctrlkit/core/math.hpp>
 #include <ctrlkit/control/feedback_linearization.hpp>
 #include <ctrlkit/control/reference.hpp>
 #include <ctrlkit/control/tracking_gains.hpp>
 #include <ctrlkit/models/first_order.hpp>
-#include <ctrlkit/models/lagrangian.hpp>
+#include <ctrlkit/models/two_link_arm.hpp>
 #include <ctrlkit/simulation/closed_loop.hpp>
-
-// T and V of a two-link arm written directly (no link kinematics): the T/V route of LagrangianSystem.
-struct ArmEnergies {
-  static constexpr int dof = 2, input_dim = 2;
-  double m1 = 1.0, m2 = 0.8, l1 = 0.5, lc1 = 0.25, lc2 = 0.2, i1 = 0.02, i2 = 0.011, g = 9.81;
-
-  template <class Q, class V>
-  auto kinetic(const ctrlkit::Vector<Q, 2>& q, const ctrlkit::Vector<V, 2>& qd) const {
-    using ctrlkit::math::cos;
-    const auto c2 = cos(q(1));
-    const auto w12 = qd(0) + qd(1);
-    const auto v2sq = l1 * l1 * qd(0) * qd(0) + lc2 * lc2 * w12 * w12 + 2.0 * l1 * lc2 * c2 * qd(0) * w12;
-    return 0.5 * (m1 * lc1 * lc1 + i1) * qd(0) * qd(0) + 0.5 * m2 * v2sq + 0.5 * i2 * w12 * w12;
-  }
-  template <class S>
-  S potential(const ctrlkit::Vector<S, 2>& q) const {
-    using ctrlkit::math::sin;
-    return g * (m1 * lc1 * sin(q(0)) + m2 * (l1 * sin(q(0)) + lc2 * sin(q(0) + q(1))));
-  }
-};
 
 int main() {
   using namespace ctrlkit;
-  using Arm = models::FirstOrder<models::LagrangianSystem<ArmEnergies>>;
+  using Arm = models::FirstOrder<models::TwoLinkArm>;  // x = (q, q'), y = q
   const control::FeedbackLinearization<2, Arm, control::ConstantReference<2>> fl(
-      Arm{}, Eigen::Matrix<int, 2, 1>::Constant(2), control::TrackingGains::uniform(2, Eigen::Vector2d(100, 20), 1.0),
+      Arm{}, Eigen::Matrix<int, 2, 1>::Constant(2),
+      control::TrackingGains::uniform(2, Eigen::Vector2d(100, 20), 1.0),
       control::ConstantReference<2>(Vector<double, 2>::Zero()));
-  const auto run = simulation::simulate_closed_loop(Arm{}, fl, Vector<double, 4>(0.3, -0.2, 0.0, 0.0),
-                                                    simulation::time_grid(0.0, 2.0, 21));
-  std::printf("%s |x(2)| = %.3e\n", to_string(run.status).data(), run.x.back().norm());
-  return run.ok() ? 0 : 1;
+  simulation::Options options;
+  options.rtol = 1e-10;
+  options.atol = 1e-12;
+  const Vector<double, 2> q0(0.3, -0.2);
+  const auto run = simulation::simulate_closed_loop(Arm{}, fl, Vector<double, 4>(q0(0), q0(1), 0.0, 0.0),
+                                                    simulation::time_grid(0.0, 0.5, 6), options);
+  if (!run.ok()) return 1;
+  // Exact linearization: each q_i obeys q'' + 20 q' + 100 q = 0 (a double pole at -10), so from rest
+  // q_i(t) = q_i(0) (1 + 10 t) exp(-10 t).
+  double error = 0.0;
+  for (std::size_t k = 0; k < run.t.size(); ++k) {
+    const double t = run.t[k];
+    for (int i = 0; i < 2; ++i)
+      error = std::fmax(error, std::abs(run.x[k](i) - q0(i) * (1 + 10 * t) * std::exp(-10 * t)));
+  }
+  std::printf("T/V arm closed loop: max |q - analytic| = %.1e\n", error);
+  return error < 1e-7 ? 0 : 1;  // CVODE at rtol 1e-10 on an O(1) decaying trajectory
 }

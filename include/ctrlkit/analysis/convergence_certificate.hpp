@@ -117,7 +117,7 @@ struct ConvergenceCertificate {
 namespace ctrlkit::detail {
 
 template <class CompiledOnUse = void>
-inline void check_certificate_design(const analysis::CertificateDesign& d, const char* func) {
+void check_certificate_design(const analysis::CertificateDesign& d, const char* func) {
   const std::size_t m = d.gains.size();
   CTRLKIT_REQUIRE(m >= 1, func, "gains: expected at least one output, got 0");
   CTRLKIT_REQUIRE(d.disturbance_gains.empty() || d.disturbance_gains.size() == m, func,
@@ -169,8 +169,8 @@ namespace ctrlkit::analysis {
 /// \throws ctrlkit::invalid_argument if eps or k is not positive and finite, or the design breaks
 ///         a precondition (sizes of Φ^i, signs of the bounds, no outputs).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline ConvergenceCertificate certify_convergence(const CertificateDesign& design, double eps,
-                                                                double k) {
+[[nodiscard]] ConvergenceCertificate certify_convergence(const CertificateDesign& design, double eps,
+                                                         double k) {
   constexpr const char* func = "ctrlkit::certify_convergence";
   CTRLKIT_REQUIRE(std::isfinite(eps) && eps > 0.0, func, "eps: expected finite and > 0, got ", eps);
   CTRLKIT_REQUIRE(std::isfinite(k) && k > 0.0, func, "k: expected finite and > 0, got ", k);
@@ -271,7 +271,7 @@ template <class CompiledOnUse = void>
 /// \return one certificate per ε, in order.
 /// \throws ctrlkit::invalid_argument as certify_convergence, or if k_of_eps is empty.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline std::vector<ConvergenceCertificate> sweep_convergence(
+[[nodiscard]] std::vector<ConvergenceCertificate> sweep_convergence(
     const CertificateDesign& design, const std::vector<double>& eps,
     const std::function<double(double)>& k_of_eps) {
   CTRLKIT_REQUIRE(static_cast<bool>(k_of_eps), "ctrlkit::sweep_convergence", "k_of_eps: expected a callable");
@@ -285,7 +285,7 @@ template <class CompiledOnUse = void>
 /// \param c the certificate.
 /// \return the report (ends with a newline).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline std::string to_string(const ConvergenceCertificate& c) {
+[[nodiscard]] std::string to_string(const ConvergenceCertificate& c) {
   std::ostringstream os;
   os.precision(6);
   os << "Convergence certificate (Theorem " << c.theorem << ") at eps = " << c.eps << ", k = " << c.k
@@ -317,7 +317,7 @@ template <class CompiledOnUse = void>
 
 /// Streams to_string(c).
 template <class CompiledOnUse = void>
-inline std::ostream& operator<<(std::ostream& os, const ConvergenceCertificate& c) {
+std::ostream& operator<<(std::ostream& os, const ConvergenceCertificate& c) {
   return os << to_string(c);
 }
 

@@ -148,9 +148,9 @@ requires DisturbedModelFor<M, double>
 /// \param phi the disturbance gains. \param disturbance_bound w̄ = sup_t ‖w(t)‖ >= 0.
 /// \throws ctrlkit::invalid_argument if the sizes disagree (checked by certify_convergence too).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline CertificateDesign make_certificate_design(std::vector<Eigen::VectorXd> gains,
-                                                               const DisturbanceGains& phi,
-                                                               double disturbance_bound) {
+[[nodiscard]] CertificateDesign make_certificate_design(std::vector<Eigen::VectorXd> gains,
+                                                        const DisturbanceGains& phi,
+                                                        double disturbance_bound) {
   CTRLKIT_REQUIRE(gains.size() == phi.Phi.size(), "ctrlkit::analysis::make_certificate_design",
                   "gains: expected ", phi.Phi.size(), " outputs, got ", gains.size());
   CertificateDesign d;

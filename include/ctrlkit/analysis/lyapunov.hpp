@@ -56,9 +56,9 @@ inline constexpr double unit_roundoff = std::numeric_limits<double>::epsilon() /
 
 /// Shared driver of the two Lyapunov solvers.
 template <class CompiledOnUse = void>
-inline analysis::LyapunovResult solve_lyapunov_impl(LyapunovKind kind, const char* func,
-                                                    const Eigen::Ref<const Eigen::MatrixXd>& A,
-                                                    const Eigen::Ref<const Eigen::MatrixXd>& Q) {
+analysis::LyapunovResult solve_lyapunov_impl(LyapunovKind kind, const char* func,
+                                             const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                             const Eigen::Ref<const Eigen::MatrixXd>& Q) {
   CTRLKIT_REQUIRE(A.rows() >= 1, func, "A: expected a non-empty square matrix, got ", A.rows(), "x",
                   A.cols());
   CTRLKIT_REQUIRE_SIZE(A, A.rows(), A.rows(), func, "A");
@@ -143,8 +143,8 @@ namespace ctrlkit::analysis {
 /// \throws ctrlkit::invalid_argument if A is empty or not square, Q is not n x n, an entry is not
 ///         finite, or Q is not symmetric.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline LyapunovResult solve_lyapunov(Eigen::Ref<const Eigen::MatrixXd> A,
-                                                   Eigen::Ref<const Eigen::MatrixXd> Q) {
+[[nodiscard]] LyapunovResult solve_lyapunov(Eigen::Ref<const Eigen::MatrixXd> A,
+                                            Eigen::Ref<const Eigen::MatrixXd> Q) {
   return detail::solve_lyapunov_impl(detail::LyapunovKind::continuous, "ctrlkit::solve_lyapunov", A, Q);
 }
 
@@ -158,8 +158,8 @@ template <class CompiledOnUse = void>
 /// \return X with its diagnostics (see LyapunovResult).
 /// \throws ctrlkit::invalid_argument as for solve_lyapunov.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline LyapunovResult solve_discrete_lyapunov(Eigen::Ref<const Eigen::MatrixXd> A,
-                                                            Eigen::Ref<const Eigen::MatrixXd> Q) {
+[[nodiscard]] LyapunovResult solve_discrete_lyapunov(Eigen::Ref<const Eigen::MatrixXd> A,
+                                                     Eigen::Ref<const Eigen::MatrixXd> Q) {
   return detail::solve_lyapunov_impl(detail::LyapunovKind::discrete, "ctrlkit::solve_discrete_lyapunov", A,
                                      Q);
 }

@@ -40,8 +40,7 @@ namespace ctrlkit::detail {
 
 /// Eigenvalues of a finite square matrix; `ok` is false if the QR iteration failed.
 template <class CompiledOnUse = void>
-inline bool eigenvalues_of(const Eigen::Ref<const Eigen::MatrixXd>& A, Eigen::VectorXcd& ev,
-                           const char* func) {
+bool eigenvalues_of(const Eigen::Ref<const Eigen::MatrixXd>& A, Eigen::VectorXcd& ev, const char* func) {
   CTRLKIT_REQUIRE(A.rows() >= 1, func, "A: expected a non-empty square matrix, got ", A.rows(), "x",
                   A.cols());
   CTRLKIT_REQUIRE_SIZE(A, A.rows(), A.rows(), func, "A");
@@ -63,8 +62,8 @@ namespace ctrlkit::analysis {
 /// \throws ctrlkit::invalid_argument if A is empty, not square or not finite, or the margin is
 ///         negative or not finite.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline StabilityReport check_hurwitz(Eigen::Ref<const Eigen::MatrixXd> A,
-                                                   double required_margin = 0.0) {
+[[nodiscard]] StabilityReport check_hurwitz(Eigen::Ref<const Eigen::MatrixXd> A,
+                                            double required_margin = 0.0) {
   constexpr const char* func = "ctrlkit::check_hurwitz";
   CTRLKIT_REQUIRE(std::isfinite(required_margin) && required_margin >= 0.0, func,
                   "required_margin: expected finite and >= 0, got ", required_margin);
@@ -89,8 +88,7 @@ template <class CompiledOnUse = void>
 /// \throws ctrlkit::invalid_argument if A is empty, not square or not finite, or the margin is
 ///         outside [0, 1).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline StabilityReport check_schur(Eigen::Ref<const Eigen::MatrixXd> A,
-                                                 double required_margin = 0.0) {
+[[nodiscard]] StabilityReport check_schur(Eigen::Ref<const Eigen::MatrixXd> A, double required_margin = 0.0) {
   constexpr const char* func = "ctrlkit::check_schur";
   CTRLKIT_REQUIRE(std::isfinite(required_margin) && required_margin >= 0.0 && required_margin < 1.0, func,
                   "required_margin: expected in [0, 1), got ", required_margin);
@@ -116,7 +114,7 @@ template <class CompiledOnUse = void>
 /// \return the r x r companion matrix.
 /// \throws ctrlkit::invalid_argument if alpha is empty or not finite.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::MatrixXd companion_matrix(Eigen::Ref<const Eigen::VectorXd> alpha) {
+[[nodiscard]] Eigen::MatrixXd companion_matrix(Eigen::Ref<const Eigen::VectorXd> alpha) {
   constexpr const char* func = "ctrlkit::companion_matrix";
   CTRLKIT_REQUIRE(alpha.size() >= 1, func, "alpha: expected at least one gain, got 0");
   CTRLKIT_REQUIRE(alpha.allFinite(), func, "alpha: expected finite entries");
@@ -134,7 +132,7 @@ template <class CompiledOnUse = void>
 /// \throws ctrlkit::invalid_argument if alpha is empty or not finite;
 ///         ctrlkit::numerical_error if the eigenvalue iteration fails (it has no status to carry).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::VectorXcd poles_from_gains(Eigen::Ref<const Eigen::VectorXd> alpha) {
+[[nodiscard]] Eigen::VectorXcd poles_from_gains(Eigen::Ref<const Eigen::VectorXd> alpha) {
   const Eigen::MatrixXd AL = companion_matrix(alpha);
   Eigen::VectorXcd ev;
   if (!detail::eigenvalues_of(AL, ev, "ctrlkit::poles_from_gains"))
@@ -154,7 +152,7 @@ template <class CompiledOnUse = void>
 /// \throws ctrlkit::invalid_argument if poles is empty, not finite, has a pole with Re p >= 0, or
 ///         is not closed under conjugation.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::VectorXd gains_from_poles(Eigen::Ref<const Eigen::VectorXcd> poles) {
+[[nodiscard]] Eigen::VectorXd gains_from_poles(Eigen::Ref<const Eigen::VectorXcd> poles) {
   constexpr const char* func = "ctrlkit::gains_from_poles";
   const Eigen::Index r = poles.size();
   CTRLKIT_REQUIRE(r >= 1, func, "poles: expected at least one pole, got 0");

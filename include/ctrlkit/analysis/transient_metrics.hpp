@@ -54,11 +54,10 @@ namespace ctrlkit::detail {
 
 /// Metrics of z = (y - y_initial) / (y_final - y_initial), which goes from 0 to 1.
 template <class CompiledOnUse = void>
-inline analysis::TransientMetrics transient_metrics_impl(const char* func,
-                                                         const Eigen::Ref<const Eigen::VectorXd>& t,
-                                                         const Eigen::Ref<const Eigen::VectorXd>& y,
-                                                         double y_final, double y_initial,
-                                                         const analysis::TransientOptions& o) {
+analysis::TransientMetrics transient_metrics_impl(const char* func,
+                                                  const Eigen::Ref<const Eigen::VectorXd>& t,
+                                                  const Eigen::Ref<const Eigen::VectorXd>& y, double y_final,
+                                                  double y_initial, const analysis::TransientOptions& o) {
   CTRLKIT_REQUIRE(t.size() >= 2, func, "t: expected at least 2 samples, got ", t.size());
   CTRLKIT_REQUIRE_SIZE(y, t.size(), 1, func, "y");
   CTRLKIT_REQUIRE(t.allFinite() && y.allFinite(), func, "t, y: expected finite entries");
@@ -121,9 +120,9 @@ namespace ctrlkit::analysis {
 /// \throws ctrlkit::invalid_argument on size mismatch, non-finite data, non-increasing t, a bad
 ///         option, or y_final == y_initial.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline TransientMetrics step_info(Eigen::Ref<const Eigen::VectorXd> t,
-                                                Eigen::Ref<const Eigen::VectorXd> y,
-                                                const TransientOptions& options = {}) {
+[[nodiscard]] TransientMetrics step_info(Eigen::Ref<const Eigen::VectorXd> t,
+                                         Eigen::Ref<const Eigen::VectorXd> y,
+                                         const TransientOptions& options = {}) {
   constexpr const char* func = "ctrlkit::step_info";
   CTRLKIT_REQUIRE(y.size() >= 1, func, "y: expected at least 2 samples, got ", y.size());
   return detail::transient_metrics_impl(func, t, y, options.y_final.value_or(y(y.size() - 1)),
@@ -147,9 +146,9 @@ template <class CompiledOnUse = void>
 /// \return the metrics; `Status::no_convergence` if the record ends too early.
 /// \throws ctrlkit::invalid_argument as step_info, in particular if y0 == y_final.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline TransientMetrics regulation_info(Eigen::Ref<const Eigen::VectorXd> t,
-                                                      Eigen::Ref<const Eigen::VectorXd> y,
-                                                      const TransientOptions& options = {}) {
+[[nodiscard]] TransientMetrics regulation_info(Eigen::Ref<const Eigen::VectorXd> t,
+                                               Eigen::Ref<const Eigen::VectorXd> y,
+                                               const TransientOptions& options = {}) {
   constexpr const char* func = "ctrlkit::regulation_info";
   CTRLKIT_REQUIRE(y.size() >= 1, func, "y: expected at least 2 samples, got ", y.size());
   return detail::transient_metrics_impl(func, t, y, options.y_final.value_or(0.0),

@@ -34,7 +34,7 @@ concept ReferenceSignal = requires(const R& r, double t, int order) {
 
 namespace detail {
 template <class CompiledOnUse = void>
-inline void require_order(int order, const char* func) {
+void require_order(int order, const char* func) {
   CTRLKIT_REQUIRE(order >= 0 && order <= max_reference_order, func, "order: expected 0..",
                   max_reference_order, ", got ", order);
 }

@@ -345,7 +345,7 @@ namespace detail {
 
 /// A hint for each CVODE failure a user can act on.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline const char* cvode_hint(int flag) noexcept {
+[[nodiscard]] const char* cvode_hint(int flag) noexcept {
   switch (flag) {
     case CV_TOO_MUCH_WORK:
       return "too many internal steps: raise Options::max_steps, use Method::bdf for a stiff problem, or the "
@@ -386,7 +386,7 @@ void record_failure(Result& r, const CvodeIntegrator<N, F>& cv, int flag, const 
 }
 
 template <class CompiledOnUse = void>
-inline void validate_grid(std::span<const double> grid, const char* func) {
+void validate_grid(std::span<const double> grid, const char* func) {
   CTRLKIT_REQUIRE(grid.size() >= 2, func, "grid: expected at least 2 times, got ", grid.size());
   for (std::size_t k = 0; k < grid.size(); ++k) {
     CTRLKIT_REQUIRE(std::isfinite(grid[k]), func, "grid[", k, "] is not finite");
@@ -486,7 +486,7 @@ void run_output_loop(CvodeIntegrator<N, F>& cv, std::span<const double> grid, Re
 /// `count` equally spaced times from `t0` to `tf` (both included).
 /// \throws ctrlkit::invalid_argument if `count < 2` or `tf <= t0`.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline std::vector<double> time_grid(double t0, double tf, int count) {
+[[nodiscard]] std::vector<double> time_grid(double t0, double tf, int count) {
   CTRLKIT_REQUIRE(count >= 2 && tf > t0, "ctrlkit::simulation::time_grid",
                   "need count >= 2 and tf > t0, got count = ", count, ", t0 = ", t0, ", tf = ", tf);
   std::vector<double> g(static_cast<std::size_t>(count));

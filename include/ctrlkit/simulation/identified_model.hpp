@@ -59,9 +59,9 @@ namespace detail {
 using identification::sindy::SindyModel;
 
 template <class CompiledOnUse = void>
-inline void validate_sindy_simulation(const SindyModel& model, const Vector<double, dynamic>& x0,
-                                      std::span<const double> grid, const SindySimulationOptions& options,
-                                      const char* func) {
+void validate_sindy_simulation(const SindyModel& model, const Vector<double, dynamic>& x0,
+                               std::span<const double> grid, const SindySimulationOptions& options,
+                               const char* func) {
   CTRLKIT_REQUIRE(!model.discrete_time(), func,
                   "the model is discrete-time (x[k+1] = f(x[k])); iterate it instead of integrating it");
   CTRLKIT_REQUIRE_SIZE(x0, model.state_dim(), 1, func, "x0");

@@ -77,7 +77,7 @@ struct Statistics {
 
 namespace detail {
 template <class CompiledOnUse = void>
-inline void validate(const Options& o, Eigen::Index n, const char* func) {
+void validate(const Options& o, Eigen::Index n, const char* func) {
   CTRLKIT_REQUIRE(o.rtol > 0.0 && std::isfinite(o.rtol), func, "rtol must be positive and finite, got ",
                   o.rtol);
   CTRLKIT_REQUIRE(o.atol >= 0.0 && std::isfinite(o.atol), func, "atol must be >= 0 and finite, got ", o.atol);

@@ -31,7 +31,7 @@ struct SchurBlocks {
 
 /// Reads the block structure of T: a nonzero sub-diagonal entry T(i+1, i) opens a 2x2 block.
 template <class CompiledOnUse = void>
-inline SchurBlocks schur_blocks(const Eigen::MatrixXd& T) {
+SchurBlocks schur_blocks(const Eigen::MatrixXd& T) {
   SchurBlocks b;
   const Eigen::Index n = T.rows();
   for (Eigen::Index i = 0; i < n;) {
@@ -46,7 +46,7 @@ inline SchurBlocks schur_blocks(const Eigen::MatrixXd& T) {
 /// Eigenvalues of T read off its diagonal blocks (a 2x2 block [[a, b], [c, d]] has
 /// (a + d)/2 ± sqrt(((a - d)/2)² + b c)).
 template <class CompiledOnUse = void>
-inline std::vector<std::complex<double>> schur_eigenvalues(const Eigen::MatrixXd& T, const SchurBlocks& b) {
+std::vector<std::complex<double>> schur_eigenvalues(const Eigen::MatrixXd& T, const SchurBlocks& b) {
   std::vector<std::complex<double>> ev;
   ev.reserve(static_cast<std::size_t>(T.rows()));
   for (std::size_t k = 0; k < b.start.size(); ++k) {
@@ -73,7 +73,7 @@ inline std::vector<std::complex<double>> schur_eigenvalues(const Eigen::MatrixXd
 /// Smallest |λi + λj| (continuous) or |1 - λi λj| (discrete) over all pairs i <= j: the smallest
 /// eigenvalue modulus of the Lyapunov operator, zero exactly when the equation is singular.
 template <class CompiledOnUse = void>
-inline double lyapunov_eigen_gap(const std::vector<std::complex<double>>& ev, LyapunovKind kind) {
+double lyapunov_eigen_gap(const std::vector<std::complex<double>>& ev, LyapunovKind kind) {
   double gap = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < ev.size(); ++i)
     for (std::size_t j = i; j < ev.size(); ++j) {
@@ -127,8 +127,8 @@ inline void solve_block_sylvester(LyapunovKind kind, const BlockK& Tkk, const Bl
 /// and below it from the block equation with every known term moved to the right-hand side.
 /// O(n³) flops; the caller has checked that the equation is nonsingular.
 template <class CompiledOnUse = void>
-inline Eigen::MatrixXd solve_schur_lyapunov(LyapunovKind kind, const Eigen::MatrixXd& T, const SchurBlocks& b,
-                                            const Eigen::MatrixXd& C) {
+Eigen::MatrixXd solve_schur_lyapunov(LyapunovKind kind, const Eigen::MatrixXd& T, const SchurBlocks& b,
+                                     const Eigen::MatrixXd& C) {
   const Eigen::Index n = T.rows();
   Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(n, n);
   Eigen::MatrixXd G(n, 2);

@@ -55,12 +55,12 @@ struct DataDrivenResult {
 /// \throws ctrlkit::invalid_argument on inconsistent dimensions, NaN/Inf, λ < 0, T_ini < 1, τ < 1, or data
 /// shorter than T_ini + τ.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline DataDrivenResult simulate_data_driven(Eigen::Ref<const Eigen::MatrixXd> ud,
-                                                           Eigen::Ref<const Eigen::MatrixXd> yd,
-                                                           Eigen::Ref<const Eigen::MatrixXd> u_ini,
-                                                           Eigen::Ref<const Eigen::MatrixXd> y_ini,
-                                                           Eigen::Ref<const Eigen::MatrixXd> u,
-                                                           const DataDrivenOptions& options = {}) {
+[[nodiscard]] DataDrivenResult simulate_data_driven(Eigen::Ref<const Eigen::MatrixXd> ud,
+                                                    Eigen::Ref<const Eigen::MatrixXd> yd,
+                                                    Eigen::Ref<const Eigen::MatrixXd> u_ini,
+                                                    Eigen::Ref<const Eigen::MatrixXd> y_ini,
+                                                    Eigen::Ref<const Eigen::MatrixXd> u,
+                                                    const DataDrivenOptions& options = {}) {
   constexpr const char* fn = "ctrlkit::identification::simulate_data_driven";
   const Eigen::Index m = ud.cols(), p = yd.cols(), tini = u_ini.rows(), tau = u.rows();
   CTRLKIT_REQUIRE(m >= 1 && p >= 1, fn, "ud, yd: expected at least one input and one output, got ", m,

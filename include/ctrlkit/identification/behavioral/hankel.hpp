@@ -15,9 +15,8 @@ namespace ctrlkit::identification {
 /// w_{i+k}. \param u N x m, \param y N x p (samples as rows), \param depth L >= 1. \throws
 /// ctrlkit::invalid_argument on mismatched lengths or N < L.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::MatrixXd trajectory_hankel(Eigen::Ref<const Eigen::MatrixXd> u,
-                                                       Eigen::Ref<const Eigen::MatrixXd> y,
-                                                       Eigen::Index depth) {
+[[nodiscard]] Eigen::MatrixXd trajectory_hankel(Eigen::Ref<const Eigen::MatrixXd> u,
+                                                Eigen::Ref<const Eigen::MatrixXd> y, Eigen::Index depth) {
   CTRLKIT_REQUIRE(u.rows() == y.rows(), "ctrlkit::identification::trajectory_hankel",
                   "u and y: expected the same number of samples, got ", u.rows(), " and ", y.rows());
   Eigen::MatrixXd w(u.rows(), u.cols() + y.cols());

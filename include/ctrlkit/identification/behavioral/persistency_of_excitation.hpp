@@ -16,7 +16,7 @@ namespace ctrlkit::identification {
 /// Numerical rank of a matrix: pivots of a column-pivoted QR of its transpose above `rtol * max pivot`.
 /// \param a any matrix, \param rtol relative threshold in (0, 1).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::Index numerical_rank(Eigen::Ref<const Eigen::MatrixXd> a, double rtol = 1e-10) {
+[[nodiscard]] Eigen::Index numerical_rank(Eigen::Ref<const Eigen::MatrixXd> a, double rtol = 1e-10) {
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a.transpose());
   qr.setThreshold(rtol);
   return qr.rank();
@@ -25,8 +25,8 @@ template <class CompiledOnUse = void>
 /// Whether `u` (N x m, samples as rows) is persistently exciting of order `order`: rank H_order(u) = order m.
 /// \throws ctrlkit::invalid_argument if order < 1 or N < order.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline bool is_persistently_exciting(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Index order,
-                                                   double rtol = 1e-10) {
+[[nodiscard]] bool is_persistently_exciting(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Index order,
+                                            double rtol = 1e-10) {
   constexpr const char* fn = "ctrlkit::identification::is_persistently_exciting";
   CTRLKIT_REQUIRE(order >= 1, fn, "order: expected >= 1, got ", order);
   CTRLKIT_REQUIRE(u.rows() >= order, fn, "u: expected at least ", order, " samples, got ", u.rows());
@@ -39,8 +39,8 @@ template <class CompiledOnUse = void>
 /// The largest L <= max_order for which `u` is persistently exciting of order L (0 if not even of order 1).
 /// \param u N x m (samples as rows), \param max_order upper limit of the search (>= 1).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::Index excitation_order(Eigen::Ref<const Eigen::MatrixXd> u,
-                                                   Eigen::Index max_order, double rtol = 1e-10) {
+[[nodiscard]] Eigen::Index excitation_order(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Index max_order,
+                                            double rtol = 1e-10) {
   CTRLKIT_REQUIRE(max_order >= 1, "ctrlkit::identification::excitation_order",
                   "max_order: expected >= 1, got ", max_order);
   Eigen::Index lo = 0, hi = std::min<Eigen::Index>(max_order, u.rows());

@@ -15,8 +15,8 @@ namespace ctrlkit::identification::sindy {
 /// pattern (PySINDy's `CustomLibrary` with one-argument functions).
 /// \throws ctrlkit::invalid_argument if a function has no value.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline FeatureLibrary custom_library(int inputs, const std::vector<CustomFunction>& functions,
-                                                   std::vector<std::string> names = {}) {
+[[nodiscard]] FeatureLibrary custom_library(int inputs, const std::vector<CustomFunction>& functions,
+                                            std::vector<std::string> names = {}) {
   FeatureLibrary lib(inputs, std::move(names));
   for (const CustomFunction& fn : functions) {
     const int id = lib.add_custom_function(fn);

@@ -73,8 +73,8 @@ void stencil_derivative(const Eigen::Ref<const Eigen::MatrixXd>& x,
 /// \throws ctrlkit::invalid_argument if `dt <= 0`, `order` is not 2 or 4, there are fewer than
 /// order + 1 samples, or `x` is not finite.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::MatrixXd finite_difference(const Eigen::Ref<const Eigen::MatrixXd>& x, double dt,
-                                                       int order = 2) {
+[[nodiscard]] Eigen::MatrixXd finite_difference(const Eigen::Ref<const Eigen::MatrixXd>& x, double dt,
+                                                int order = 2) {
   constexpr const char* fn = "ctrlkit::sindy::finite_difference";
   CTRLKIT_REQUIRE(dt > 0.0 && std::isfinite(dt), fn, "dt must be positive, got ", dt);
   CTRLKIT_REQUIRE(order == 2 || order == 4, fn, "order must be 2 or 4, got ", order);
@@ -108,9 +108,8 @@ template <class CompiledOnUse = void>
 /// \throws ctrlkit::invalid_argument if `t` has not one entry per row of `x`, is not strictly
 /// increasing, `order` is not 2 or 4, or there are too few samples.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::MatrixXd finite_difference(const Eigen::Ref<const Eigen::MatrixXd>& x,
-                                                       const Eigen::Ref<const Eigen::VectorXd>& t,
-                                                       int order = 2) {
+[[nodiscard]] Eigen::MatrixXd finite_difference(const Eigen::Ref<const Eigen::MatrixXd>& x,
+                                                const Eigen::Ref<const Eigen::VectorXd>& t, int order = 2) {
   constexpr const char* fn = "ctrlkit::sindy::finite_difference";
   CTRLKIT_REQUIRE(order == 2 || order == 4, fn, "order must be 2 or 4, got ", order);
   const Eigen::Index n = x.rows();

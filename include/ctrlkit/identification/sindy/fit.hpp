@@ -55,9 +55,8 @@ namespace detail {
 
 /// Adds Theta(z) and y to `ne` in chunks.
 template <class CompiledOnUse = void>
-inline void accumulate(NormalEquations& ne, const FeatureLibrary& lib,
-                       const Eigen::Ref<const Eigen::MatrixXd>& z, const Eigen::Ref<const Eigen::MatrixXd>& y,
-                       Eigen::Index chunk) {
+void accumulate(NormalEquations& ne, const FeatureLibrary& lib, const Eigen::Ref<const Eigen::MatrixXd>& z,
+                const Eigen::Ref<const Eigen::MatrixXd>& y, Eigen::Index chunk) {
   chunk = std::max<Eigen::Index>(1, std::min(chunk, z.rows()));
   Eigen::MatrixXd theta(chunk, lib.size());
   for (Eigen::Index r = 0; r < z.rows(); r += chunk) {
@@ -72,9 +71,9 @@ inline void accumulate(NormalEquations& ne, const FeatureLibrary& lib,
 /// dt, 2)` (central inside, 3-point one-sided at the two ends), evaluated on the chunk while its
 /// samples are in cache. Requires z.rows() >= 3.
 template <class CompiledOnUse = void>
-inline void accumulate_differences(NormalEquations& ne, const FeatureLibrary& lib,
-                                   const Eigen::Ref<const Eigen::MatrixXd>& z, int n, double dt,
-                                   Eigen::Index chunk) {
+void accumulate_differences(NormalEquations& ne, const FeatureLibrary& lib,
+                            const Eigen::Ref<const Eigen::MatrixXd>& z, int n, double dt,
+                            Eigen::Index chunk) {
   const Eigen::Index rows = z.rows();
   chunk = std::max<Eigen::Index>(1, std::min(chunk, rows));
   Eigen::MatrixXd theta(chunk, lib.size()), dx(chunk, n);
@@ -98,7 +97,7 @@ inline void accumulate_differences(NormalEquations& ne, const FeatureLibrary& li
 
 /// Whether some target's final support is conditioned badly enough for `qr_refit`.
 template <class CompiledOnUse = void>
-inline bool refit_needed(const OptimizerResult& r, const NormalEquations& ne, double rcond_limit) {
+bool refit_needed(const OptimizerResult& r, const NormalEquations& ne, double rcond_limit) {
   if (rcond_limit <= 0.0) return false;
   const Eigen::MatrixXd g = ne.gram();
   for (int t = 0; t < int(r.coefficients.cols()); ++t) {
@@ -112,7 +111,7 @@ inline bool refit_needed(const OptimizerResult& r, const NormalEquations& ne, do
 /// Rejects data that cannot identify the library: fewer samples than features, non-finite features,
 /// and a constant feature next to another constant feature (e.g. the bias) — an exact duplicate.
 template <class CompiledOnUse = void>
-inline void check_statistics(const NormalEquations& ne, const FeatureLibrary& lib, const char* fn) {
+void check_statistics(const NormalEquations& ne, const FeatureLibrary& lib, const char* fn) {
   CTRLKIT_REQUIRE(ne.rows() >= ne.features(), fn, "fewer samples (", ne.rows(), ") than library features (",
                   ne.features(), ")");
   int first_constant = -1;
@@ -129,9 +128,9 @@ inline void check_statistics(const NormalEquations& ne, const FeatureLibrary& li
 
 /// QR refit of ill-conditioned supports on the data (batch only).
 template <class CompiledOnUse = void>
-inline bool qr_refit(OptimizerResult& r, const NormalEquations& ne, const FeatureLibrary& lib,
-                     const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& zs,
-                     const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& ys, double rcond_limit) {
+bool qr_refit(OptimizerResult& r, const NormalEquations& ne, const FeatureLibrary& lib,
+              const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& zs,
+              const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& ys, double rcond_limit) {
   if (rcond_limit <= 0.0) return false;
   const Eigen::MatrixXd g = ne.gram();
   bool any = false;

@@ -16,9 +16,8 @@ namespace ctrlkit::identification::sindy {
 /// `FourierLibrary(n_frequencies)` order). \throws ctrlkit::invalid_argument if `frequencies < 1`
 /// or both kinds are disabled.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline FeatureLibrary fourier_library(int inputs, int frequencies, bool include_sin = true,
-                                                    bool include_cos = true,
-                                                    std::vector<std::string> names = {}) {
+[[nodiscard]] FeatureLibrary fourier_library(int inputs, int frequencies, bool include_sin = true,
+                                             bool include_cos = true, std::vector<std::string> names = {}) {
   CTRLKIT_REQUIRE(frequencies >= 1, "ctrlkit::sindy::fourier_library", "frequencies must be >= 1, got ",
                   frequencies);
   CTRLKIT_REQUIRE(include_sin || include_cos, "ctrlkit::sindy::fourier_library",

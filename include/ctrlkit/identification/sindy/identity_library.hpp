@@ -13,7 +13,7 @@ namespace ctrlkit::identification::sindy {
 
 /// Features x0, x1, ..., one per input (PySINDy's `IdentityLibrary`).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline FeatureLibrary identity_library(int inputs, std::vector<std::string> names = {}) {
+[[nodiscard]] FeatureLibrary identity_library(int inputs, std::vector<std::string> names = {}) {
   FeatureLibrary lib(inputs, std::move(names));
   for (int i = 0; i < inputs; ++i) lib.add({{Factor::Kind::power, i, 1}});
   return lib;

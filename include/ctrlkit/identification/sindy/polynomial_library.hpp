@@ -24,8 +24,8 @@ struct PolynomialOptions {
 /// exactly the column order of PySINDy's `PolynomialLibrary(degree)`.
 /// \throws ctrlkit::invalid_argument if `degree < 1` (or `inputs < 1`).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline FeatureLibrary polynomial_library(int inputs, const PolynomialOptions& opt = {},
-                                                       std::vector<std::string> names = {}) {
+[[nodiscard]] FeatureLibrary polynomial_library(int inputs, const PolynomialOptions& opt = {},
+                                                std::vector<std::string> names = {}) {
   CTRLKIT_REQUIRE(opt.degree >= 1, "ctrlkit::sindy::polynomial_library", "degree must be >= 1, got ",
                   opt.degree);
   FeatureLibrary lib(inputs, std::move(names));

@@ -21,8 +21,8 @@ namespace ctrlkit::identification::sindy {
 /// first (last) full window, as SciPy's `savgol_filter(mode="interp")`.
 /// \throws ctrlkit::invalid_argument unless `window` is odd, polyorder < window <= rows.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::MatrixXd savitzky_golay_smooth(const Eigen::Ref<const Eigen::MatrixXd>& x,
-                                                           int window = 11, int polyorder = 3) {
+[[nodiscard]] Eigen::MatrixXd savitzky_golay_smooth(const Eigen::Ref<const Eigen::MatrixXd>& x,
+                                                    int window = 11, int polyorder = 3) {
   constexpr const char* fn = "ctrlkit::sindy::savitzky_golay_smooth";
   CTRLKIT_REQUIRE(window >= 1 && window % 2 == 1, fn, "window must be odd and positive, got ", window);
   CTRLKIT_REQUIRE(polyorder >= 0 && polyorder < window, fn, "polyorder must be in [0, window), got ",
@@ -49,9 +49,9 @@ template <class CompiledOnUse = void>
 /// defaults 11 and 3), then `finite_difference(., dt, order)`. For noisy data.
 /// \throws ctrlkit::invalid_argument as the two steps do.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::MatrixXd smoothed_finite_difference(const Eigen::Ref<const Eigen::MatrixXd>& x,
-                                                                double dt, int window = 11, int polyorder = 3,
-                                                                int order = 2) {
+[[nodiscard]] Eigen::MatrixXd smoothed_finite_difference(const Eigen::Ref<const Eigen::MatrixXd>& x,
+                                                         double dt, int window = 11, int polyorder = 3,
+                                                         int order = 2) {
   return finite_difference(savitzky_golay_smooth(x, window, polyorder), dt, order);
 }
 

@@ -23,7 +23,7 @@ namespace detail {
 
 /// Least-squares refit (alpha = 0) of every target on its support (`unbias`); updates `r`.
 template <class CompiledOnUse = void>
-inline void unbias(const Eigen::MatrixXd& g, const Eigen::MatrixXd& b, OptimizerResult& r) {
+void unbias(const Eigen::MatrixXd& g, const Eigen::MatrixXd& b, OptimizerResult& r) {
   for (int t = 0; t < int(b.cols()); ++t) {
     const std::vector<int> idx = ctrlkit::detail::support_indices(r.support.col(t));
     r.coefficients.col(t).setZero();
@@ -37,7 +37,7 @@ inline void unbias(const Eigen::MatrixXd& g, const Eigen::MatrixXd& b, Optimizer
 
 /// Column norms ||Theta_j|| from the Gram diagonal; throws on a zero column (normalize_columns).
 template <class CompiledOnUse = void>
-inline Eigen::VectorXd column_norms(const Eigen::MatrixXd& g, const char* fn) {
+Eigen::VectorXd column_norms(const Eigen::MatrixXd& g, const char* fn) {
   Eigen::VectorXd n = g.diagonal().cwiseMax(0.0).cwiseSqrt();
   for (Eigen::Index j = 0; j < n.size(); ++j)
     CTRLKIT_REQUIRE(n(j) > 0.0, fn, "normalize_columns: feature ", j, " is identically zero");

@@ -14,8 +14,8 @@ namespace ctrlkit::identification {
 
 namespace detail {
 template <class CompiledOnUse = void>
-inline void check_pair(Eigen::Ref<const Eigen::MatrixXd> a, Eigen::Ref<const Eigen::MatrixXd> b, bool b_right,
-                       const char* fn) {
+void check_pair(Eigen::Ref<const Eigen::MatrixXd> a, Eigen::Ref<const Eigen::MatrixXd> b, bool b_right,
+                const char* fn) {
   const Eigen::Index n = a.rows();
   CTRLKIT_REQUIRE_SIZE(a, n, n, fn, "A");
   if (b_right)
@@ -30,9 +30,9 @@ inline void check_pair(Eigen::Ref<const Eigen::MatrixXd> a, Eigen::Ref<const Eig
 /// \param A n x n, \param B n x m, \param blocks k (0 means n).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf or a negative k.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::MatrixXd controllability_matrix(Eigen::Ref<const Eigen::MatrixXd> A,
-                                                            Eigen::Ref<const Eigen::MatrixXd> B,
-                                                            Eigen::Index blocks = 0) {
+[[nodiscard]] Eigen::MatrixXd controllability_matrix(Eigen::Ref<const Eigen::MatrixXd> A,
+                                                     Eigen::Ref<const Eigen::MatrixXd> B,
+                                                     Eigen::Index blocks = 0) {
   constexpr const char* fn = "ctrlkit::identification::controllability_matrix";
   detail::check_pair(A, B, true, fn);
   CTRLKIT_REQUIRE(blocks >= 0, fn, "blocks: expected >= 0, got ", blocks);
@@ -48,9 +48,9 @@ template <class CompiledOnUse = void>
 /// \param A n x n, \param C p x n, \param blocks k (0 means n).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf or a negative k.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::MatrixXd observability_matrix(Eigen::Ref<const Eigen::MatrixXd> A,
-                                                          Eigen::Ref<const Eigen::MatrixXd> C,
-                                                          Eigen::Index blocks = 0) {
+[[nodiscard]] Eigen::MatrixXd observability_matrix(Eigen::Ref<const Eigen::MatrixXd> A,
+                                                   Eigen::Ref<const Eigen::MatrixXd> C,
+                                                   Eigen::Index blocks = 0) {
   constexpr const char* fn = "ctrlkit::identification::observability_matrix";
   detail::check_pair(A, C, false, fn);
   CTRLKIT_REQUIRE(blocks >= 0, fn, "blocks: expected >= 0, got ", blocks);
@@ -66,9 +66,8 @@ template <class CompiledOnUse = void>
 /// \param rtol relative rank threshold (default √ε, as MATLAB's `minreal`).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes or NaN/Inf.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::Index controllable_dimension(Eigen::Ref<const Eigen::MatrixXd> A,
-                                                         Eigen::Ref<const Eigen::MatrixXd> B,
-                                                         double rtol = 1.5e-8) {
+[[nodiscard]] Eigen::Index controllable_dimension(Eigen::Ref<const Eigen::MatrixXd> A,
+                                                  Eigen::Ref<const Eigen::MatrixXd> B, double rtol = 1.5e-8) {
   detail::check_pair(A, B, true, "ctrlkit::identification::controllable_dimension");
   return ::ctrlkit::detail::krylov_basis(A, B, rtol).cols();
 }
@@ -76,9 +75,8 @@ template <class CompiledOnUse = void>
 /// Dimension of the observable subspace of (A, C) (the dual of `controllable_dimension`).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes or NaN/Inf.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::Index observable_dimension(Eigen::Ref<const Eigen::MatrixXd> A,
-                                                       Eigen::Ref<const Eigen::MatrixXd> C,
-                                                       double rtol = 1.5e-8) {
+[[nodiscard]] Eigen::Index observable_dimension(Eigen::Ref<const Eigen::MatrixXd> A,
+                                                Eigen::Ref<const Eigen::MatrixXd> C, double rtol = 1.5e-8) {
   detail::check_pair(A, C, false, "ctrlkit::identification::observable_dimension");
   return ::ctrlkit::detail::krylov_basis(A.transpose(), C.transpose(), rtol).cols();
 }

@@ -12,8 +12,8 @@ namespace ctrlkit::identification {
 /// \param u N x m, \param y N x p (samples as rows), \param options block rows, order, ...
 /// \throws ctrlkit::invalid_argument as `identify_subspace`.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline SubspaceResult cva(Eigen::Ref<const Eigen::MatrixXd> u,
-                                        Eigen::Ref<const Eigen::MatrixXd> y, SubspaceOptions options = {}) {
+[[nodiscard]] SubspaceResult cva(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y,
+                                 SubspaceOptions options = {}) {
   options.method = SubspaceMethod::cva;
   return identify_subspace(u, y, options);
 }

@@ -45,8 +45,8 @@ struct EraResult {
 /// \throws ctrlkit::invalid_argument if the rows are not a multiple of p, the data contain NaN/Inf,
 /// count < r + c + 1, or the order is outside 1..min(r p, c m).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline EraResult era(Eigen::Ref<const Eigen::MatrixXd> markov, Eigen::Index outputs,
-                                   const EraOptions& options = {}) {
+[[nodiscard]] EraResult era(Eigen::Ref<const Eigen::MatrixXd> markov, Eigen::Index outputs,
+                            const EraOptions& options = {}) {
   constexpr const char* fn = "ctrlkit::identification::era";
   const Eigen::Index p = outputs, m = markov.cols();
   CTRLKIT_REQUIRE(p >= 1, fn, "outputs: expected >= 1, got ", p);

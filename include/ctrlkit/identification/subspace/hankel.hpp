@@ -24,8 +24,8 @@ namespace ctrlkit::identification {
 /// \param cols  number of columns; -1 (default) uses all N - rows + 1.
 /// \throws ctrlkit::invalid_argument if rows < 1, the signal is too short or cols is too large.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::MatrixXd block_hankel(Eigen::Ref<const Eigen::MatrixXd> w, Eigen::Index rows,
-                                                  Eigen::Index cols = -1) {
+[[nodiscard]] Eigen::MatrixXd block_hankel(Eigen::Ref<const Eigen::MatrixXd> w, Eigen::Index rows,
+                                           Eigen::Index cols = -1) {
   constexpr const char* fn = "ctrlkit::identification::block_hankel";
   CTRLKIT_REQUIRE(rows >= 1, fn, "rows: expected >= 1, got ", rows);
   const Eigen::Index n = w.rows(), d = w.cols();

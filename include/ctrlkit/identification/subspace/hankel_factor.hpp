@@ -43,7 +43,7 @@ namespace detail {
 
 /// Position in sample order (`a d + c`, w = [u; y]) of each row of the `[U_f; U_p; Y_p; Y_f]` ordering.
 template <class CompiledOnUse = void>
-inline std::vector<Eigen::Index> factor_row_order(Eigen::Index m, Eigen::Index p, Eigen::Index s) {
+std::vector<Eigen::Index> factor_row_order(Eigen::Index m, Eigen::Index p, Eigen::Index s) {
   const Eigen::Index d = m + p;
   std::vector<Eigen::Index> perm;
   perm.reserve(static_cast<std::size_t>(2 * s * d));
@@ -61,7 +61,7 @@ inline std::vector<Eigen::Index> factor_row_order(Eigen::Index m, Eigen::Index p
 /// Cholesky of the permuted correlation; returns false (and min_pivot) when it breaks down or
 /// a normalised pivot L_ii² / R_ii falls below `tol`.
 template <class CompiledOnUse = void>
-inline bool cholesky_factor(const Eigen::MatrixXd& r, double tol, Eigen::MatrixXd& l, double& min_pivot) {
+bool cholesky_factor(const Eigen::MatrixXd& r, double tol, Eigen::MatrixXd& l, double& min_pivot) {
   const Eigen::LLT<Eigen::MatrixXd> llt(r);
   min_pivot = 0.0;
   if (llt.info() != Eigen::Success) return false;
@@ -74,7 +74,7 @@ inline bool cholesky_factor(const Eigen::MatrixXd& r, double tol, Eigen::MatrixX
 
 /// Lower-triangular L with L Lᵀ = R for a positive semidefinite R (eigen square root, then QR).
 template <class CompiledOnUse = void>
-inline Eigen::MatrixXd psd_triangular_factor(const Eigen::MatrixXd& r) {
+Eigen::MatrixXd psd_triangular_factor(const Eigen::MatrixXd& r) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (r + r.transpose()));
   const Eigen::MatrixXd f = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
   Eigen::HouseholderQR<Eigen::MatrixXd> qr(f.transpose());
@@ -90,8 +90,7 @@ inline Eigen::MatrixXd psd_triangular_factor(const Eigen::MatrixXd& r) {
 /// \param cholesky_tolerance threshold on min L_ii² / R_ii in (0, 1).
 /// \throws ctrlkit::invalid_argument if too few samples were pushed or the tolerance is out of range.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline HankelFactor hankel_factor(const HankelCorrelation& corr,
-                                                double cholesky_tolerance = 1e-8) {
+[[nodiscard]] HankelFactor hankel_factor(const HankelCorrelation& corr, double cholesky_tolerance = 1e-8) {
   CTRLKIT_REQUIRE(cholesky_tolerance > 0.0 && cholesky_tolerance < 1.0,
                   "ctrlkit::identification::hankel_factor", "cholesky_tolerance: expected in (0, 1), got ",
                   cholesky_tolerance);
@@ -117,10 +116,10 @@ template <class CompiledOnUse = void>
 /// \param method factorisation, \param cholesky_tolerance see the streaming overload.
 /// \throws ctrlkit::invalid_argument on inconsistent sizes, non-finite data, or N < 2s.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline HankelFactor hankel_factor(Eigen::Ref<const Eigen::MatrixXd> u,
-                                                Eigen::Ref<const Eigen::MatrixXd> y, Eigen::Index s,
-                                                Factorization method = Factorization::automatic,
-                                                double cholesky_tolerance = 1e-8) {
+[[nodiscard]] HankelFactor hankel_factor(Eigen::Ref<const Eigen::MatrixXd> u,
+                                         Eigen::Ref<const Eigen::MatrixXd> y, Eigen::Index s,
+                                         Factorization method = Factorization::automatic,
+                                         double cholesky_tolerance = 1e-8) {
   constexpr const char* fn = "ctrlkit::identification::hankel_factor";
   CTRLKIT_REQUIRE(s >= 1, fn, "s: expected >= 1, got ", s);
   CTRLKIT_REQUIRE(u.rows() == y.rows(), fn, "u and y: expected the same number of samples, got ", u.rows(),

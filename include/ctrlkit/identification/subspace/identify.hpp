@@ -80,8 +80,8 @@ struct FactorRows {
 /// Coefficients (in the Q basis of H = L Qᵀ) of the Kalman-filter state estimate at sample i:
 /// X̂_i = Γ_{2s-i}^+ (Y_{i..2s-1} /_{U_{i..2s-1}} W_{0..i-1}).
 template <class CompiledOnUse = void>
-inline Eigen::MatrixXd state_coefficients(const HankelFactor& f, const Eigen::MatrixXd& gamma, Eigen::Index i,
-                                          double rtol) {
+Eigen::MatrixXd state_coefficients(const HankelFactor& f, const Eigen::MatrixXd& gamma, Eigen::Index i,
+                                   double rtol) {
   const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows, t = f.L.rows();
   const FactorRows idx{m, p, s};
   const Eigen::Index nf = 2 * s - i;  // future blocks
@@ -122,7 +122,7 @@ struct SubspaceStep {
 /// \param f the factor, \param options method, order, stability and rank tolerance.
 /// \throws ctrlkit::invalid_argument if the order is not admissible (1 <= n <= p (s - 1)).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline SubspaceStep subspace_step(const HankelFactor& f, const SubspaceOptions& options) {
+[[nodiscard]] SubspaceStep subspace_step(const HankelFactor& f, const SubspaceOptions& options) {
   constexpr const char* fn = "ctrlkit::identification::subspace_step";
   const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows;
   const Eigen::Index ku = m * s, kw = (m + p) * s, ky = p * s;
@@ -177,10 +177,10 @@ template <class CompiledOnUse = void>
 /// \param model A, B, C, D; \param u N x m, \param y N x p (samples as rows).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes or non-finite data.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::VectorXd estimate_initial_state(const StateSpaceModel& model,
-                                                            Eigen::Ref<const Eigen::MatrixXd> u,
-                                                            Eigen::Ref<const Eigen::MatrixXd> y,
-                                                            double rank_tolerance = 1e-10) {
+[[nodiscard]] Eigen::VectorXd estimate_initial_state(const StateSpaceModel& model,
+                                                     Eigen::Ref<const Eigen::MatrixXd> u,
+                                                     Eigen::Ref<const Eigen::MatrixXd> y,
+                                                     double rank_tolerance = 1e-10) {
   constexpr const char* fn = "ctrlkit::identification::estimate_initial_state";
   detail::check_model(model, fn);
   CTRLKIT_REQUIRE(u.cols() == model.inputs(), fn, "u: expected ", model.inputs(), " columns, got ", u.cols());
@@ -201,8 +201,8 @@ template <class CompiledOnUse = void>
 namespace detail {
 
 template <class CompiledOnUse = void>
-inline void check_io(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y,
-                     const SubspaceOptions& o, const char* fn) {
+void check_io(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y,
+              const SubspaceOptions& o, const char* fn) {
   CTRLKIT_REQUIRE(u.cols() >= 1, fn, "u: expected at least one input column, got ", u.cols());
   CTRLKIT_REQUIRE(y.cols() >= 1, fn, "y: expected at least one output column, got ", y.cols());
   CTRLKIT_REQUIRE(u.rows() == y.rows(), fn, "u and y: expected the same number of samples (rows), got ",
@@ -220,7 +220,7 @@ inline void check_io(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen
 
 /// Throws unless the input rows [U_f; U_p] of the factor have full rank 2 s m.
 template <class CompiledOnUse = void>
-inline void check_excitation(const HankelFactor& f, double rtol, const char* fn) {
+void check_excitation(const HankelFactor& f, double rtol, const char* fn) {
   const Eigen::Index k = 2 * f.block_rows * f.inputs;
   const Eigen::MatrixXd lu = f.L.topLeftCorner(k, k);
   const Eigen::BDCSVD<Eigen::MatrixXd> svd(lu);
@@ -234,7 +234,7 @@ inline void check_excitation(const HankelFactor& f, double rtol, const char* fn)
 /// K and the noise covariances from the residuals of the state-sequence regression
 /// `[X̂_{s+1}; Y_s] = [A B; C D] [X̂_s; U_s] + [w; v]`, all in the Q basis (so covariances are L-products).
 template <class CompiledOnUse = void>
-inline void estimate_noise(const HankelFactor& f, const SubspaceStep& st, SubspaceResult& res, double rtol) {
+void estimate_noise(const HankelFactor& f, const SubspaceStep& st, SubspaceResult& res, double rtol) {
   const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows, n = st.order;
   StateSpaceModel& mod = res.model;
   const Eigen::MatrixXd xs = state_coefficients(f, st.gamma, s, rtol);
@@ -306,9 +306,9 @@ SubspaceResult finish(const HankelFactor& f, const SubspaceOptions& o, EstimateI
 /// \throws ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf, N < 2s(m+p) + 2s - 1, an order outside
 /// 0..p(s-1), or an input that is not persistently exciting of order 2s.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline SubspaceResult identify_subspace(Eigen::Ref<const Eigen::MatrixXd> u,
-                                                      Eigen::Ref<const Eigen::MatrixXd> y,
-                                                      const SubspaceOptions& options = {}) {
+[[nodiscard]] SubspaceResult identify_subspace(Eigen::Ref<const Eigen::MatrixXd> u,
+                                               Eigen::Ref<const Eigen::MatrixXd> y,
+                                               const SubspaceOptions& options = {}) {
   constexpr const char* fn = "ctrlkit::identification::identify_subspace";
   detail::check_io(u, y, options, fn);
   CTRLKIT_REQUIRE(options.order >= 0 && options.order <= y.cols() * (options.block_rows - 1), fn,

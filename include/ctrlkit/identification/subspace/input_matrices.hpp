@@ -189,11 +189,11 @@ class InputMatrixAccumulator {
 /// \param rank_tolerance relative pivot threshold of the solve.
 /// \throws ctrlkit::invalid_argument on inconsistent sizes, non-finite data or too few samples.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline InputMatrices estimate_bd_x0(Eigen::Ref<const Eigen::MatrixXd> A,
-                                                  Eigen::Ref<const Eigen::MatrixXd> C,
-                                                  Eigen::Ref<const Eigen::MatrixXd> u,
-                                                  Eigen::Ref<const Eigen::MatrixXd> y, bool estimate_d = true,
-                                                  bool estimate_x0 = true, double rank_tolerance = 1e-10) {
+[[nodiscard]] InputMatrices estimate_bd_x0(Eigen::Ref<const Eigen::MatrixXd> A,
+                                           Eigen::Ref<const Eigen::MatrixXd> C,
+                                           Eigen::Ref<const Eigen::MatrixXd> u,
+                                           Eigen::Ref<const Eigen::MatrixXd> y, bool estimate_d = true,
+                                           bool estimate_x0 = true, double rank_tolerance = 1e-10) {
   constexpr const char* fn = "ctrlkit::identification::estimate_bd_x0";
   CTRLKIT_REQUIRE_SIZE(C, y.cols(), A.rows(), fn, "C");
   CTRLKIT_REQUIRE(y.rows() == u.rows(), fn, "y: expected ", u.rows(), " samples, got ", y.rows());

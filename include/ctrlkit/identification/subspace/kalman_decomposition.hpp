@@ -48,8 +48,8 @@ struct KalmanDecomposition {
 /// \param rank_tolerance relative threshold of the rank decisions (default √ε, as MATLAB's `minreal`).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf or a tolerance outside (0, 1).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline KalmanDecomposition kalman_decomposition(const StateSpaceModel& model,
-                                                              double rank_tolerance = 1.5e-8) {
+[[nodiscard]] KalmanDecomposition kalman_decomposition(const StateSpaceModel& model,
+                                                       double rank_tolerance = 1.5e-8) {
   constexpr const char* fn = "ctrlkit::identification::kalman_decomposition";
   detail::check_realization_input(model, rank_tolerance, fn);
   const Eigen::Index n = model.states();

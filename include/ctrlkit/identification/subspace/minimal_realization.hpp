@@ -27,8 +27,8 @@ namespace ctrlkit::identification {
 /// \return the minimal model; its order is `states()` (0 for a pure feedthrough).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf or a tolerance outside (0, 1).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline StateSpaceModel minimal_realization(const StateSpaceModel& model,
-                                                         double rank_tolerance = 1.5e-8) {
+[[nodiscard]] StateSpaceModel minimal_realization(const StateSpaceModel& model,
+                                                  double rank_tolerance = 1.5e-8) {
   constexpr const char* fn = "ctrlkit::identification::minimal_realization";
   detail::check_realization_input(model, rank_tolerance, fn);
   const Eigen::MatrixXd vr = ::ctrlkit::detail::krylov_basis(model.A, model.B, rank_tolerance);

@@ -21,7 +21,7 @@ namespace ctrlkit::identification {
 /// \return rows x columns matrix.
 /// \throws ctrlkit::invalid_argument if the file cannot be opened, is empty, or rows differ in length.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::MatrixXd read_table(const std::string& path) {
+[[nodiscard]] Eigen::MatrixXd read_table(const std::string& path) {
   constexpr const char* fn = "ctrlkit::identification::read_table";
   std::ifstream in(path);
   CTRLKIT_REQUIRE(in.good(), fn, "cannot open '", path, "'");

@@ -43,7 +43,7 @@ struct StateSpaceModel {
 
 namespace detail {
 template <class CompiledOnUse = void>
-inline void check_model(const StateSpaceModel& m, const char* fn) {
+void check_model(const StateSpaceModel& m, const char* fn) {
   const Eigen::Index n = m.A.rows();
   CTRLKIT_REQUIRE_SIZE(m.A, n, n, fn, "A");
   CTRLKIT_REQUIRE(m.B.rows() == n, fn, "B: expected ", n, " rows, got ", m.B.rows());
@@ -54,7 +54,7 @@ inline void check_model(const StateSpaceModel& m, const char* fn) {
 /// `check_model`, finite A, B, C, D and a rank tolerance in (0, 1): the preconditions of the realization
 /// tools.
 template <class CompiledOnUse = void>
-inline void check_realization_input(const StateSpaceModel& m, double rank_tolerance, const char* fn) {
+void check_realization_input(const StateSpaceModel& m, double rank_tolerance, const char* fn) {
   check_model(m, fn);
   CTRLKIT_REQUIRE(m.A.allFinite() && m.B.allFinite() && m.C.allFinite() && m.D.allFinite(), fn,
                   "A, B, C, D: contain NaN or Inf");
@@ -70,9 +70,8 @@ inline void check_realization_input(const StateSpaceModel& m, double rank_tolera
 /// \return N x p output, samples as rows.
 /// \throws ctrlkit::invalid_argument on inconsistent dimensions.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::MatrixXd simulate(const StateSpaceModel& model,
-                                              Eigen::Ref<const Eigen::MatrixXd> u,
-                                              Eigen::Ref<const Eigen::VectorXd> x0 = Eigen::VectorXd()) {
+[[nodiscard]] Eigen::MatrixXd simulate(const StateSpaceModel& model, Eigen::Ref<const Eigen::MatrixXd> u,
+                                       Eigen::Ref<const Eigen::VectorXd> x0 = Eigen::VectorXd()) {
   constexpr const char* fn = "ctrlkit::identification::simulate";
   detail::check_model(model, fn);
   const Eigen::Index n = model.states(), p = model.outputs();
@@ -97,10 +96,9 @@ template <class CompiledOnUse = void>
 /// \return N x p predictions ŷ_k.
 /// \throws ctrlkit::invalid_argument if K is missing or dimensions disagree.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::MatrixXd predict(const StateSpaceModel& model,
-                                             Eigen::Ref<const Eigen::MatrixXd> u,
-                                             Eigen::Ref<const Eigen::MatrixXd> y,
-                                             Eigen::Ref<const Eigen::VectorXd> x0 = Eigen::VectorXd()) {
+[[nodiscard]] Eigen::MatrixXd predict(const StateSpaceModel& model, Eigen::Ref<const Eigen::MatrixXd> u,
+                                      Eigen::Ref<const Eigen::MatrixXd> y,
+                                      Eigen::Ref<const Eigen::VectorXd> x0 = Eigen::VectorXd()) {
   constexpr const char* fn = "ctrlkit::identification::predict";
   detail::check_model(model, fn);
   const Eigen::Index n = model.states(), p = model.outputs();
@@ -125,8 +123,8 @@ template <class CompiledOnUse = void>
 /// \return p fits in percent.
 /// \throws ctrlkit::invalid_argument on shape mismatch or a constant output column.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::VectorXd fit_percent(Eigen::Ref<const Eigen::MatrixXd> y,
-                                                 Eigen::Ref<const Eigen::MatrixXd> yhat) {
+[[nodiscard]] Eigen::VectorXd fit_percent(Eigen::Ref<const Eigen::MatrixXd> y,
+                                          Eigen::Ref<const Eigen::MatrixXd> yhat) {
   constexpr const char* fn = "ctrlkit::identification::fit_percent";
   CTRLKIT_REQUIRE_SIZE(yhat, y.rows(), y.cols(), fn, "yhat");
   CTRLKIT_REQUIRE(y.rows() >= 2, fn, "y: expected at least 2 samples, got ", y.rows());
@@ -142,7 +140,7 @@ template <class CompiledOnUse = void>
 /// Markov parameters `h_0 = D`, `h_k = C A^{k-1} B` (k >= 1), stacked as a (count p) x m matrix.
 /// \param count number of parameters (>= 1).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline Eigen::MatrixXd markov_parameters(const StateSpaceModel& model, Eigen::Index count) {
+[[nodiscard]] Eigen::MatrixXd markov_parameters(const StateSpaceModel& model, Eigen::Index count) {
   constexpr const char* fn = "ctrlkit::identification::markov_parameters";
   detail::check_model(model, fn);
   CTRLKIT_REQUIRE(count >= 1, fn, "count: expected >= 1, got ", count);
@@ -161,9 +159,9 @@ template <class CompiledOnUse = void>
 /// \param omega angular frequencies [rad/s]; \param ts sampling time [s] (> 0).
 /// \return one p x m complex matrix per frequency.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline std::vector<Eigen::MatrixXcd> frequency_response(const StateSpaceModel& model,
-                                                                      Eigen::Ref<const Eigen::VectorXd> omega,
-                                                                      double ts = 1.0) {
+[[nodiscard]] std::vector<Eigen::MatrixXcd> frequency_response(const StateSpaceModel& model,
+                                                               Eigen::Ref<const Eigen::VectorXd> omega,
+                                                               double ts = 1.0) {
   constexpr const char* fn = "ctrlkit::identification::frequency_response";
   detail::check_model(model, fn);
   CTRLKIT_REQUIRE(ts > 0.0, fn, "ts: expected > 0, got ", ts);

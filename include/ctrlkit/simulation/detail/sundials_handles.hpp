@@ -50,7 +50,7 @@ using CvodeMemoryHandle = std::unique_ptr<void, CvodeMemoryDeleter>;
 
 /// A new SUNContext; throws numerical_error if SUNDIALS cannot allocate it.
 template <class CompiledOnUse = void>
-[[nodiscard]] inline SunContextHandle make_sun_context() {
+[[nodiscard]] SunContextHandle make_sun_context() {
   SUNContext ctx = nullptr;
   if (SUNContext_Create(nullptr, &ctx) != 0 || ctx == nullptr)
     throw numerical_error("ctrlkit::simulation: SUNContext_Create failed");
@@ -68,7 +68,7 @@ template <class Handle>
 
 /// Throws numerical_error when a CVODE set-up call returned a non-zero flag.
 template <class CompiledOnUse = void>
-inline void check_flag(int flag, const char* what) {
+void check_flag(int flag, const char* what) {
   if (flag < 0)
     throw numerical_error(
         ::ctrlkit::detail::concat("ctrlkit::simulation: ", what, " failed with flag ", flag));
@@ -76,7 +76,7 @@ inline void check_flag(int flag, const char* what) {
 
 /// CVODE's symbolic name of a return flag, e.g. "CV_TOO_MUCH_WORK" (CVODE allocates the string).
 template <class CompiledOnUse = void>
-[[nodiscard]] inline std::string cvode_flag_name(int flag) {
+[[nodiscard]] std::string cvode_flag_name(int flag) {
   std::unique_ptr<char, decltype(&std::free)> name(CVodeGetReturnFlagName(flag), &std::free);
   return name ? std::string(name.get()) : std::string("CV_UNKNOWN");
 }

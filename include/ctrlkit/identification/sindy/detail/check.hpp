@@ -15,7 +15,7 @@ namespace ctrlkit::detail {
 
 /// Throws `ctrlkit::invalid_argument` naming `func` and `what` if `m` has a NaN or Inf entry.
 template <class CompiledOnUse = void>
-inline void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& m, const char* func, const char* what) {
+void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& m, const char* func, const char* what) {
   if (m.allFinite()) return;
   for (Eigen::Index j = 0; j < m.cols(); ++j)
     for (Eigen::Index i = 0; i < m.rows(); ++i)
@@ -24,7 +24,7 @@ inline void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& m, const cha
 
 /// Throws unless `t` is strictly increasing and has `n` entries.
 template <class CompiledOnUse = void>
-inline void require_time(const Eigen::Ref<const Eigen::VectorXd>& t, Eigen::Index n, const char* func) {
+void require_time(const Eigen::Ref<const Eigen::VectorXd>& t, Eigen::Index n, const char* func) {
   CTRLKIT_REQUIRE(t.size() == n, func, "t: expected ", n, " time points (one per sample), got ", t.size());
   require_finite(t, func, "t");
   for (Eigen::Index i = 1; i < n; ++i)

@@ -23,7 +23,7 @@ struct SubsetSolve {
 
 /// Indices j with mask(j) true.
 template <class CompiledOnUse = void>
-inline std::vector<int> support_indices(const Eigen::Ref<const Eigen::Array<bool, Eigen::Dynamic, 1>>& mask) {
+std::vector<int> support_indices(const Eigen::Ref<const Eigen::Array<bool, Eigen::Dynamic, 1>>& mask) {
   std::vector<int> idx;
   for (int j = 0; j < int(mask.size()); ++j)
     if (mask(j)) idx.push_back(j);
@@ -37,9 +37,9 @@ inline std::vector<int> support_indices(const Eigen::Ref<const Eigen::Array<bool
 /// depend on the features' collinearity only, not on their magnitudes. A singular scaled matrix
 /// falls back to the minimum-norm solution (complete orthogonal decomposition).
 template <class CompiledOnUse = void>
-inline SubsetSolve solve_subset(const Eigen::Ref<const Eigen::MatrixXd>& gram,
-                                const Eigen::Ref<const Eigen::VectorXd>& b, const std::vector<int>& idx,
-                                double alpha) {
+SubsetSolve solve_subset(const Eigen::Ref<const Eigen::MatrixXd>& gram,
+                         const Eigen::Ref<const Eigen::VectorXd>& b, const std::vector<int>& idx,
+                         double alpha) {
   const int k = int(idx.size());
   Eigen::MatrixXd a(k, k);
   Eigen::VectorXd r(k), d(k);

@@ -20,7 +20,7 @@ namespace ctrlkit::detail {
 /// Order from singular values: the n in 1..n_max that maximises log(σ_n / σ_{n+1}), ignoring
 /// values below `rtol σ_1` (any such value ends the search, giving the numerical rank).
 template <class CompiledOnUse = void>
-inline Eigen::Index choose_order(const Eigen::VectorXd& sv, Eigen::Index n_max, double rtol) {
+Eigen::Index choose_order(const Eigen::VectorXd& sv, Eigen::Index n_max, double rtol) {
   const double floor = std::max(sv(0) * rtol, std::numeric_limits<double>::min());
   Eigen::Index best = 1;
   double gap = -1.0;
@@ -38,7 +38,7 @@ inline Eigen::Index choose_order(const Eigen::VectorXd& sv, Eigen::Index n_max, 
 
 /// Minimum-norm least-squares solution X of `A X = B`, treating pivots below `rtol * max pivot` as zero.
 template <class CompiledOnUse = void>
-inline Eigen::MatrixXd lstsq(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double rtol) {
+Eigen::MatrixXd lstsq(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double rtol) {
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
   cod.setThreshold(rtol);
   cod.compute(a);
@@ -51,7 +51,7 @@ inline Eigen::MatrixXd lstsq(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
 /// directions are kept by an SVD. B's directions count when their singular value exceeds
 /// `rtol ‖B‖₂`, later ones when it exceeds `rtol ‖A‖_F` (each block relative to the matrix that made it).
 template <class CompiledOnUse = void>
-inline Eigen::MatrixXd krylov_basis(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double rtol) {
+Eigen::MatrixXd krylov_basis(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double rtol) {
   const Eigen::Index n = a.rows();
   Eigen::MatrixXd basis(n, 0);
   Eigen::MatrixXd block = b;
@@ -80,7 +80,7 @@ struct SymmetricRoots {
   Eigen::MatrixXd inv_sqrt;
 };
 template <class CompiledOnUse = void>
-inline SymmetricRoots symmetric_roots(const Eigen::MatrixXd& s, double rtol) {
+SymmetricRoots symmetric_roots(const Eigen::MatrixXd& s, double rtol) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (s + s.transpose()));
   const Eigen::VectorXd lam = es.eigenvalues();
   const double cut = rtol * std::max(lam.cwiseAbs().maxCoeff(), 0.0);
@@ -106,9 +106,9 @@ struct FilterRiccati {
 /// Stabilising solution of `P = A P Aᵀ + Q - (A P Cᵀ + S)(C P Cᵀ + R)^{-1}(A P Cᵀ + S)ᵀ` by the
 /// structured doubling algorithm, after removing the cross term S. R must be positive definite.
 template <class CompiledOnUse = void>
-inline FilterRiccati solve_filter_riccati(const Eigen::MatrixXd& a, const Eigen::MatrixXd& c,
-                                          const Eigen::MatrixXd& q, const Eigen::MatrixXd& s,
-                                          const Eigen::MatrixXd& r) {
+FilterRiccati solve_filter_riccati(const Eigen::MatrixXd& a, const Eigen::MatrixXd& c,
+                                   const Eigen::MatrixXd& q, const Eigen::MatrixXd& s,
+                                   const Eigen::MatrixXd& r) {
   const Eigen::Index n = a.rows();
   FilterRiccati out;
   const Eigen::LLT<Eigen::MatrixXd> rl(r);
