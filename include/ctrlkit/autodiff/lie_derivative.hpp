@@ -235,24 +235,42 @@ template <int K, LieSystem M, class S>
   using E = Dual<S, Mi>;
   const Matrix<S, N, Mi> g0 = model.input_matrix(x);
   std::array<Vector<E, N>, K + 1> X;
-  {
+  if constexpr (K == 2) {
+    // Relative degree 2 (mechanical models with position outputs): one drift evaluation at
+    // x + sum_j eps_j g_j + eps_f f(x) gives x_1 = f(x) with its g_j-derivatives and, from the eps_f
+    // part, x_2 = (df/dx f) / 2: the coefficients of the sweeps below, with the drift instantiated
+    // for one scalar type (Dual<S, m + 1>) instead of two (Dual<S, m> and Taylor<S, 1>), at the same
+    // cost per call.
+    const Vector<S, N> f0 = model.drift(x);
+    Matrix<S, N, Mi + 1> directions(n, Mi + 1);
+    directions << g0, f0;
+    const Vector<Dual<S, Mi + 1>, N> F = model.drift(ctrlkit::detail::seed_directions<Mi + 1>(x, directions));
+    X[0] = ctrlkit::detail::seed_directions<Mi>(x, g0);
+    X[1].resize(n);
+    X[2].resize(n);
+    for (int i = 0; i < n; ++i) {
+      X[1](i) = E(F(i).value());
+      for (int j = 0; j < Mi; ++j) X[1](i).derivative(j) = F(i).derivative(j);
+      X[2](i) = E(F(i).derivative(Mi) / 2.0);
+    }
+  } else {
     const auto low = ctrlkit::detail::flow_coefficients<K - 1>(detail::DriftField<M>{&model},
                                                                ctrlkit::detail::seed_directions<Mi>(x, g0));
     for (int k = 0; k < K; ++k) X[static_cast<std::size_t>(k)] = low[static_cast<std::size_t>(k)];
-  }
-  if constexpr (K == 1) {
-    const Vector<S, N> f0 = model.drift(x);
-    X[1] = f0.template cast<E>();
-  } else {
-    std::array<Vector<S, N>, K> V;
-    for (int k = 0; k < K; ++k) {
-      V[static_cast<std::size_t>(k)].resize(n);
-      for (int i = 0; i < n; ++i)
-        V[static_cast<std::size_t>(k)](i) = X[static_cast<std::size_t>(k)](i).value();
+    if constexpr (K == 1) {
+      const Vector<S, N> f0 = model.drift(x);
+      X[1] = f0.template cast<E>();
+    } else {
+      std::array<Vector<S, N>, K> V;
+      for (int k = 0; k < K; ++k) {
+        V[static_cast<std::size_t>(k)].resize(n);
+        for (int i = 0; i < n; ++i)
+          V[static_cast<std::size_t>(k)](i) = X[static_cast<std::size_t>(k)](i).value();
+      }
+      const Vector<Taylor<S, K - 1>, N> F = model.drift(ctrlkit::detail::taylor_vector<K - 1>(V));
+      X[K].resize(n);
+      for (int i = 0; i < n; ++i) X[K](i) = E(F(i)[K - 1] / double(K));
     }
-    const Vector<Taylor<S, K - 1>, N> F = model.drift(ctrlkit::detail::taylor_vector<K - 1>(V));
-    X[K].resize(n);
-    for (int i = 0; i < n; ++i) X[K](i) = E(F(i)[K - 1] / double(K));
   }
 
   const Vector<Taylor<E, K>, P> Y = model.output(ctrlkit::detail::taylor_vector<K>(X));

@@ -103,6 +103,7 @@ class SindyModel {
   /// Coefficient of determination R^2 of `predict(z)` against `y`, averaged over the targets
   /// (scikit-learn's `r2_score`, multioutput "uniform_average", as PySINDy's `score`).
   /// \throws ctrlkit::invalid_argument on shape mismatch.
+  template <class CompiledOnUse = void>
   [[nodiscard]] double score(const Eigen::Ref<const Eigen::MatrixXd>& z,
                              const Eigen::Ref<const Eigen::MatrixXd>& y) const {
     CTRLKIT_REQUIRE_SIZE(y, z.rows(), state_dim_, "ctrlkit::sindy::SindyModel::score", "targets");

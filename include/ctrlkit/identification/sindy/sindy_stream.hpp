@@ -107,7 +107,10 @@ class SindyStream {
   }
 
   /// Adds another stream's statistics (another trajectory). Both must use the same library shape.
-  void merge(const SindyStream& other) { ne_.merge(other.ne_); }
+  template <class CompiledOnUse = void>
+  void merge(const SindyStream& other) {
+    ne_.merge(other.ne_);
+  }
 
   /// The accumulated statistics.
   [[nodiscard]] const NormalEquations& statistics() const noexcept { return ne_; }
