@@ -2,6 +2,8 @@
 
 set(CTRLKIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 option(CTRLKIT_UNITY_TESTS "Compile each test suite as one translation unit (faster cold builds)" ON)
+option(CTRLKIT_EXAMPLE_COMPILE_COST
+       "Compile the examples at -O2, as a user would, and record each one's compile CPU time and memory" OFF)
 
 # ctrlkit_add_test_suite(<module> SOURCES <files...> [SIMULATION])
 # One GoogleTest executable per module, ctrlkit_<module>_tests. SIMULATION links ctrlkit::simulation;
@@ -52,6 +54,13 @@ function(ctrlkit_add_example name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${lib})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+  if(CTRLKIT_EXAMPLE_COMPILE_COST)
+    # The compile-cost check reads these figures instead of compiling every example a second time
+    # (tests/compile_cost/check.sh --examples-from; docs/contributing.md, "Build cost").
+    target_compile_options(${name} PRIVATE -O2)
+    set_target_properties(${name} PROPERTIES CXX_COMPILER_LAUNCHER
+                                             ${PROJECT_SOURCE_DIR}/tests/compile_cost/measure_compile.sh)
+  endif()
   target_compile_options(${name} PRIVATE ${CTRLKIT_WARNINGS})
   target_compile_definitions(${name} PRIVATE CTRLKIT_DATA_DIR="${CTRLKIT_DATA_DIR}"
                                              CTRLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

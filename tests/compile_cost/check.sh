@@ -4,12 +4,23 @@
 # (docs/performance.md, "Compile cost"). Fails when a figure exceeds its budget by more than 50 %.
 # Each user program is also linked and run: it checks its one call against an independent reference
 # (a closed form, the system that made the data), and a wrong result always fails the check.
-# Usage: tests/compile_cost/check.sh [--report-only] [CXX]   (needs GNU time: Debian package `time`)
+# Usage: tests/compile_cost/check.sh [--report-only] [--examples-from BUILD] [CXX]
+#   (needs GNU time: Debian package `time`)
 # --report-only prints the same table but does not fail on a budget (for rows still known to be over).
+# --examples-from BUILD takes the examples' figures from a build configured with
+#   CTRLKIT_EXAMPLE_COMPILE_COST=ON (the dev preset), which compiled them at -O2 through
+#   measure_compile.sh, instead of compiling every example a second time.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 report_only=0
-if [ "${1:-}" = "--report-only" ]; then report_only=1; shift; fi
+examples_from=
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --report-only) report_only=1; shift ;;
+    --examples-from) examples_from=$(cd "$2" && pwd); shift 2 ;;
+    *) break ;;
+  esac
+done
 cxx=${1:-g++}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
@@ -22,19 +33,31 @@ programs=(
   "sindy_fit|tests/compile_cost/sindy_call.cpp|30|1500"
   "solve_lyapunov|tests/compile_cost/lyapunov_call.cpp|30|1500"
 )
-rows=("${programs[@]}")
+examples=()
 for src in "$root"/examples/*/*.cpp; do
-  rows+=("example_$(basename "$src" .cpp)|${src#"$root"/}|60|2000")
+  examples+=("example_$(basename "$src" .cpp)|${src#"$root"/}|60|2000")
 done
+rows=("${programs[@]}" "${examples[@]}")
+to_compile=("${programs[@]}")
+if [ -n "$examples_from" ]; then
+  for row in "${examples[@]}"; do
+    IFS='|' read -r name src _ <<<"$row"
+    cost="$examples_from/$(dirname "$src")/CMakeFiles/${name#example_}.dir/$(basename "$src").o.cost"
+    [ -f "$cost" ] || { echo "compile_cost: $cost missing: build $examples_from with CTRLKIT_EXAMPLE_COMPILE_COST=ON" >&2; exit 1; }
+    tail -n 1 "$cost" >"$out/$name.time"
+  done
+else
+  to_compile+=("${examples[@]}")
+fi
 
 measure() {  # name source: compiles source to $out/name.o, CPU and memory in $out/name.time
-  /usr/bin/time -f "%U %S %M" -o "$out/$1.time" "$cxx" -std=c++20 -O2 -DNDEBUG -I"$root/include" \
+  /usr/bin/time -f "%U %S %M" -o "$out/$1.time" "$cxx" -std=c++20 -O2 -I"$root/include" \
     -I"$root/examples" -I/usr/include/eigen3 -DCTRLKIT_DATA_DIR='""' -DCTRLKIT_SOURCE_DIR="\"$root\"" \
     -c "$root/$2" -o "$out/$1.o"
 }
 export -f measure
 export cxx root out
-printf '%s\n' "${rows[@]}" | cut -d'|' -f1,2 | tr '|' '\n' | xargs -d '\n' -n 2 -P "$(nproc)" bash -c 'measure "$0" "$1"'
+printf '%s\n' "${to_compile[@]}" | cut -d'|' -f1,2 | tr '|' '\n' | xargs -d '\n' -n 2 -P "$(nproc)" bash -c 'measure "$0" "$1"'
 
 status=0
 echo "| program | CPU [s] | budget [s] | peak memory [MB] | budget [MB] | |"

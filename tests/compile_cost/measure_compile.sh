@@ -1,0 +1,14 @@
+#!/bin/sh
+# Compiler launcher for the example programs (CTRLKIT_EXAMPLE_COMPILE_COST): runs the compile command
+# it is given and records its CPU time and peak memory in "<object>.cost" ("user sys maxrss-KB"), which
+# tests/compile_cost/check.sh --examples-from reads. Without GNU time it only compiles.
+obj=
+prev=
+for arg in "$@"; do
+  [ "$prev" = "-o" ] && obj=$arg
+  prev=$arg
+done
+if [ -x /usr/bin/time ] && [ -n "$obj" ]; then
+  exec /usr/bin/time -f "%U %S %M" -o "$obj.cost" "$@"
+fi
+exec "$@"
