@@ -65,6 +65,9 @@ struct QpSettings {
   // Dual active set.
   double active_set_tolerance = 1e-10;   ///< Constraint violation accepted, relative to max(1, |bound|).
   int active_set_max_iterations = 1000;  ///< Limit on added plus dropped constraints per solve.
+  /// Cold starts begin from the rows that the equality-constrained minimiser violates (then drop those
+  /// with negative multipliers) instead of an empty working set.
+  bool active_set_initial_guess = true;
 
   // ADMM (Stellato et al., "OSQP", Math. Prog. Comp. 2020).
   double eps_abs = 1e-6;                ///< Absolute tolerance on the primal and dual residuals (∞-norm).

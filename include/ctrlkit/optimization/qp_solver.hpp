@@ -59,15 +59,21 @@ class QpSolver {
     CTRLKIT_REQUIRE_SIZE(u, m, 1, fn, "u");
     CTRLKIT_REQUIRE(P.allFinite(), fn, "P: contains NaN or Inf");
     CTRLKIT_REQUIRE(A.allFinite(), fn, "A: contains NaN or Inf");
-    const double pmax = P.cwiseAbs().maxCoeff();
-    const double asym = (P - P.transpose()).cwiseAbs().maxCoeff();
+    double pmax = 0.0, asym = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j)
+      for (Eigen::Index i = 0; i <= j; ++i) {
+        pmax = std::max(pmax, std::abs(P(i, j)));
+        asym = std::max(asym, std::abs(P(i, j) - P(j, i)));
+      }
     CTRLKIT_REQUIRE(asym <= 1e-9 * std::max(1.0, pmax), fn,
                     "P: expected symmetric, got max |P - P^T| = ", asym);
     check_settings(settings, fn);
     settings_ = settings;
     n_ = n;
     m_ = m;
-    P_ = 0.5 * (P + P.transpose());
+    P_.resize(n, n);
+    for (Eigen::Index j = 0; j < n; ++j)  // ½(P + Pᵀ), upper triangle mirrored
+      for (Eigen::Index i = 0; i <= j; ++i) P_(i, j) = P_(j, i) = 0.5 * (P(i, j) + P(j, i));
     A_ = A;
     q_.resize(n);
     l_.resize(m);
@@ -75,7 +81,7 @@ class QpSolver {
     set_q(q, fn);
     set_bounds(l, u, fn);
     row_norm_.resize(m);
-    for (Eigen::Index i = 0; i < m; ++i) row_norm_(i) = std::max(A_.row(i).cwiseAbs().maxCoeff(), 1e-300);
+    if (m > 0) row_norm_ = A_.cwiseAbs().rowwise().maxCoeff().cwiseMax(1e-300);
 
     // Active set: Cholesky of P and its workspace.
     llt_P_.compute(P_);
@@ -409,6 +415,18 @@ class QpSolver {
         else if (warm_y_(i) < 0.0 && l_(i) > -inf_)
           try_append(i, 1);
       }
+    } else if (settings_.active_set_initial_guess && m_ > 0) {
+      // Cold: guess the rows that the equality-constrained minimiser violates.
+      solve_eqp();
+      sv_.noalias() = A_ * xa_;
+      const double tol = settings_.active_set_tolerance;
+      for (Eigen::Index i = 0; i < m_ && k_ < n_; ++i) {
+        if (is_eq(i)) continue;
+        if (sv_(i) - u_(i) > tol * std::max(1.0, std::abs(u_(i))))
+          try_append(i, -1);
+        else if (l_(i) - sv_(i) > tol * std::max(1.0, std::abs(l_(i))))
+          try_append(i, 1);
+      }
     }
     solve_eqp();
     for (;;) {
@@ -425,7 +443,7 @@ class QpSolver {
       ++iterations;
     }
 
-    bool refreshed = false;
+    bool refreshed = true;  // x is the exact minimiser over the working set
     for (;;) {
       sv_.noalias() = A_ * xa_;
       int sign = 1;
@@ -850,13 +868,22 @@ class QpSolver {
     QpResult& r = res_;
     if (!r.x.allFinite()) r.x.setZero();
     if (!r.y.allFinite()) r.y.setZero();
-    sv_.noalias() = A_ * r.x;
+    // The active set leaves sv_ = Ax of its final check and a sparse y; otherwise recompute.
+    const bool from_active_set = r.method == QpMethod::active_set && r.status == QpStatus::solved;
+    if (!from_active_set) sv_.noalias() = A_ * r.x;
     double rp = 0.0;
     for (Eigen::Index i = 0; i < m_; ++i) rp = std::max({rp, l_(i) - sv_(i), sv_(i) - u_(i)});
     tmp_n_.noalias() = P_ * r.x;
     r.objective = 0.5 * r.x.dot(tmp_n_) + q_.dot(r.x);
     tmp_n_ += q_;
-    tmp_n_.noalias() += A_.transpose() * r.y;
+    if (from_active_set) {
+      for (Eigen::Index j = 0; j < k_; ++j) {
+        const Eigen::Index i = w_row_[static_cast<std::size_t>(j)];
+        tmp_n_.noalias() += r.y(i) * A_.row(i).transpose();
+      }
+    } else {
+      tmp_n_.noalias() += A_.transpose() * r.y;
+    }
     r.primal_residual = rp;
     r.dual_residual = norm_inf(tmp_n_);
     r.active_constraints = static_cast<int>((r.y.array() != 0.0).count());
