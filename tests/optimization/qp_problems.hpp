@@ -98,10 +98,11 @@ struct CondensedMpc {
   /// q, l and u for the initial state x0.
   void set_x0(const Eigen::VectorXd& x0, Eigen::VectorXd& q, Eigen::VectorXd& l, Eigen::VectorXd& u) const {
     q.noalias() = F * x0;
-    const Eigen::Index nU = Su.cols(), nX = Su.rows();
-    l.tail(nX).noalias() = xlo - Sx * x0;
-    u.tail(nX).noalias() = xhi - Sx * x0;
-    (void)nU;
+    const Eigen::Index nX = Su.rows();
+    l.tail(nX) = xlo;
+    l.tail(nX).noalias() -= Sx * x0;
+    u.tail(nX) = xhi;
+    u.tail(nX).noalias() -= Sx * x0;
   }
 };
 

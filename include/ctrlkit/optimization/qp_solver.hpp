@@ -229,8 +229,9 @@ class QpSolver {
   static constexpr double dependence_tol_ =
       1e-10;  // ‖w‖² ≤ tol ‖L⁻¹n_p‖²: n_p in the span of the working set
 
-  static double norm_inf(const Eigen::Ref<const Eigen::VectorXd>& v) {
-    return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0;
+  template <class V>
+  static double norm_inf(const Eigen::MatrixBase<V>& v) {  // an expression: no temporary
+    return v.size() ? v.template lpNorm<Eigen::Infinity>() : 0.0;
   }
 
   void require_setup(const char* fn) const { CTRLKIT_REQUIRE(setup_done_, fn, "expected setup() first"); }
@@ -339,11 +340,8 @@ class QpSolver {
       w_eq_[st] = w_eq_[st + 1];
       lambda_(t) = lambda_(t + 1);
     }
-    const Eigen::Index tail = k - j - 1;
-    if (tail > 0) {
-      G_.block(j, 0, tail, k) = G_.block(j + 1, 0, tail, k).eval();
-      G_.block(0, j, k - 1, tail) = G_.block(0, j + 1, k - 1, tail).eval();
-    }
+    for (Eigen::Index a = j; a + 1 < k; ++a) G_.row(a).head(k) = G_.row(a + 1).head(k);  // shift up, in place
+    for (Eigen::Index b = j; b + 1 < k; ++b) G_.col(b).head(k - 1) = G_.col(b + 1).head(k - 1);
     --k_;
     return detail::cholesky_rows(G_, R_, j, k_);
   }
@@ -592,7 +590,9 @@ class QpSolver {
   bool admm_factor() {
     K_ = Ps_;
     K_.diagonal().array() += settings_.sigma;
-    K_.noalias() += As_.transpose() * rho_vec_.asDiagonal() * As_;
+    As_rho_ =
+        rho_vec_.cwiseSqrt().asDiagonal() * As_;  // preallocated: refactorising in the loop does not allocate
+    K_.noalias() += As_rho_.transpose() * As_rho_;
     llt_K_.compute(K_);
     return llt_K_.info() == Eigen::Success;
   }
@@ -601,7 +601,7 @@ class QpSolver {
   void solve_admm() {
     res_.method = QpMethod::admm;
     res_.polished = false;
-    Eigen::VectorXd rho_now;
+    Eigen::VectorXd& rho_now = rho_now_;
     admm_rho_vector(rho_now, rho_);
     if (!admm_ready_) {
       admm_scale();
@@ -622,8 +622,10 @@ class QpSolver {
         return;
       }
     }
-    const Eigen::VectorXd qs = c_ * D_.cwiseProduct(q_);
-    const Eigen::VectorXd ls = E_.cwiseProduct(l_), us = E_.cwiseProduct(u_);
+    Eigen::VectorXd &qs = qs_, &ls = ls_, &us = us_;
+    qs = c_ * D_.cwiseProduct(q_);
+    ls = E_.cwiseProduct(l_);
+    us = E_.cwiseProduct(u_);
     if (has_warm_) {
       xs_ = warm_x_.cwiseQuotient(D_);
       zs_.noalias() = As_ * xs_;
@@ -916,8 +918,8 @@ class QpSolver {
   // ADMM.
   bool admm_ready_ = false;
   double rho_ = 0.1, c_ = 1.0;
-  Eigen::VectorXd D_, E_, rho_vec_;
-  Eigen::MatrixXd Ps_, As_, K_;
+  Eigen::VectorXd D_, E_, rho_vec_, rho_now_, qs_, ls_, us_;
+  Eigen::MatrixXd Ps_, As_, As_rho_, K_;
   Eigen::LLT<Eigen::MatrixXd> llt_K_;
   Eigen::VectorXd xs_, zs_, ys_, x_prev_, y_prev_, xt_, zt_, rhs_, tmp_m_, tmp_n_;
   Eigen::MatrixXd polish_K_, polish_K0_;
