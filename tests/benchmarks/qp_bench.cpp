@@ -6,7 +6,8 @@
 // (‖u − u_ref‖∞ ≤ 1e-8) before it is timed. The data come from CTRLKIT_DATA_DIR/../reference/qp, or
 // tests/data/qp (first instances only: no loop). See docs/optimization.md.
 #if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // Eigen 3.4 GEMM at -O3 -march=native (lyapunov_bench.cpp)
+#pragma GCC diagnostic ignored \
+    "-Wmaybe-uninitialized"  // Eigen 3.4 GEMM at -O3 -march=native (lyapunov_bench.cpp)
 #endif
 
 #include <algorithm>
@@ -84,6 +85,26 @@ double first_error(const Family& f, const opt::QpResult& r) {
   return (r.x - ref).lpNorm<Eigen::Infinity>();
 }
 
+// Per-solve wall times: the README of the reference reports the minimum over repetitions (the machine
+// is shared), so each timed iteration is also measured on its own; min and median are reported.
+struct Samples {
+  std::vector<double> us;
+  Samples() { us.reserve(1 << 16); }
+  template <class F>
+  void time(F&& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    const auto t1 = std::chrono::steady_clock::now();
+    if (us.size() < us.capacity()) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  void report(benchmark::State& state) {
+    if (us.empty()) return;
+    std::sort(us.begin(), us.end());
+    state.counters["min_us"] = us.front();
+    state.counters["median_us"] = us[us.size() / 2];
+  }
+};
+
 bool load_or_skip(benchmark::State& state, const Family& f) {
   if (f.empty()) {
     state.SkipWithError("benchmark data missing (CTRLKIT_DATA_DIR/../reference/qp or tests/data/qp)");
@@ -98,10 +119,14 @@ void BM_Baseline_HessianLLT(benchmark::State& state) {
   const Family& f = family(static_cast<int>(state.range(0)));
   if (!load_or_skip(state, f)) return;
   Eigen::LLT<Eigen::MatrixXd> llt(f.qp.P.rows());
+  Samples t;
   for (auto _ : state) {
-    llt.compute(f.qp.P);
-    benchmark::DoNotOptimize(llt.matrixLLT().data());
+    t.time([&] {
+      llt.compute(f.qp.P);
+      benchmark::DoNotOptimize(llt.matrixLLT().data());
+    });
   }
+  t.report(state);
 }
 
 // setup(): copies and checks the data, factorises P (active set) and allocates the workspace.
@@ -109,10 +134,14 @@ void BM_Qp_Setup(benchmark::State& state) {
   const Family& f = family(static_cast<int>(state.range(0)));
   if (!load_or_skip(state, f)) return;
   opt::QpSolver solver;
+  Samples t;
   for (auto _ : state) {
-    solver.setup(f.qp.P, f.qp.q, f.qp.A, f.qp.l, f.qp.u, settings_for(static_cast<int>(state.range(1))));
-    benchmark::DoNotOptimize(&solver);
+    t.time([&] {
+      solver.setup(f.qp.P, f.qp.q, f.qp.A, f.qp.l, f.qp.u, settings_for(static_cast<int>(state.range(1))));
+      benchmark::DoNotOptimize(&solver);
+    });
   }
+  t.report(state);
 }
 
 // Cold solve from scratch: setup + solve (every factorisation included).
@@ -122,10 +151,14 @@ void BM_Qp_SetupAndSolve(benchmark::State& state) {
   const opt::QpSettings s = settings_for(static_cast<int>(state.range(1)));
   opt::QpSolver solver;
   int iterations = 0;
+  Samples t;
   for (auto _ : state) {
-    solver.setup(f.qp.P, f.qp.q, f.qp.A, f.qp.l, f.qp.u, s);
-    iterations = solver.solve().iterations;
+    t.time([&] {
+      solver.setup(f.qp.P, f.qp.q, f.qp.A, f.qp.l, f.qp.u, s);
+      iterations = solver.solve().iterations;
+    });
   }
+  t.report(state);
   const double err = first_error(f, solver.result());
   if (!(err <= accuracy)) state.SkipWithError("cold solve: ‖u − u_ref‖∞ above 1e-8");
   state.counters["iterations"] = iterations;
@@ -144,10 +177,14 @@ void BM_Qp_ColdSolve(benchmark::State& state) {
     state.SkipWithError("cold solve: ‖u − u_ref‖∞ above 1e-8");
     return;
   }
+  Samples t;
   for (auto _ : state) {
-    solver.cold_start();
-    benchmark::DoNotOptimize(solver.solve().x.data());
+    t.time([&] {
+      solver.cold_start();
+      benchmark::DoNotOptimize(solver.solve().x.data());
+    });
   }
+  t.report(state);
   state.counters["iterations"] = solver.result().iterations;
   state.counters["error"] = err;
 }
