@@ -453,3 +453,51 @@ TEST(QpSolver, BadInputThrowsWithMessage) {
 }
 
 }  // namespace
+
+namespace {
+
+// Sweep: 300 random QPs (n ≤ 15, m ≤ 30) with equalities, one-sided rows, duplicated rows, nearly
+// singular P and planted infeasibility; the two methods and `automatic` must agree on the status and,
+// when solved, on the optimal value (unique for P ≻ 0) to 1e-7, with the active-set point feasible.
+TEST(QpSolver, MethodsAgreeOnStatusAndValueOverRandomSweep) {
+  int infeasible = 0;
+  for (std::uint64_t seed = 0; seed < 300; ++seed) {
+    std::mt19937_64 gen(5000 + seed);
+    std::uniform_int_distribution<int> size(1, 15);
+    const Eigen::Index n = size(gen), m = 2 * size(gen);
+    const int kind = static_cast<int>(seed % 4);
+    const MatrixXd B = random_matrix(gen, n, n);
+    const MatrixXd P = B * B.transpose() / double(n) + (kind == 1 ? 1e-6 : 0.1) * MatrixXd::Identity(n, n);
+    const VectorXd q = 5.0 * random_matrix(gen, n, 1);
+    MatrixXd A = random_matrix(gen, m, n);
+    if (kind == 2)
+      for (Eigen::Index i = 1; i < m; i += 3) A.row(i) = A.row(i - 1);  // duplicated rows
+    const VectorXd ax = A * random_matrix(gen, n, 1), w1 = random_matrix(gen, m, 1),
+                   w2 = random_matrix(gen, m, 1);
+    VectorXd l = ax - w1.cwiseAbs(), u = ax + w2.cwiseAbs();
+    for (Eigen::Index i = 0; i < m; ++i) {
+      if (i % 7 == 3) l(i) = -inf;
+      if (i % 7 == 5) u(i) = inf;
+      if (i % 11 == 4 && i < n / 2) l(i) = u(i) = ax(i);
+    }
+    if (kind == 3 && seed % 8 == 3 && m >= 2) {  // a_1 = a_0 with a_0ᵀx = b + 10 and a_1ᵀx ≤ b
+      A.row(1) = A.row(0);
+      l(0) = u(0) = ax(0) + 10.0;
+      l(1) = -inf;
+      u(1) = ax(0);
+    }
+    const QpResult a = solve_qp(P, q, A, l, u, method_settings(QpMethod::active_set));
+    const QpResult b = solve_qp(P, q, A, l, u, method_settings(QpMethod::admm));
+    const QpResult c = solve_qp(P, q, A, l, u);
+    ASSERT_EQ(a.status, b.status) << "seed " << seed;
+    ASSERT_EQ(a.status, c.status) << "seed " << seed;
+    infeasible += a.status == QpStatus::primal_infeasible;
+    if (a.status != QpStatus::solved) continue;
+    EXPECT_NEAR(a.objective, b.objective, 1e-7 * (1.0 + std::abs(a.objective))) << "seed " << seed;
+    EXPECT_LE(a.primal_residual, 1e-8) << "seed " << seed;
+    EXPECT_LE(a.dual_residual, 1e-8 * (1.0 + a.y.lpNorm<Eigen::Infinity>())) << "seed " << seed;
+  }
+  EXPECT_GT(infeasible, 10);  // the planted cases and the random ones are exercised
+}
+
+}  // namespace

@@ -637,10 +637,54 @@ class QpSolver {
       zs_ = zs_.cwiseMax(ls).cwiseMin(us);
       ys_.setZero();
     }
+    int it = 1;
+    double eps_factor = 1.0;  // tightened by 1e-2 when polishing fails, up to twice
+    const QpStatus status = admm_iterate(it, eps_factor);
+    res_.iterations = std::min(it, settings_.max_iterations);
+    res_.status = status;
+    if (status == QpStatus::primal_infeasible) {
+      res_.x = D_.cwiseProduct(xs_);
+      res_.y = (ys_ - y_prev_).cwiseProduct(E_) / c_;
+      project_certificate(res_.y);
+      res_.y /= std::max(norm_inf(res_.y), 1e-300);
+      return;
+    }
+    if (status == QpStatus::dual_infeasible) {
+      res_.x = D_.cwiseProduct(xs_ - x_prev_);
+      res_.x /= std::max(norm_inf(res_.x), 1e-300);
+      res_.y.setZero();
+      return;
+    }
+    res_.x = D_.cwiseProduct(xs_);
+    res_.y = ys_.cwiseProduct(E_) / c_;
+    if (status == QpStatus::non_convex) return;
+    if (settings_.polish) {
+      tmp_m_ = zs_.cwiseQuotient(E_);  // unscaled z
+      polish();
+      // The active set was not identified: iterate on to a tighter tolerance and polish again.
+      while (!res_.polished && status == QpStatus::solved && eps_factor > 1e-4 &&
+             it < settings_.max_iterations) {
+        eps_factor *= 1e-2;
+        ++it;
+        const QpStatus retry = admm_iterate(it, eps_factor);
+        res_.iterations = std::min(it, settings_.max_iterations);
+        res_.x = D_.cwiseProduct(xs_);
+        res_.y = ys_.cwiseProduct(E_) / c_;
+        if (retry != QpStatus::solved) break;  // the looser tolerance was met before: still `solved`
+        tmp_m_ = zs_.cwiseQuotient(E_);
+        polish();
+      }
+    }
+  }
+
+  // ADMM iterations from the current state until the tolerances (times eps_factor) hold, an
+  // infeasibility test succeeds, or the limit; `it` is the running iteration count.
+  template <class CompiledOnUse = void>
+  QpStatus admm_iterate(int& it, double eps_factor) {
+    const Eigen::VectorXd &qs = qs_, &ls = ls_, &us = us_;
     const double alpha = settings_.alpha, sigma = settings_.sigma;
     QpStatus status = QpStatus::no_convergence;
-    int it = 0;
-    for (it = 1; it <= settings_.max_iterations; ++it) {
+    for (; it <= settings_.max_iterations; ++it) {
       x_prev_ = xs_;
       y_prev_ = ys_;
       tmp_m_ = rho_vec_.cwiseProduct(zs_) - ys_;
@@ -669,8 +713,9 @@ class QpSolver {
       tmp_n_ += rhs_ + qs;
       const double r_dual = norm_inf(tmp_n_.cwiseQuotient(D_)) / c_;
       const double r_dual_s = norm_inf(tmp_n_);
-      const double eps_prim = settings_.eps_abs + settings_.eps_rel * std::max(ax_n, z_n);
-      const double eps_dual = settings_.eps_abs + settings_.eps_rel * std::max({px_n, aty_n, q_n});
+      const double eps_prim = eps_factor * (settings_.eps_abs + settings_.eps_rel * std::max(ax_n, z_n));
+      const double eps_dual =
+          eps_factor * (settings_.eps_abs + settings_.eps_rel * std::max({px_n, aty_n, q_n}));
       if (r_prim <= eps_prim && r_dual <= eps_dual) {
         status = QpStatus::solved;
         break;
@@ -697,28 +742,7 @@ class QpSolver {
         }
       }
     }
-    res_.iterations = std::min(it, settings_.max_iterations);
-    res_.status = status;
-    if (status == QpStatus::primal_infeasible) {
-      res_.x = D_.cwiseProduct(xs_);
-      res_.y = (ys_ - y_prev_).cwiseProduct(E_) / c_;
-      project_certificate(res_.y);
-      res_.y /= std::max(norm_inf(res_.y), 1e-300);
-      return;
-    }
-    if (status == QpStatus::dual_infeasible) {
-      res_.x = D_.cwiseProduct(xs_ - x_prev_);
-      res_.x /= std::max(norm_inf(res_.x), 1e-300);
-      res_.y.setZero();
-      return;
-    }
-    res_.x = D_.cwiseProduct(xs_);
-    res_.y = ys_.cwiseProduct(E_) / c_;
-    if (status == QpStatus::non_convex) return;
-    if (settings_.polish) {
-      tmp_m_ = zs_.cwiseQuotient(E_);  // unscaled z
-      polish();
-    }
+    return status;
   }
 
   // Zero the components of a primal-infeasibility certificate that infinite bounds forbid.
