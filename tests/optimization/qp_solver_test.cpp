@@ -501,3 +501,34 @@ TEST(QpSolver, MethodsAgreeOnStatusAndValueOverRandomSweep) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(QpSolver, IterationLimitReturnsTheLastIterateWithStatus) {
+  const RandomQp p = random_qp(31, 20, 40, false);
+  QpSettings s = method_settings(QpMethod::active_set);
+  s.active_set_max_iterations = 1;
+  s.active_set_initial_guess = false;
+  const QpResult full = solve_qp(p.P, p.q, p.A, p.l, p.u, method_settings(QpMethod::active_set));
+  ASSERT_EQ(full.status, QpStatus::solved);
+  ASSERT_GT(full.iterations, 1);
+  const QpResult r = solve_qp(p.P, p.q, p.A, p.l, p.u, s);
+  EXPECT_EQ(r.status, QpStatus::no_convergence);
+  ASSERT_TRUE(r.x.allFinite());
+  // The residuals describe the returned point: recompute them.
+  const VectorXd ax = p.A * r.x;
+  double viol = 0.0;
+  for (Eigen::Index i = 0; i < ax.size(); ++i) viol = std::max({viol, p.l(i) - ax(i), ax(i) - p.u(i)});
+  EXPECT_NEAR(r.primal_residual, viol, 1e-12);
+  EXPECT_GT(r.primal_residual, 1e-6);
+  // automatic falls back to ADMM from there and solves it.
+  QpSettings fallback;
+  fallback.active_set_max_iterations = 1;
+  fallback.active_set_initial_guess = false;
+  const QpResult f = solve_qp(p.P, p.q, p.A, p.l, p.u, fallback);
+  ASSERT_EQ(f.status, QpStatus::solved);
+  EXPECT_EQ(f.method, QpMethod::admm);
+  EXPECT_LE((f.x - full.x).lpNorm<Eigen::Infinity>(), 1e-8);
+}
+
+}  // namespace

@@ -199,6 +199,7 @@ class QpSolver {
     if (settings_.method != QpMethod::admm && p_definite_) {
       done = solve_active_set();
       if (!done && settings_.method == QpMethod::active_set) {
+        active_set_point();  // the last iterate
         res_.status = QpStatus::no_convergence;
         done = true;
       }
@@ -499,15 +500,20 @@ class QpSolver {
         if (!drop(jb)) return false;
       }
     }
+    active_set_point();
+    res_.iterations = iterations;
+    res_.status = QpStatus::solved;
+    return true;
+  }
+
+  // x and y (y_i = −sign λ on the working set) of the current active-set iterate, into res_.
+  void active_set_point() {
     res_.x = xa_;
     res_.y.setZero();
     for (Eigen::Index j = 0; j < k_; ++j) {
       const auto sj = static_cast<std::size_t>(j);
       res_.y(w_row_[sj]) = -double(w_sign_[sj]) * lambda_(j);
     }
-    res_.iterations = iterations;
-    res_.status = QpStatus::solved;
-    return true;
   }
 
   // n_p = Σ r_j n_j with r_j ≤ 0 on inequalities: μ = (1 at p, −r on W) is a Farkas certificate.
@@ -849,7 +855,7 @@ class QpSolver {
       for (int r = 0; r < settings_.polish_refinements; ++r) {
         auto resid = polish_res_.head(s);
         resid = polish_rhs_.head(s);
-        resid.noalias() -= K0.selfadjointView<Eigen::Lower>() * sol;
+        resid.noalias() -= K0 * sol;  // K0 is stored in full
         detail::ldlt_solve_in_place(polish_K_, s, resid);
         sol += resid;
       }
