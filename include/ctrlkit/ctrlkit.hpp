@@ -10,3 +10,4 @@
 #include <ctrlkit/core.hpp>
 #include <ctrlkit/identification.hpp>
 #include <ctrlkit/models.hpp>
+#include <ctrlkit/optimization.hpp>

@@ -41,8 +41,11 @@ class QpSolver {
   QpSolver() = default;
 
   /// Stores and checks the problem, factorises P (and lazily the ADMM matrix).
-  /// \param P n x n symmetric positive semidefinite (symmetrised as ½(P + Pᵀ)), \param q n,
-  /// \param A m x n (m may be 0), \param l, \param u m, with l ≤ u, l_i < +∞, u_i > −∞.
+  /// \param P n x n symmetric positive semidefinite (symmetrised as ½(P + Pᵀ)).
+  /// \param q n.
+  /// \param A m x n (m may be 0).
+  /// \param l m lower bounds, l ≤ u, l_i < +∞.
+  /// \param u m upper bounds, u_i > −∞.
   /// \throws ctrlkit::invalid_argument on size mismatch, non-finite P, q or A, NaN bounds, l > u,
   /// an asymmetric P, invalid settings, or `QpMethod::active_set` with P not positive definite.
   template <class CompiledOnUse = void>
