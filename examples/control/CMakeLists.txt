@@ -1,4 +1,9 @@
 ctrlkit_add_example(biped_fl SOURCES biped_fl.cpp SIMULATION DEMO ARGS --repeats 3 --no-plot)
+ctrlkit_example_contract_test(biped_fl ARGS --repeats 1 --eps 0.1,0.001
+                              FILES biped_fl_eps0.1.csv biped_fl_eps0.001.csv
+                              PNGS biped_fl_eps0.1.png biped_fl_eps0.001.png
+                              BAD --tf abc | --tf 1e999 | --tf -1 | --eps 0.1,,0.2 | --eps 0 | --repeats 1e30
+                                  | --repeats 2.5 | --repeats 99999999999999999999 | --no-such-option)
 ctrlkit_add_example(quickstart SOURCES quickstart.cpp SIMULATION)
 ctrlkit_add_example(biped_pid SOURCES biped_pid.cpp SIMULATION ARGS --no-plot)
 ctrlkit_add_example(atan_tracking SOURCES atan_tracking.cpp SIMULATION ARGS --no-plot)
