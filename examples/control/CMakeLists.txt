@@ -7,3 +7,6 @@ ctrlkit_example_contract_test(biped_fl ARGS --repeats 1 --eps 0.1,0.001
 ctrlkit_add_example(quickstart SOURCES quickstart.cpp SIMULATION)
 ctrlkit_add_example(biped_pid SOURCES biped_pid.cpp SIMULATION ARGS --no-plot)
 ctrlkit_add_example(atan_tracking SOURCES atan_tracking.cpp SIMULATION ARGS --no-plot)
+ctrlkit_example_contract_test(biped_pid FILES biped_pid_pid.csv biped_pid_fl.csv biped_pid_fl_limited.csv
+                              PNGS biped_pid.png
+                              BAD --kp -1 | --theta0 0 | --eps nan | --tf inf | --rtol 0)

@@ -17,11 +17,15 @@
 // Metrics: analysis::regulation_info per joint (z = 1 - y/y0, 2 % band, 10-90 % rise, overshoot past 0
 // in % of |y0|). Sanity check (non-zero exit if it fails): the unlimited FL loop matches the analytic
 // solution, and it settles faster than the PID on every joint.
+//
+// Options, output and exit statuses follow docs/examples.md: --help, --json, --out DIR, --no-plot.
+// Writes biped_pid_pid.csv, biped_pid_fl.csv, biped_pid_fl_limited.csv (t, th1..th5, u1..u5) and
+// biped_pid.png (Figure 9).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <span>
 #include <string>
@@ -36,13 +40,30 @@
 #include <ctrlkit/models/first_order.hpp>
 #include <ctrlkit/simulation/closed_loop.hpp>
 
-#include "common/example_support.hpp"
+#include "common/cli.hpp"
+#include "common/output.hpp"
+#include "common/plot.hpp"
 #include "control/biped_setup.hpp"
 
 namespace {
 
 using namespace ctrlkit;
 using namespace example::biped;
+
+// Joint angles under the PID (the paper's Figure 9), with the FL loop (eps = 0.1) dashed for comparison.
+// Variables: pidfile, flfile (CSV written by this program), outfile (PNG).
+constexpr std::string_view plot_script = R"gp(
+set terminal pngcairo size 900,560 font ",11" noenhanced
+set output outfile
+set datafile separator ","
+set title "Output trajectories: PID (solid) and feedback linearization, eps = 0.1 (dashed)"
+set xlabel "t [s]"
+set ylabel "joint angle [rad]"
+set grid
+set key top right
+plot for [i=2:6] pidfile using 1:i skip 1 with lines lw 2 lc i-1 title sprintf("th%d PID", i-1), \
+     for [i=2:6] flfile using 1:i skip 1 with lines lw 1 dt 2 lc i-1 title sprintf("th%d FL", i-1)
+)gp";
 
 /// The paper's Table 2 (read off its plots): peak, settling, rise time [s], maximum overshoot [%].
 constexpr double paper_pid[5][4] = {{0.4, 3.5, 0.2, 3.8},
@@ -92,19 +113,21 @@ Run collect(const std::string& name, const Trajectory& tr) {
   return run;
 }
 
-void write_csv(const std::string& path, const Run& r) {
-  std::ofstream f(path);
-  f << "t,th1,th2,th3,th4,th5,u1,u2,u3,u4,u5\n";
+example::Csv to_csv(const Run& r) {
+  example::Csv csv({"t", "th1", "th2", "th3", "th4", "th5", "u1", "u2", "u3", "u4", "u5"});
   for (std::size_t k = 0; k < r.t.size(); ++k) {
-    f << r.t[k];
-    for (int i = 0; i < 5; ++i) f << "," << r.q[k](i);
-    for (int i = 0; i < 5; ++i) f << "," << r.u[k](i);
-    f << "\n";
+    double row[11];
+    row[0] = r.t[k];
+    for (int i = 0; i < 5; ++i) {
+      row[1 + i] = r.q[k](i);
+      row[6 + i] = r.u[k](i);
+    }
+    csv.row(row);
   }
+  return csv;
 }
 
-example::Json run_json(const Run& r) {
-  auto o = example::Json::object();
+example::JsonValue run_json(const Run& r) {
   std::vector<double> peak, settling, rise, overshoot;
   for (const auto& m : r.metrics) {
     peak.push_back(m.peak_time);
@@ -112,48 +135,47 @@ example::Json run_json(const Run& r) {
     rise.push_back(m.rise_time);
     overshoot.push_back(m.overshoot);
   }
-  o.set("controller", r.name).set("status", std::string(to_string(r.status)));
-  o.set("peak_time_s", peak).set("settling_time_s", settling).set("rise_time_s", rise);
-  o.set("overshoot_percent", overshoot).set("final_error_rad", r.final_error);
-  o.set("peak_torque_Nm", r.peak_torque).set("saturated_samples", r.saturated_samples);
-  o.set("steps", r.stats.steps).set("rhs_evaluations", r.stats.rhs_evals);
-  return o;
+  return {{"controller", r.name},
+          {"status", std::string(to_string(r.status))},
+          {"t_reached", r.t.empty() ? 0.0 : r.t.back()},
+          {"peak_time_s", peak},
+          {"settling_time_s", settling},
+          {"rise_time_s", rise},
+          {"overshoot_percent", overshoot},
+          {"final_error_rad", r.final_error},
+          {"peak_torque_Nm", r.peak_torque},
+          {"saturated_samples", r.saturated_samples},
+          {"steps", r.stats.steps},
+          {"rhs_evaluations", r.stats.rhs_evals}};
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   double kp = 1500, ki = 300, kd = 250, tf_filter = 0.01, eps = 0.1, torque_limit = 300, theta0 = 0.2;
   double tf = 10, rtol = simulation::default_rtol, atol = simulation::default_atol;
-  std::string out_dir = ".";
-  bool json = false, no_plot = false;
-  example::Cli cli(
+  example::App app(
       "biped_pid",
       "A hand-tuned PID against the paper's feedback-linearizing controller on the five-link biped "
       "(Table 2, Figure 9), and the FL controller under a torque limit.");
-  cli.number("--kp", "PID proportional gain K_P [N m/rad]", kp);
-  cli.number("--ki", "PID integral gain K_I [N m/(rad s)]", ki);
-  cli.number("--kd", "PID derivative gain K_D [N m s/rad]", kd);
-  cli.number("--tf-filter", "PID derivative filter time constant [s]", tf_filter);
-  cli.number("--eps", "FL eps", eps);
-  cli.number("--torque-limit", "actuator limit |u_j| of the limited FL run [N m]", torque_limit);
-  cli.number("--theta0", "initial angle of every joint [rad]", theta0);
-  cli.number("--tf", "final time [s]", tf);
-  cli.number("--rtol", "CVODE relative tolerance", rtol);
-  cli.number("--atol", "CVODE absolute tolerance", atol);
-  cli.text("--out", "DIR", "folder for CSV and PNG files", out_dir);
-  cli.flag("--json", "print the figures as one JSON object", json);
-  cli.flag("--no-plot", "do not render PNG files", no_plot);
-  if (const auto code = cli.parse(argc, argv)) return *code;
-  if (kp < 0 || ki < 0 || kd < 0 || tf_filter <= 0 || eps <= 0 || torque_limit <= 0 || tf <= 0 || rtol <= 0 ||
-      atol <= 0 || theta0 == 0) {
-    std::cerr
-        << "biped_pid: expected gains >= 0, positive --tf-filter/--eps/--torque-limit/--tf/--rtol/--atol "
-           "and --theta0 != 0\n";
-    return 2;
+  const auto gain = example::Range::between(0, 1e9);
+  app.number("--kp", kp, "PID proportional gain K_P [N m/rad]", gain)
+      .number("--ki", ki, "PID integral gain K_I [N m/(rad s)]", gain)
+      .number("--kd", kd, "PID derivative gain K_D [N m s/rad]", gain)
+      .number("--tf-filter", tf_filter, "PID derivative filter time constant [s]", example::Range::positive())
+      .number("--eps", eps, "FL eps", example::Range::positive())
+      .number("--torque-limit", torque_limit, "actuator limit |u_j| of the limited FL run [N m]",
+              example::Range::positive())
+      .number("--theta0", theta0, "initial angle of every joint [rad], not 0", example::Range::between(-1, 1))
+      .number("--tf", tf, "final time [s]", example::Range::between(1e-6, 1e6))
+      .number("--rtol", rtol, "CVODE relative tolerance", example::Range::between(1e-14, 1))
+      .number("--atol", atol, "CVODE absolute tolerance", example::Range::between(1e-300, 1));
+  if (const auto code = app.parse(argc, argv)) return *code;
+  if (theta0 == 0) {  // regulation_info measures the response relative to y(0)
+    std::cerr << "biped_pid: bad value '0' for --theta0: expected a non-zero angle (see --help)\n";
+    return example::exit_usage;
   }
-  std::filesystem::create_directories(out_dir);
-  std::ostream& log = json ? std::cerr : std::cout;
+  const example::OutputDir out(app.out_dir());
+  const bool json = app.json();
+  std::ostream& log = app.log();
 
   Matrix<double, 10, 1> Q = Matrix<double, 10, 1>::Zero();
   Q(1) = disturbance_gain;
@@ -161,8 +183,7 @@ int main(int argc, char** argv) {
   const auto disturbance = [](double t) { return Vector<double, 1>(std::sin(t)); };
   const Vector<double, 10> x0 = Nominal::state(Vector<double, 5>(Vector<double, 5>::Constant(theta0)),
                                                Vector<double, 5>(Vector<double, 5>::Zero()));
-  std::vector<double> grid;
-  for (int k = 0; k <= 2000; ++k) grid.push_back(tf * k / 2000.0);
+  const std::vector<double> grid = simulation::time_grid(0.0, tf, 2001);
   simulation::Options options;
   options.rtol = rtol;
   options.atol = atol;
@@ -228,29 +249,35 @@ int main(int argc, char** argv) {
       fl_faster &= runs[1].metrics[i].settling_time < runs[0].metrics[i].settling_time;
   ok &= fl_faster;
 
-  const std::string files[3] = {"biped_pid_pid.csv", "biped_pid_fl.csv", "biped_pid_fl_limited.csv"};
-  for (int k = 0; k < 3; ++k) {
-    write_csv(out_dir + "/" + files[k], runs[static_cast<std::size_t>(k)]);
-    log << "wrote " << out_dir << "/" << files[k] << "\n";
-  }
-  if (!no_plot)
-    ok &= example::render(std::filesystem::path(CTRLKIT_SOURCE_DIR) / "examples/control/biped_pid.gp",
-                          {{"pidfile", out_dir + "/" + files[0]}, {"flfile", out_dir + "/" + files[1]}},
-                          out_dir + "/biped_pid.png", log);
+  // CSV first (flushed, closed, renamed), then gnuplot reads them.
+  const char* files[3] = {"biped_pid_pid.csv", "biped_pid_fl.csv", "biped_pid_fl_limited.csv"};
+  std::filesystem::path written[3];
+  for (std::size_t k = 0; k < 3; ++k) written[k] = to_csv(runs[k]).save(out, files[k], log);
+  if (app.plot() &&
+      example::plot(out, plot_script, {{"pidfile", written[0].string()}, {"flfile", written[1].string()}},
+                    "biped_pid.png", log) == example::PlotOutcome::failed)
+    ok = false;
 
   if (json) {
-    auto root = example::Json::object();
-    root.set("program", "biped_pid").set("kp", kp).set("ki", ki).set("kd", kd).set("tf_filter", tf_filter);
-    root.set("eps", eps).set("torque_limit", torque_limit).set("theta0", theta0).set("tf", tf);
-    root.set("rtol", rtol).set("atol", atol);
-    std::vector<example::Json> items;
+    example::JsonValue items = example::JsonValue::array();
     for (const auto& r : runs) items.push_back(run_json(r));
-    root.set("runs", example::Json::array(items)).set("fl_analytic_deviation", analytic_deviation);
-    root.set("limited_last_saturated_time_s", last_saturated)
-        .set("fl_settles_faster", fl_faster)
-        .set("ok", ok);
-    std::cout << root.str() << "\n";
-    return ok ? 0 : 1;
+    example::print_json({{"program", "biped_pid"},
+                         {"kp", kp},
+                         {"ki", ki},
+                         {"kd", kd},
+                         {"tf_filter", tf_filter},
+                         {"eps", eps},
+                         {"torque_limit", torque_limit},
+                         {"theta0", theta0},
+                         {"tf", tf},
+                         {"rtol", rtol},
+                         {"atol", atol},
+                         {"runs", items},
+                         {"fl_analytic_deviation", analytic_deviation},
+                         {"limited_last_saturated_time_s", last_saturated},
+                         {"fl_settles_faster", fl_faster},
+                         {"ok", ok}});
+    return ok ? example::exit_ok : example::exit_check_failed;
   }
   std::printf(
       "\nFive-link biped: PID (K_P %g, K_I %g, K_D %g, filter %g s) vs FL (eps %g, alpha 1000, 1000)\n", kp,
@@ -286,7 +313,13 @@ int main(int argc, char** argv) {
     std::printf(" s\n  (the unlimited design asks for %.2e N m at t = 0)\n", runs[1].peak_torque);
   }
   std::printf("\nFL final state vs analytic solution: %.2e (bound %.1e)\n", analytic_deviation, 100 * atol);
-  std::cout << (ok ? "check passed: FL matches the analytic solution and settles faster than the PID\n"
-                   : "CHECK FAILED\n");
-  return ok ? 0 : 1;
+  std::printf("%s\n", ok ? "check passed: FL matches the analytic solution and settles faster than the PID"
+                         : "CHECK FAILED");
+  return ok ? example::exit_ok : example::exit_check_failed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return example::guarded_main("biped_pid", [&] { return run(argc, argv); });
 }
