@@ -3,12 +3,10 @@ ctrlkit_add_example(identify_sys4 SOURCES identify_sys4.cpp ARGS --no-plot)
 # Identification examples.
 ctrlkit_add_example(lorenz_sindy SOURCES lorenz_sindy.cpp SIMULATION ARGS --no-plot)
 if(TARGET lorenz_sindy)
-  # Issue 6: the support must stay Lorenz's at 1 % noise (smoothed differences); a bad option must fail.
+  # Issue 6: the support must stay Lorenz's at 1 % noise (smoothed differences).
   add_test(NAME example.lorenz_sindy_noise COMMAND lorenz_sindy --noise 0.01 --no-plot
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  add_test(NAME example.lorenz_sindy_bad_option COMMAND lorenz_sindy --no-such-option)
-  set_tests_properties(example.lorenz_sindy_bad_option PROPERTIES WILL_FAIL TRUE)
-  set_tests_properties(example.lorenz_sindy_noise example.lorenz_sindy_bad_option PROPERTIES LABELS example)
+  set_tests_properties(example.lorenz_sindy_noise PROPERTIES LABELS example)
 endif()
 if(TARGET identify_sys4)
   # Plots on, into a folder named in shell and gnuplot syntax: gnuplot runs without a shell and the
@@ -17,4 +15,19 @@ if(TARGET identify_sys4)
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:identify_sys4> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/literal_out_dir
                    -DPNG=sys4_output.png -P ${PROJECT_SOURCE_DIR}/examples/no_shell_check.cmake)
   set_tests_properties(example.identify_sys4_literal_out_dir PROPERTIES LABELS example)
+endif()
+if(TARGET lorenz_sindy)
+  # The contract (docs/examples.md) with plots on, on the default data; the reference file read
+  # strictly and checked as Lorenz; bad data files refused with exit 2 (tests/io/data).
+  set(io_data ${PROJECT_SOURCE_DIR}/tests/io/data)
+  ctrlkit_example_contract_test(lorenz_sindy FILES lorenz_sindy_trajectory.csv PNGS lorenz_sindy_trajectory.png
+                                BAD --data ${io_data}/one_row.csv --states 1 | --data ${io_data}/empty_cell.csv
+                                    | --data ${io_data}/text_cell.csv | --data ${io_data}/nan_row.csv
+                                    | --data ${io_data}/header_unannounced.csv | --data ${io_data}/no_such_file.csv
+                                    | --states 64 --degree 16 | --seed 1e30 | --seed -1 | --window 10
+                                    | --degree 0)
+  add_test(NAME example.lorenz_sindy_reference_file
+           COMMAND lorenz_sindy --data ${PROJECT_SOURCE_DIR}/tests/data/sindy/lorenz_N10000.csv --lorenz --no-plot
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/lorenz_reference_file)
+  set_tests_properties(example.lorenz_sindy_reference_file PROPERTIES LABELS example)
 endif()
