@@ -72,3 +72,11 @@ set_tests_properties(package.missing_component_fails_cleanly PROPERTIES
 add_test(NAME package.readme_example_in_sync
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_in_sync.cmake)
 set_tests_properties(package.readme_example_in_sync PROPERTIES LABELS package)
+
+# pkg-config: the installed ctrlkit.pc compiles the consumer against the install tree.
+add_test(NAME package.pkg_config
+         COMMAND ${CMAKE_COMMAND} -DPREFIX=${prefix} -DCXX=${CMAKE_CXX_COMPILER} -DVERSION=${PROJECT_VERSION}
+                 -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer/main.cpp
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer-pkg-config
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/pkg_config_check.cmake)
+set_tests_properties(package.pkg_config PROPERTIES FIXTURES_REQUIRED ctrlkit_installed LABELS package)

@@ -1,0 +1,42 @@
+# Run with -DPREFIX=<install prefix> -DCXX=<compiler> -DSOURCE=<consumer main.cpp> -DWORK=<folder>
+# -DVERSION=<project version>: `pkg-config --cflags ctrlkit` against the install tree must compile
+# and link the consumer program, which then checks its own result; the .pc file gives the version.
+find_program(PKG_CONFIG NAMES pkgconf pkg-config REQUIRED)
+set(ENV{PKG_CONFIG_PATH} "${PREFIX}/share/pkgconfig")
+set(ENV{PKG_CONFIG_LIBDIR} "${PREFIX}/share/pkgconfig:/usr/share/pkgconfig:/usr/lib/pkgconfig")
+execute_process(COMMAND ${PKG_CONFIG} --modversion ctrlkit RESULT_VARIABLE rc OUTPUT_VARIABLE version
+                ERROR_VARIABLE err OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT rc EQUAL 0 OR NOT version STREQUAL VERSION)
+  message(FATAL_ERROR "pkg-config --modversion ctrlkit: '${version}' (expected ${VERSION}): ${err}")
+endif()
+execute_process(COMMAND ${PKG_CONFIG} --cflags ctrlkit RESULT_VARIABLE rc OUTPUT_VARIABLE cflags ERROR_VARIABLE err
+                OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "pkg-config --cflags ctrlkit failed: ${err}")
+endif()
+separate_arguments(flags UNIX_COMMAND "${cflags}")
+file(REAL_PATH "${PREFIX}/include" include_dir)
+set(found FALSE)
+foreach(flag IN LISTS flags)  # the relocatable .pc gives <prefix>/share/pkgconfig/../../include
+  if(flag MATCHES "^-I(.+)$")
+    file(REAL_PATH "${CMAKE_MATCH_1}" dir)
+    if(dir STREQUAL include_dir)
+      set(found TRUE)
+    endif()
+  endif()
+endforeach()
+if(NOT found)
+  message(FATAL_ERROR "pkg-config --cflags ctrlkit gives '${cflags}', not the install tree's ${include_dir}")
+endif()
+message(STATUS "pkg-config --cflags ctrlkit: ${cflags}")
+file(MAKE_DIRECTORY "${WORK}")
+execute_process(COMMAND ${CXX} -std=c++20 ${flags} "${SOURCE}" -o "${WORK}/consumer" RESULT_VARIABLE rc
+                ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "compiling the consumer with '${cflags}' failed:\n${err}")
+endif()
+execute_process(COMMAND "${WORK}/consumer" RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the consumer built with pkg-config failed (${rc}): ${out}")
+endif()
+message(STATUS "${out}")
