@@ -31,7 +31,7 @@ enum class Separator {
 
 /// What read_table accepts.
 struct TableOptions {
-  Separator separator = Separator::automatic;
+  Separator separator = Separator::automatic;  ///< how cells are separated
   /// The first non-comment line names the columns. Without it, a text cell there is an error: a
   /// header line is never guessed.
   bool header = false;
