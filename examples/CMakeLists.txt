@@ -10,9 +10,12 @@ if(NOT CLI11_FOUND OR NOT nlohmann_json_FOUND OR NOT fmt_FOUND)
                       "(Debian: apt-get install libcli11-dev nlohmann-json3-dev libfmt-dev); "
                       "or configure with -DCTRLKIT_BUILD_EXAMPLES=OFF")
 endif()
-add_library(ctrlkit_example_toolkit INTERFACE)
-target_link_libraries(ctrlkit_example_toolkit INTERFACE CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
-target_include_directories(ctrlkit_example_toolkit INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+# CLI11 is compiled once, in common/cli.cpp; the headers need only fmt and nlohmann/json.
+add_library(ctrlkit_example_toolkit STATIC common/cli.cpp)
+target_link_libraries(ctrlkit_example_toolkit PUBLIC ctrlkit::ctrlkit nlohmann_json::nlohmann_json fmt::fmt
+                                              PRIVATE CLI11::CLI11)
+target_include_directories(ctrlkit_example_toolkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(ctrlkit_example_toolkit PRIVATE ${CTRLKIT_WARNINGS})
 
 # ctrlkit_example_contract_test(<name> [PNGS <png...>] [FILES <file...>] [ARGS <args...>] [BAD <args...>])
 # The contract of docs/examples.md, tested on one example with plots on:
@@ -53,7 +56,7 @@ foreach(folder IN LISTS folders)
   get_property(targets DIRECTORY ${folder} PROPERTY BUILDSYSTEM_TARGETS)
   foreach(target IN LISTS targets)
     get_target_property(type ${target} TYPE)
-    if(type STREQUAL "EXECUTABLE")
+    if(type STREQUAL "EXECUTABLE" AND NOT target STREQUAL "ctrlkit_example_toolkit")
       target_link_libraries(${target} PRIVATE ctrlkit_example_toolkit)
     endif()
   endforeach()

@@ -5,7 +5,8 @@
 // on top. Each example gets --help, --json, --out DIR and --no-plot; its own options convert their
 // values strictly (std::from_chars, the whole text, finite, inside the stated range) and a bad option
 // or value ends the program with exit status 2 and one line that names the option and what it expects.
-// Not library API: examples and tests only.
+// CLI11 is used only in cli.cpp, compiled once into the ctrlkit_example_toolkit library, so an
+// example does not compile it again. Not library API: examples and tests only.
 
 #include <algorithm>
 #include <charconv>
@@ -16,6 +17,7 @@
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -26,9 +28,12 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <CLI/CLI.hpp>
 
 #include <ctrlkit/core/assert.hpp>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace example {
 
@@ -91,19 +96,18 @@ class UsageError : public std::runtime_error {
 /// One example's command line: its options, plus the contract's --json, --out DIR and --no-plot.
 class App {
  public:
+  /// Marks an App without the contract's options (for the earlier `Cli` interface).
+  struct Bare {};
+
   /// \param program the example's name (also the prefix of every message).
   /// \param summary one paragraph shown by --help.
   /// \param default_out the folder --out defaults to.
-  App(std::string program, std::string summary, std::string default_out = ".")
-      : program_(std::move(program)), app_(std::move(summary), program_), out_(std::move(default_out)) {
-    app_.set_help_flag("-h,--help", "show this text and exit");
-    app_.get_formatter()->column_width(30);
-    app_.add_flag("--json", json_, "print the results as one JSON object on stdout (messages go to stderr)");
-    app_.add_option("--out", out_, "folder for CSV and PNG files, created if missing")
-        ->type_name("DIR")
-        ->default_str(out_);
-    app_.add_flag("--no-plot", no_plot_, "do not run gnuplot (CSV files are still written)");
-  }
+  App(std::string program, std::string summary, std::string default_out = ".");
+  /// Only --help; the caller adds every other option.
+  App(std::string program, std::string summary, Bare);
+  ~App();
+  App(const App&) = delete;
+  App& operator=(const App&) = delete;
 
   /// A real-valued option: finite and inside `range`.
   App& number(const std::string& name, double& target, const std::string& help, Range range = {}) {
@@ -154,36 +158,21 @@ class App {
   /// A text option; `allowed`, when not empty, lists the only values accepted.
   App& text(const std::string& name, const std::string& metavar, std::string& target, const std::string& help,
             std::vector<std::string> allowed = {}) {
-    add(name, metavar, help, target.empty() ? std::string() : target,
-        [&target, allowed](std::string_view text) {
-          if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), text) == allowed.end())
-            return fmt::format("expected one of {}", fmt::join(allowed, ", "));
-          target = std::string(text);
-          return std::string();
-        });
+    add(name, metavar, help, target, [&target, allowed](std::string_view text) {
+      if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), text) == allowed.end())
+        return fmt::format("expected one of {}", fmt::join(allowed, ", "));
+      target = std::string(text);
+      return std::string();
+    });
     return *this;
   }
 
   /// A flag (no value).
-  App& flag(const std::string& name, bool& target, const std::string& help) {
-    app_.add_flag(name, target, help);
-    return *this;
-  }
+  App& flag(const std::string& name, bool& target, const std::string& help);
 
   /// Parses the command line. Returns the exit status when the program should stop now (0 after
   /// --help, 2 after a bad option or value, with its message on stderr), nothing when it should run.
-  [[nodiscard]] std::optional<int> parse(int argc, const char* const* argv) {
-    try {
-      app_.parse(argc, argv);
-    } catch (const CLI::CallForHelp&) {
-      std::cout << app_.help();
-      return exit_ok;
-    } catch (const CLI::ParseError& e) {
-      std::cerr << program_ << ": " << message(e) << " (see --help)\n";
-      return exit_usage;
-    }
-    return std::nullopt;
-  }
+  [[nodiscard]] std::optional<int> parse(int argc, const char* const* argv);
 
   [[nodiscard]] const std::string& program() const { return program_; }
   [[nodiscard]] bool json() const { return json_; }
@@ -192,40 +181,17 @@ class App {
   /// Where progress messages go: stderr under --json (stdout holds only the JSON object), else stdout.
   [[nodiscard]] std::ostream& log() const { return json_ ? std::cerr : std::cout; }
   /// The --help text.
-  [[nodiscard]] std::string help() const { return app_.help(); }
-  /// The CLI11 application, for what this class does not wrap.
-  [[nodiscard]] CLI::App& cli() { return app_; }
+  [[nodiscard]] std::string help() const;
+  /// The CLI11 application, for what this class does not wrap (include <CLI/CLI.hpp> to use it).
+  [[nodiscard]] CLI::App& cli() { return *app_; }
 
  private:
   // Registers an option whose value `convert` checks and stores; it returns "" or what was expected.
   void add(const std::string& name, const std::string& metavar, const std::string& help,
-           std::string shown_default, std::function<std::string(std::string_view)> convert) {
-    CLI::Option* opt = app_.add_option(
-        name,
-        [name, convert = std::move(convert)](const CLI::results_t& values) {
-          const std::string& value = values.back();
-          if (const std::string expected = convert(value); !expected.empty())
-            throw CLI::ValidationError(fmt::format("bad value '{}' for {}: {}", value, name, expected));
-          return true;
-        },
-        help);
-    opt->type_name(metavar);
-    if (!shown_default.empty()) opt->default_str(std::move(shown_default));
-  }
-
-  // CLI11's messages, said the way ctrlkit says things.
-  static std::string message(const CLI::ParseError& e) {
-    const std::string what = e.what();
-    if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
-      // "The following argument(s) were not expected: --x"
-      const std::size_t colon = what.find(": ");
-      return "unknown option or argument: " + (colon == std::string::npos ? what : what.substr(colon + 2));
-    }
-    return what;
-  }
+           const std::string& shown_default, std::function<std::string(std::string_view)> convert);
 
   std::string program_;
-  CLI::App app_;
+  std::unique_ptr<CLI::App> app_;
   std::string out_;
   bool json_ = false, no_plot_ = false;
 };

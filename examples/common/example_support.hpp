@@ -23,63 +23,33 @@
 
 namespace example {
 
-/// Command-line options: `--name value` or `--name=value`, and flags `--name` (CLI11 underneath;
-/// numbers must be finite and are read whole, see App).
+/// Command-line options: `--name value` or `--name=value`, and flags `--name` (App underneath, without
+/// the contract's own options: numbers must be finite and are read whole).
 class Cli {
  public:
-  Cli(std::string program, std::string summary) : program_(std::move(program)), app_(summary, program_) {
-    app_.set_help_flag("-h,--help", "show this text and exit");
-    app_.get_formatter()->column_width(30);
-  }
+  Cli(std::string program, std::string summary) : app_(std::move(program), std::move(summary), App::Bare{}) {}
 
   /// A flag (no value).
-  void flag(const std::string& name, const std::string& help, bool& target) {
-    app_.add_flag(name, target, help);
-  }
+  void flag(const std::string& name, const std::string& help, bool& target) { app_.flag(name, target, help); }
   /// A string option.
   void text(const std::string& name, const std::string& metavar, const std::string& help,
             std::string& target) {
-    CLI::Option* o = app_.add_option(name, target, help)->type_name(metavar);
-    if (!target.empty()) o->default_str(target);
+    app_.text(name, metavar, target, help);
   }
   /// A number option (finite).
   void number(const std::string& name, const std::string& help, double& target) {
-    app_.add_option(
-            name,
-            [name, &target](const CLI::results_t& v) {
-              const auto x = detail::parse_double(v.back());
-              if (!x)
-                throw CLI::ValidationError(
-                    fmt::format("bad value '{}' for {}: expected a finite number", v.back(), name));
-              target = *x;
-              return true;
-            },
-            help)
-        ->type_name("X")
-        ->default_str(fmt::format("{}", target));
+    app_.number(name, target, help);
   }
 
   /// Parses argv. Returns an exit code when the program should stop (0 after --help, 2 on a bad option),
   /// nothing when it should run.
-  [[nodiscard]] std::optional<int> parse(int argc, char** argv) {
-    try {
-      app_.parse(argc, argv);
-    } catch (const CLI::CallForHelp&) {
-      usage(std::cout);
-      return exit_ok;
-    } catch (const CLI::ParseError& e) {
-      std::cerr << program_ << ": " << e.what() << " (see --help)\n";
-      return exit_usage;
-    }
-    return std::nullopt;
-  }
+  [[nodiscard]] std::optional<int> parse(int argc, char** argv) { return app_.parse(argc, argv); }
 
   /// Prints the usage text.
   void usage(std::ostream& os) const { os << app_.help(); }
 
  private:
-  std::string program_;
-  CLI::App app_;
+  App app_;
 };
 
 /// Splits "0.1,0.2" into finite numbers; empty optional on a malformed entry.
