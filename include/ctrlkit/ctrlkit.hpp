@@ -9,5 +9,6 @@
 #include <ctrlkit/control.hpp>
 #include <ctrlkit/core.hpp>
 #include <ctrlkit/identification.hpp>
+#include <ctrlkit/io.hpp>
 #include <ctrlkit/models.hpp>
 #include <ctrlkit/optimization.hpp>
