@@ -110,6 +110,119 @@ TEST(CertifyConvergence, PaperNumbersNeedTheMislabelledEigenvalue) {
   EXPECT_FALSE(c.condition_holds);
 }
 
+// Every reading of Theorem 2 against a hand computation at ε = 0.1 and 0.2 for the biped design
+// (5 outputs, Φ^1 = [0; 0.1], w̄ = 1, c = 1/46, k = 200 √ε). Each reading's P is written out
+// from its printed formula with the closed-form eigenvalues of hand_el: ‖φ^1‖ = 0.1 ε², ‖E_L^1‖ =
+// λ_max, and λ the small eigenvalue the reading uses (computed, or the paper's 0.005).
+// Tolerances as in BipedDesignReproducesHandComputation (relative 1e-11).
+struct HandCertificate {
+  double lmin, P, S1;
+};
+HandCertificate hand_reading(CertificateReading r, double eps, double k, const HandEL& h) {
+  const double phi2 = std::pow(0.1 * eps * eps, 2), E2 = h.lmax * h.lmax, a = 1 / (eps * h.lmax);
+  const double c529 = 529.0 / 46.0;
+  switch (r) {
+    case CertificateReading::corrected:  // denominator ½ ε² λ_min, S1 = m/46
+      return {h.lmin, a - c529 * k * phi2 * E2 / (0.5 * eps * eps * h.lmin), 5.0 / 46.0};
+    case CertificateReading::printed_paper_eigenvalue:  // (168): denominator λ_min / (2ε²); (171) (m+1)/46
+      return {0.005, a - c529 * k * phi2 * E2 / (0.005 / (2 * eps * eps)), 6.0 / 46.0};
+    case CertificateReading::printed_corrected_eigenvalue:
+      return {h.lmin, a - c529 * k * phi2 * E2 / (h.lmin / (2 * eps * eps)), 6.0 / 46.0};
+    case CertificateReading::appendix_paper_eigenvalue:  // (A93): denominator 1/(2 ε² λ_min)
+      return {0.005, a - c529 * k * phi2 * E2 * 2 * eps * eps * 0.005, 6.0 / 46.0};
+    case CertificateReading::appendix_corrected_eigenvalue:
+      return {h.lmin, a - c529 * k * phi2 * E2 * 2 * eps * eps * h.lmin, 6.0 / 46.0};
+    case CertificateReading::corrected_paper_P:
+      return {h.lmin, 9.922, 5.0 / 46.0};
+  }
+  return {};
+}
+
+TEST(CertifyConvergence, EveryReadingReproducesHandComputation) {
+  const HandEL h = hand_el(1000, 1000);
+  for (const double eps : {0.1, 0.2}) {
+    const double k = paper_k(eps);
+    for (const CertificateReading r : certificate_readings) {
+      SCOPED_TRACE(std::string(to_string(r)) + " at eps = " + std::to_string(eps));
+      const HandCertificate hc = hand_reading(r, eps, k, h);
+      const ConvergenceCertificate c = certify_convergence(biped_design(), eps, k, r);
+      ASSERT_EQ(c.status, Status::success);
+      EXPECT_EQ(c.reading, r);
+      EXPECT_NEAR(c.lambda_max_star, h.lmax, 1e-12);
+      EXPECT_NEAR(c.lambda_min_star, hc.lmin, 1e-12 * hc.lmin);
+      EXPECT_NEAR(c.P, hc.P, 1e-11 * std::abs(hc.P));
+      EXPECT_NEAR(c.alpha_s, hc.P / 2, 1e-11 * std::abs(hc.P));
+      EXPECT_NEAR(c.S, hc.P, 1e-11 * std::abs(hc.P));
+      EXPECT_NEAR(c.S1, hc.S1, 1e-15);
+      const double S2 = 0.5 * k * hc.lmin, Qmax = 0.5 * k * h.lmax, SS2 = hc.P * S2;
+      EXPECT_NEAR(c.S2, S2, 1e-11 * S2);
+      EXPECT_NEAR(c.Q_min, S2, 1e-11 * S2);
+      EXPECT_NEAR(c.Q_max, Qmax, 1e-11 * Qmax);
+      EXPECT_NEAR(c.S_times_S2, SS2, 1e-11 * std::abs(SS2));
+      EXPECT_EQ(c.P_positive, hc.P > 0);
+      EXPECT_EQ(c.condition_holds, hc.P > 0 && SS2 > 1);
+      if (hc.P > 0) {
+        const double rate = SS2 / Qmax, radius = std::sqrt(hc.S1 / SS2);
+        EXPECT_NEAR(c.rate, rate, 1e-11 * rate);
+        EXPECT_NEAR(c.output_rate, rate / 2, 1e-11 * rate);
+        EXPECT_NEAR(c.radius, radius, 1e-11 * radius);
+        EXPECT_NEAR(c.ultimate_bound, radius * std::sqrt(h.lmax / hc.lmin), 1e-11 * c.ultimate_bound);
+      } else {
+        EXPECT_EQ(c.rate, 0.0);
+        EXPECT_TRUE(std::isinf(c.radius));
+        EXPECT_TRUE(std::isinf(c.ultimate_bound));
+      }
+    }
+  }
+}
+
+// The printed formulas with the paper's eigenvalue come within rounding of every number of
+// Section 4 except P: S1 = 0.1304, S2 = 0.158 and r = 0.288 as printed, α_s = 4.996 and P = 9.992
+// against the printed 4.961 and 9.922 (the printed P needs a disturbance term 25 times larger, see
+// docs/paper-reproduction.md). Stored values: the hand formulas above at ε = 0.1, 5 digits.
+TEST(CertifyConvergence, PrintedReadingWithPaperEigenvalueGivesSection4Numbers) {
+  const double eps = 0.1, k = paper_k(eps);
+  const ConvergenceCertificate c =
+      certify_convergence(biped_design(), eps, k, CertificateReading::printed_paper_eigenvalue);
+  EXPECT_NEAR(c.S1, 0.1304, 5e-5);
+  EXPECT_NEAR(c.S2, 0.158, 5e-4);
+  EXPECT_NEAR(c.radius, 0.288, 1e-3);
+  EXPECT_NEAR(c.P, 9.99209, 1e-5);
+  EXPECT_NEAR(c.S_times_S2, 1.57989, 1e-5);
+  EXPECT_TRUE(c.condition_holds);
+  // With the computed eigenvalue the same formulas fail the condition, and keeping the paper's P
+  // does not help.
+  const ConvergenceCertificate t =
+      certify_convergence(biped_design(), eps, k, CertificateReading::printed_corrected_eigenvalue);
+  EXPECT_NEAR(t.P, 9.96589, 1e-5);
+  EXPECT_LT(t.S_times_S2, 1.0);
+  const ConvergenceCertificate q =
+      certify_convergence(biped_design(), eps, k, CertificateReading::corrected_paper_P);
+  EXPECT_NEAR(q.S_times_S2, 9.922 * 0.5 * k * 5.0025e-4, 1e-6);
+  EXPECT_FALSE(q.condition_holds);
+  // Other stated values are honoured.
+  StatedValues sv;
+  sv.P = 2.0;
+  EXPECT_EQ(certify_convergence(biped_design(), eps, k, CertificateReading::corrected_paper_P, sv).P, 2.0);
+}
+
+TEST(CertifyConvergence, ReadingsRejectUnusableStatedValues) {
+  StatedValues bad;
+  bad.lambda_min = 0.0;
+  EXPECT_THROW(
+      (void)certify_convergence(biped_design(), 0.1, 1.0, CertificateReading::printed_paper_eigenvalue, bad),
+      ctrlkit::invalid_argument);
+  // The corrected reading does not use the stated eigenvalue.
+  EXPECT_NO_THROW((void)certify_convergence(biped_design(), 0.1, 1.0, CertificateReading::corrected, bad));
+  CertificateDesign d = biped_design();
+  ZeroDynamicsBounds z;
+  z.delta_n1 = z.delta_n2 = z.delta_n3 = z.decay_rate = 1.0;
+  d.zero_dynamics = z;
+  EXPECT_THROW((void)certify_convergence(d, 0.1, 1.0, CertificateReading::corrected_paper_P),
+               ctrlkit::invalid_argument);
+  for (const CertificateReading r : certificate_readings) EXPECT_NE(to_string(r), "unknown");
+}
+
 // Identities that tie the fields together, on a design where the condition holds.
 TEST(CertifyConvergence, FieldsSatisfyTheirDefiningIdentities) {
   const double eps = 1e-3;
@@ -218,8 +331,8 @@ TEST(CertifyConvergence, ReportNamesEveryQuantity) {
   os << c;
   const std::string s = os.str();
   EXPECT_EQ(s, to_string(c));
-  for (const char* key : {"Theorem 2", "E_L", "lambda*_max", "lambda*_min", "P =", "alpha_s", "S1", "S2",
-                          "Q_max", "S*S2", "rate", "radius", "condition FAILS"})
+  for (const char* key : {"Theorem 2", "reading corrected", "E_L", "lambda*_max", "lambda*_min",
+                          "P =", "alpha_s", "S1", "S2", "Q_max", "S*S2", "rate", "radius", "condition FAILS"})
     EXPECT_NE(s.find(key), std::string::npos) << key << " missing in\n" << s;
 }
 

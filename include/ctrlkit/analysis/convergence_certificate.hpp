@@ -9,6 +9,7 @@
 /// docs/analysis.md records the derivation and each departure from the printed text.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -17,6 +18,7 @@
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -61,6 +63,70 @@ struct CertificateDesign {
   double young_weight = 1.0 / 46.0;
 };
 
+/// Which reading of the printed formulas of Theorem 2 (and the P22 of Theorem 1) a certificate
+/// follows. The printed formulas disagree with each other and with their proof (docs/analysis.md,
+/// "Readings of Theorem 2"); each reading returns every quantity, so a user can reproduce the
+/// paper's numbers and see where they come from. In every reading the labels of (116)-(117) are
+/// read the right way round (λ*_max the largest eigenvalue: the paper's own P = 9.922 needs
+/// 1/(ε · 1.0005)), and rate, radius and ultimate bound follow (174), (176) and (A127) from the
+/// reading's P, S1, S2, Q_min, Q_max.
+enum class CertificateReading {
+  /// ctrlkit's derivation (the default): d_i = (1/(4c)) k ‖φ^i‖² ‖E_L^i‖² / (½ ε² λ_min(E_L^i)),
+  /// S1 = m c w̄² (Theorem 2), the computed eigenvalues.
+  corrected,
+  /// (168)-(176) exactly as printed, with the paper's stated eigenvalue (StatedValues::lambda_min,
+  /// the paper's 0.005) in place of every λ_min(E_L^i) and λ*_min: d_i = (1/(4c)) k ‖φ^i‖²
+  /// ‖E_L^i‖² / ((1/(2ε²)) λ_min), S1 = (m + 1) c w̄² (171).
+  printed_paper_eigenvalue,
+  /// (168)-(176) exactly as printed, with the computed eigenvalues (λ*_min = 5.0025e-4 for the
+  /// paper's gains).
+  printed_corrected_eigenvalue,
+  /// As printed_paper_eigenvalue, with the disturbance term of (A93) instead of (168): the
+  /// denominator 1/(2 ε² λ_min), i.e. d_i = (1/(4c)) k ‖φ^i‖² ‖E_L^i‖² 2 ε² λ_min.
+  appendix_paper_eigenvalue,
+  /// As printed_corrected_eigenvalue with the (A93) denominator.
+  appendix_corrected_eigenvalue,
+  /// The corrected reading with P replaced by the paper's stated P (StatedValues::P, 9.922): what
+  /// the paper's P would certify with the correct S1, S2 and Q_max. Theorem 2 only.
+  corrected_paper_P,
+};
+
+/// Every reading, in declaration order.
+inline constexpr std::array<CertificateReading, 6> certificate_readings{
+    CertificateReading::corrected,
+    CertificateReading::printed_paper_eigenvalue,
+    CertificateReading::printed_corrected_eigenvalue,
+    CertificateReading::appendix_paper_eigenvalue,
+    CertificateReading::appendix_corrected_eigenvalue,
+    CertificateReading::corrected_paper_P};
+
+/// Name of a reading, e.g. `"printed_paper_eigenvalue"` (the enumerator's name).
+[[nodiscard]] constexpr std::string_view to_string(CertificateReading r) noexcept {
+  switch (r) {
+    case CertificateReading::corrected:
+      return "corrected";
+    case CertificateReading::printed_paper_eigenvalue:
+      return "printed_paper_eigenvalue";
+    case CertificateReading::printed_corrected_eigenvalue:
+      return "printed_corrected_eigenvalue";
+    case CertificateReading::appendix_paper_eigenvalue:
+      return "appendix_paper_eigenvalue";
+    case CertificateReading::appendix_corrected_eigenvalue:
+      return "appendix_corrected_eigenvalue";
+    case CertificateReading::corrected_paper_P:
+      return "corrected_paper_P";
+  }
+  return "unknown";
+}
+
+/// Values the paper states instead of deriving them; used only by the readings named after them.
+struct StatedValues {
+  /// The small eigenvalue of E_L the paper uses ((116) prints 0.005 for it; the computed one is
+  /// 5.0025e-4). Used by printed_paper_eigenvalue and appendix_paper_eigenvalue; > 0.
+  double lambda_min = 0.005;
+  double P = 9.922;  ///< The paper's P (Section 4, ε = 0.1); used by corrected_paper_P.
+};
+
 /// Every quantity of Theorems 1-2 at one (ε, k), named as in the paper.
 ///
 /// Theorem 2 (no zero dynamics), derived in docs/analysis.md from Appendix B:
@@ -79,17 +145,21 @@ struct CertificateDesign {
 /// There, radius and bounds refer to the whole transformed state ‖(T_n, ē)‖.
 /// The theorem's condition: P ≻ 0 (168) and S S2 > 1.
 /// When S <= 0 no decay is certified: rate, output_rate are 0 and radius, ultimate_bound +inf.
+/// These are the formulas of CertificateReading::corrected; the other readings change d_i, S1,
+/// the small eigenvalue or P as documented there, and the fields hold what that reading uses.
 struct ConvergenceCertificate {
   double eps = 0.0;  ///< ε
   double k = 0.0;    ///< k(ε)
   int theorem = 2;   ///< 1 (with zero dynamics) or 2 (fully linearisable)
+  CertificateReading reading = CertificateReading::corrected;  ///< the reading the fields follow
   /// `Status::success`, or `Status::not_hurwitz` when some A_L^i is not Hurwitz (then only
   /// eps, k, theorem, lambda fields of the outputs checked so far are meaningful and
   /// condition_holds is false).
   Status status = Status::success;
-  std::vector<Eigen::MatrixXd> E_L;         ///< E_L^i, r_i x r_i, (113)
-  std::vector<double> lambda_max;           ///< λ_max(E_L^i) = ‖E_L^i‖₂
-  std::vector<double> lambda_min;           ///< λ_min(E_L^i)
+  std::vector<Eigen::MatrixXd> E_L;  ///< E_L^i, r_i x r_i, (113)
+  std::vector<double> lambda_max;    ///< λ_max(E_L^i) = ‖E_L^i‖₂
+  /// λ_min(E_L^i); the stated eigenvalue in the *_paper_eigenvalue readings
+  std::vector<double> lambda_min;
   double lambda_max_star = 0.0;             ///< λ*_max = max_i λ_max(E_L^i), (116)
   double lambda_min_star = 0.0;             ///< λ*_min = min_i λ_min(E_L^i), (117)
   std::vector<double> phi_norm;             ///< ‖φ^i(ε)‖₂, (163)
@@ -165,21 +235,43 @@ namespace ctrlkit::analysis {
 /// \param design gains, unscaled disturbance gains Φ^i, disturbance bound, optional zero dynamics.
 /// \param eps ε > 0.
 /// \param k k(ε) > 0 (the theorem asks lim ε/k(ε) = 0, e.g. the paper's k = 200 √ε).
+/// \param reading which reading of the printed formulas (default: ctrlkit's derivation).
+/// \param stated the paper's stated eigenvalue and P, used by the readings named after them.
 /// \return the certificate; `Status::not_hurwitz` if some A_L^i is not Hurwitz.
-/// \throws ctrlkit::invalid_argument if eps or k is not positive and finite, or the design breaks
-///         a precondition (sizes of Φ^i, signs of the bounds, no outputs).
+/// \throws ctrlkit::invalid_argument if eps or k is not positive and finite, the design breaks
+///         a precondition (sizes of Φ^i, signs of the bounds, no outputs), a stated value the
+///         reading uses is not finite (or the eigenvalue not > 0), or corrected_paper_P is asked
+///         for a design with zero dynamics.
 template <class CompiledOnUse = void>
-[[nodiscard]] ConvergenceCertificate certify_convergence(const CertificateDesign& design, double eps,
-                                                         double k) {
+[[nodiscard]] ConvergenceCertificate certify_convergence(
+    const CertificateDesign& design, double eps, double k,
+    CertificateReading reading = CertificateReading::corrected, const StatedValues& stated = {}) {
   constexpr const char* func = "ctrlkit::certify_convergence";
   CTRLKIT_REQUIRE(std::isfinite(eps) && eps > 0.0, func, "eps: expected finite and > 0, got ", eps);
   CTRLKIT_REQUIRE(std::isfinite(k) && k > 0.0, func, "k: expected finite and > 0, got ", k);
   detail::check_certificate_design(design, func);
+  using R = CertificateReading;
+  const bool stated_eigenvalue =
+      reading == R::printed_paper_eigenvalue || reading == R::appendix_paper_eigenvalue;
+  const bool printed = stated_eigenvalue || reading == R::printed_corrected_eigenvalue ||
+                       reading == R::appendix_corrected_eigenvalue;
+  const bool appendix =
+      reading == R::appendix_paper_eigenvalue || reading == R::appendix_corrected_eigenvalue;
+  if (stated_eigenvalue)
+    CTRLKIT_REQUIRE(std::isfinite(stated.lambda_min) && stated.lambda_min > 0.0, func,
+                    "stated.lambda_min: expected finite and > 0, got ", stated.lambda_min);
+  if (reading == R::corrected_paper_P) {
+    CTRLKIT_REQUIRE(std::isfinite(stated.P), func, "stated.P: expected finite, got ", stated.P);
+    CTRLKIT_REQUIRE(!design.zero_dynamics, func,
+                    "reading corrected_paper_P: expected a design without zero dynamics (Theorem 2), got one "
+                    "with zero_dynamics set");
+  }
 
   ConvergenceCertificate c;
   c.eps = eps;
   c.k = k;
   c.theorem = design.zero_dynamics ? 1 : 2;
+  c.reading = reading;
   const std::size_t m = design.gains.size();
   const double inf = std::numeric_limits<double>::infinity();
   c.lambda_max_star = 0.0;
@@ -202,14 +294,16 @@ template <class CompiledOnUse = void>
     }
     const Eigen::VectorXd ev =
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(ly.X, Eigen::EigenvaluesOnly).eigenvalues();
-    c.lambda_min.push_back(ev(0));
+    const double lmin = stated_eigenvalue ? stated.lambda_min : ev(0);
+    c.lambda_min.push_back(lmin);
     c.lambda_max.push_back(ev(r - 1));
     c.lambda_max_star = std::max(c.lambda_max_star, ev(r - 1));  // (116)
-    c.lambda_min_star = std::min(c.lambda_min_star, ev(0));      // (117)
+    c.lambda_min_star = std::min(c.lambda_min_star, lmin);       // (117)
     c.E_L.push_back(std::move(ly.X));
   }
 
-  // (163): φ^i(ε) = diag(ε, ..., ε^{r_i}) Φ^i, and d_i of (158) read with denominator ½ ε² λ_min.
+  // (163): φ^i(ε) = diag(ε, ..., ε^{r_i}) Φ^i, and d_i of (158) with the reading's denominator:
+  // ½ ε² λ_min (corrected), (1/(2ε²)) λ_min ((158)/(168) printed), 1/(2 ε² λ_min) ((A93) printed).
   const double quarter_over_c = 1.0 / (4.0 * design.young_weight);  // 529/46 for c = 1/46
   double penalty_sum = 0.0;
   for (std::size_t i = 0; i < m; ++i) {
@@ -221,12 +315,17 @@ template <class CompiledOnUse = void>
       phi = Eigen::JacobiSVD<Eigen::MatrixXd>(F).singularValues()(0);
     }
     const double e_norm = c.lambda_max[i];  // ‖E‖₂ of a symmetric positive definite E
-    const double d = quarter_over_c * k * phi * phi * e_norm * e_norm / (0.5 * eps * eps * c.lambda_min[i]);
+    const double lmin = c.lambda_min[i];
+    const double denominator = appendix  ? 1.0 / (2.0 * eps * eps * lmin)
+                               : printed ? lmin / (2.0 * eps * eps)
+                                         : 0.5 * eps * eps * lmin;
+    const double d = quarter_over_c * k * phi * phi * e_norm * e_norm / denominator;
     c.phi_norm.push_back(phi);
     c.disturbance_penalty.push_back(d);
     penalty_sum += d;
   }
-  c.P = 1.0 / (eps * c.lambda_max_star) - penalty_sum;  // (158)/(168)/(A93)
+  c.P = reading == R::corrected_paper_P ? stated.P
+                                        : 1.0 / (eps * c.lambda_max_star) - penalty_sum;  // (158)/(168)/(A93)
 
   const double w2 = design.disturbance_bound * design.disturbance_bound;
   const double kmin = 0.5 * k * c.lambda_min_star, kmax = 0.5 * k * c.lambda_max_star;
@@ -245,9 +344,10 @@ template <class CompiledOnUse = void>
   } else {
     c.alpha_s = 0.5 * c.P;  // (A95); (169) prints "s(eps)"
     c.P_positive = c.P > 0.0;
-    c.S1 = double(m) * design.young_weight * w2;  // (A97): one Young term per output
-    c.S2 = kmin;                                  // (172)/(A98)
-    c.Q_max = kmax;                               // (175)
+    // (A97): one Young term per output; (171) prints (m + 1)/46, the count of Theorem 1.
+    c.S1 = double(printed ? m + 1 : m) * design.young_weight * w2;
+    c.S2 = kmin;     // (172)/(A98)
+    c.Q_max = kmax;  // (175)
   }
   c.S = 2.0 * c.alpha_s;  // (160)/(A96)
   c.Q_min = c.S2;         // (A117)
@@ -268,16 +368,18 @@ template <class CompiledOnUse = void>
 /// \param design as for certify_convergence.
 /// \param eps the ε values (each > 0).
 /// \param k_of_eps k(ε) > 0, e.g. `[](double e) { return 200 * std::sqrt(e); }`.
+/// \param reading, stated as for certify_convergence.
 /// \return one certificate per ε, in order.
 /// \throws ctrlkit::invalid_argument as certify_convergence, or if k_of_eps is empty.
 template <class CompiledOnUse = void>
 [[nodiscard]] std::vector<ConvergenceCertificate> sweep_convergence(
     const CertificateDesign& design, const std::vector<double>& eps,
-    const std::function<double(double)>& k_of_eps) {
+    const std::function<double(double)>& k_of_eps, CertificateReading reading = CertificateReading::corrected,
+    const StatedValues& stated = {}) {
   CTRLKIT_REQUIRE(static_cast<bool>(k_of_eps), "ctrlkit::sweep_convergence", "k_of_eps: expected a callable");
   std::vector<ConvergenceCertificate> out;
   out.reserve(eps.size());
-  for (const double e : eps) out.push_back(certify_convergence(design, e, k_of_eps(e)));
+  for (const double e : eps) out.push_back(certify_convergence(design, e, k_of_eps(e), reading, stated));
   return out;
 }
 
@@ -288,8 +390,8 @@ template <class CompiledOnUse = void>
 [[nodiscard]] std::string to_string(const ConvergenceCertificate& c) {
   std::ostringstream os;
   os.precision(6);
-  os << "Convergence certificate (Theorem " << c.theorem << ") at eps = " << c.eps << ", k = " << c.k
-     << ": status " << ctrlkit::to_string(c.status) << "\n";
+  os << "Convergence certificate (Theorem " << c.theorem << ", reading " << to_string(c.reading)
+     << ") at eps = " << c.eps << ", k = " << c.k << ": status " << ctrlkit::to_string(c.status) << "\n";
   for (std::size_t i = 0; i < c.E_L.size(); ++i) {
     os << "  output " << i + 1 << ": E_L = [";
     for (Eigen::Index r = 0; r < c.E_L[i].rows(); ++r) {
