@@ -5,17 +5,27 @@
 // The generic feedback-linearizing controller (A, b by automatic differentiation) is checked against the
 // paper's closed form (180) along the simulated trajectory.
 //
-// What the linear error dynamics predict: with e = x1 - y_d the loop obeys, while x stays finite,
-//   e'' + 16 e' + 256 e = 16 d + d' = 12.8 sin 2t + 1.6 cos 2t
-// (poles -8 +- 13.9j), a persistent error of amplitude 0.8 |16 + 2j| / |256 - 4 + 32j| = 0.0508.
-// What happens: x1' = atan(x2) + d can only follow y_d' = sin t if atan(x2) = sin t - d + e', and
-// max |sin t - 0.8 sin 2t| = 1.5710 > pi/2 (near t = 2.16 and 4.11 s): the exact linearization then
-// demands x2 -> inf and u = (1 + x2^2)(...) -> inf, a finite escape. CVODE stops near t = 4.01 s.
-// Up to there the error stays within the predicted 0.0508. This program reports both and checks
-// (non-zero exit otherwise): the generic controller equals (180) along the trajectory (relative
-// 1e-11), and either the run reaches tf with the predicted ultimate bound, or it fails and the escape
-// is explained by the atan bound.
+// Exact escape condition. With e = x1 - y_d and xi = atan(x2) - y_d' (the normal-form coordinates of
+// the controller, L_f h = atan(x2)), the closed loop is, exactly and for as long as x2 is finite,
+//   e' = xi + d,   xi' = -(a1/eps^2) e - (a2/eps) xi          (a1, a2) = (256, 16)
+// because d/dt atan(x2) = u / (1 + x2^2) = y_d'' - (a1/eps^2) e - (a2/eps) xi. This is linear, so e and
+// xi = e' - d exist for all t; x2 = tan(y_d' + xi) = tan(sin t + e' - d) exists exactly while
+//   |z(t)| < pi/2,   z(t) = sin t + xi(t) = sin t - d(t) + e'(t),
+// and x2 -> inf (a finite escape, u -> inf) at the first t where |z| = pi/2. The e' term matters:
+// sin t - d alone (what an exact tracking with e' = 0 would need) underestimates |z| near the peaks.
+// From x0 = (-1, 0): e(0) = 0, xi(0) = 0, so xi = -(a1/eps^2)/(s^2 + (a2/eps) s + a1/eps^2) d, linear in
+// the amplitude. The program evaluates z in closed form (matrix exponential plus phasor), so the
+// threshold amplitude (no escape on [0, tf]) follows by bisection of the convex max_t |z| in the
+// amplitude; --find-max-amplitude also bisects on simulated runs and reports both.
+// The steady error: e'' + 16 e' + 256 e = 16 d + d' = 12.8 sin 2t + 1.6 cos 2t (poles -8 +- 13.9j), amplitude
+// 0.8 |16 + 2j| / |256 - 4 + 32j| = 0.0508; the simulated e must follow the closed-form e (checked).
+// Checks (non-zero exit otherwise): the generic controller equals (180) along the trajectory (to 1e-13
+// of its rounding scale); the simulated error equals the closed-form one; and the run reaches tf
+// exactly when max |z| < pi/2 on [0, tf], and otherwise stops inside the predicted escape interval.
+// With d = 0.8 sin 2t (the paper) |z| reaches pi/2 at t = 4.013314 s: Figure 8 cannot be reproduced
+// past it. The largest amplitude without escape on [0, 10] s is 0.757207 (--find-max-amplitude).
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -23,6 +33,7 @@
 #include <fstream>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +49,8 @@ namespace {
 using namespace ctrlkit;
 using Reference = control::SinusoidReference<1>;
 using Controller = control::FeedbackLinearization<2, models::AtanSystem, Reference>;
+using cd = std::complex<double>;
+constexpr double half_pi = std::numbers::pi / 2;
 
 /// The paper's closed form (180).
 double u_paper(double t, const Vector<double, 2>& x) {
@@ -45,134 +58,371 @@ double u_paper(double t, const Vector<double, 2>& x) {
          (std::cos(t) - 256 * (x(0) - (-std::cos(t))) - 16 * (std::atan(x(1)) - std::sin(t)));
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Settings {
   double tf = 10, eps = 1, amplitude = 0.8, omega = 2, rtol = 1e-8, atol = 1e-10;
-  std::string out_dir = ".";
-  bool json = false, no_plot = false;
-  example::Cli cli(
-      "atan_tracking",
-      "The paper's system (177): feedback-linearizing tracking of -cos t under 0.8 sin 2t (Figure 8).");
-  cli.number("--tf", "final time [s]", tf);
-  cli.number("--eps", "eps (the paper: 1)", eps);
-  cli.number("--amplitude", "disturbance amplitude", amplitude);
-  cli.number("--omega", "disturbance frequency [rad/s]", omega);
-  cli.number("--rtol", "CVODE relative tolerance", rtol);
-  cli.number("--atol", "CVODE absolute tolerance", atol);
-  cli.text("--out", "DIR", "folder for CSV and PNG files", out_dir);
-  cli.flag("--json", "print the figures as one JSON object", json);
-  cli.flag("--no-plot", "do not render the PNG file", no_plot);
-  if (const auto code = cli.parse(argc, argv)) return *code;
-  if (tf <= 0 || eps <= 0 || rtol <= 0 || atol <= 0 || omega <= 0) {
-    std::cerr << "atan_tracking: expected positive --tf, --eps, --omega, --rtol and --atol\n";
-    return 2;
-  }
-  std::filesystem::create_directories(out_dir);
-  std::ostream& log = json ? std::cerr : std::cout;
+};
 
+/// The exact error dynamics s = (e, xi), s' = A s + b d(t), A = [[0, 1], [-a1, -a2]], b = (1, 0),
+/// d = amplitude sin(omega t), s(0) = 0 (x0 = (-1, 0) starts on y_d with atan(x2(0)) = y_d'(0)), in
+/// closed form: s = s_p + e^{At}(-s_p(0)), s_p = Im(S e^{j omega t}), S = (j omega I - A)^{-1} b.
+struct ErrorDynamics {
+  double a1, a2, amplitude, omega;
+  cd l1, l2, S_e, S_xi;
+  ErrorDynamics(const Settings& s)
+      : a1(256 / (s.eps * s.eps)), a2(16 / s.eps), amplitude(s.amplitude), omega(s.omega) {
+    const cd disc = std::sqrt(cd(a2 * a2 - 4 * a1));
+    l1 = 0.5 * (-a2 + disc);
+    l2 = 0.5 * (-a2 - disc);
+    // (j w I - A) S = b: j w S_e - S_xi = 1, a1 S_e + (j w + a2) S_xi = 0.
+    const cd jw(0, omega), det = jw * (jw + a2) + a1;
+    S_e = (jw + a2) / det;
+    S_xi = -a1 / det;
+  }
+  /// (e, xi) at t, per unit amplitude times amplitude.
+  [[nodiscard]] std::pair<double, double> at(double t) const {
+    const cd ph = std::exp(cd(0, omega * t));
+    const double pe = (S_e * ph).imag(), px = (S_xi * ph).imag();
+    const double pe0 = S_e.imag(), px0 = S_xi.imag();
+    // e^{At} = (e^{l1 t}(A - l2 I) - e^{l2 t}(A - l1 I)) / (l1 - l2), applied to -(pe0, px0).
+    const cd E1 = std::exp(l1 * t), E2 = std::exp(l2 * t), dl = l1 - l2;
+    const cd h_e = (E1 * (-l2 * -pe0 + -px0) - E2 * (-l1 * -pe0 + -px0)) / dl;
+    const cd h_x = (E1 * (-a1 * -pe0 + (-a2 - l2) * -px0) - E2 * (-a1 * -pe0 + (-a2 - l1) * -px0)) / dl;
+    return {amplitude * (pe + h_e.real()), amplitude * (px + h_x.real())};
+  }
+  /// z = atan(x2) = sin t + xi.
+  [[nodiscard]] double z(double t) const { return std::sin(t) + at(t).second; }
+};
+
+/// max |z| on [0, tf] (dense scan at 1e-4 s, then golden-section refinement around the largest sample)
+/// and the first time |z| reaches pi/2 (bisection to 1e-12 s), if any.
+struct EscapeCondition {
+  double z_max = 0, t_at_max = 0;
+  std::optional<double> t_escape;
+  double t_escape_end = 0;  // end of the first interval with |z| >= pi/2 (tf if it lasts)
+};
+EscapeCondition escape_condition(const ErrorDynamics& d, double tf) {
+  EscapeCondition c;
+  const int n = std::max(10, static_cast<int>(std::ceil(tf / 1e-4)));
+  double prev_t = 0;
+  for (int k = 0; k <= n; ++k) {
+    const double t = tf * k / n, z = std::abs(d.z(t));
+    if (!c.t_escape && z >= half_pi) {
+      double lo = prev_t, hi = t;
+      for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (std::abs(d.z(mid)) >= half_pi ? hi : lo) = mid;
+      }
+      c.t_escape = hi;
+      c.t_escape_end = tf;
+    }
+    if (c.t_escape && c.t_escape_end == tf && t > *c.t_escape && z < half_pi) {
+      double lo = prev_t, hi = t;
+      for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (std::abs(d.z(mid)) >= half_pi ? lo : hi) = mid;
+      }
+      c.t_escape_end = lo;
+    }
+    if (z > c.z_max) {
+      c.z_max = z;
+      c.t_at_max = t;
+    }
+    prev_t = t;
+  }
+  // Golden section on [t_max - h, t_max + h]: |z| is smooth and unimodal there.
+  double lo = std::max(0.0, c.t_at_max - tf / n), hi = std::min(tf, c.t_at_max + tf / n);
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  for (int it = 0; it < 80; ++it) {
+    const double m1 = hi - g * (hi - lo), m2 = lo + g * (hi - lo);
+    (std::abs(d.z(m1)) > std::abs(d.z(m2)) ? hi : lo) = (std::abs(d.z(m1)) > std::abs(d.z(m2)) ? m2 : m1);
+  }
+  const double tm = 0.5 * (lo + hi);
+  if (std::abs(d.z(tm)) > c.z_max) {
+    c.z_max = std::abs(d.z(tm));
+    c.t_at_max = tm;
+  }
+  return c;
+}
+
+/// CVODE's failure flags in words (cvode.h: -1 CV_TOO_MUCH_WORK, -2 CV_TOO_MUCH_ACC, -3 CV_ERR_FAILURE,
+/// -4 CV_CONV_FAILURE).
+std::string failure_words(int flag) {
+  switch (flag) {
+    case -1:
+      return "too many internal steps before the next output time";
+    case -2:
+      return "the tolerances could not be met in double precision";
+    case -3:
+      return "the local error test failed repeatedly with the step size at its minimum";
+    case -4:
+      return "the Newton iteration failed to converge with the step size at its minimum";
+    default:
+      return "CVODE flag " + std::to_string(flag);
+  }
+}
+
+struct RunResult {
+  bool ok = false, escaped = false, escape_explained = false, bound_ok = false, controller_ok = false;
+  double t_reached = 0, max_error = 0, ultimate = 0, max_u = 0, max_u_diff = 0, max_error_vs_exact = 0;
+  std::optional<double> error_at[4];  // max |e| over [0,1), [1,2), [2,5), [5,tf]; empty: not reached
+  double predicted = 0;
+  int cvode_flag = 0;
+  long steps = 0, rhs_evals = 0;
+  EscapeCondition condition;
+  std::string status;
+};
+
+/// One closed-loop run at s.amplitude, with every check; writes the CSV when csv is non-empty.
+RunResult run_once(const Settings& s, const std::string& csv) {
+  RunResult r;
   const models::AtanSystem model;
   // -cos t = sin(t - pi/2)
   const Reference yd(Vector<double, 1>(1.0), Vector<double, 1>(1.0), Vector<double, 1>(-std::numbers::pi / 2),
                      Vector<double, 1>(0.0));
   const Controller controller(model, Eigen::Matrix<int, 1, 1>(2),
-                              control::TrackingGains::uniform(1, Eigen::Vector2d(256, 16), eps), yd);
-  const auto disturbance = [&](double t) { return Vector<double, 1>(amplitude * std::sin(omega * t)); };
+                              control::TrackingGains::uniform(1, Eigen::Vector2d(256, 16), s.eps), yd);
+  const double amplitude = s.amplitude, omega = s.omega;
+  const auto disturbance = [amplitude, omega](double t) {
+    return Vector<double, 1>(amplitude * std::sin(omega * t));
+  };
   simulation::Options options;
-  options.rtol = rtol;
-  options.atol = atol;
-  const auto grid = simulation::time_grid(0.0, tf, 1001);
+  options.rtol = s.rtol;
+  options.atol = s.atol;
+  const auto grid = simulation::time_grid(0.0, s.tf, 1001);
   const auto tr = simulation::simulate_closed_loop(model, controller, disturbance,
                                                    Vector<double, 2>(-1.0, 0.0), grid, options);
-  bool ok = tr.ok();
-  if (!ok) log << tr.message << "\n";
+  r.escaped = !tr.ok();
+  r.cvode_flag = tr.cvode_flag;
+  r.t_reached = tr.t_reached;
+  r.status = std::string(to_string(tr.status));
+  r.steps = tr.stats.steps;
+  r.rhs_evals = tr.stats.rhs_evals;
 
-  // Predicted steady-state error amplitude: e'' + (a2/eps) e' + (a1/eps^2) e = (a2/eps) d + d'.
-  const double a1 = 256 / (eps * eps), a2 = 16 / eps;
-  const std::complex<double> jw(0.0, omega);
-  const double predicted = amplitude * std::abs((a2 + jw) / (a1 + a2 * jw + jw * jw));
+  const ErrorDynamics exact(s);
+  r.condition = escape_condition(exact, s.tf);
+  // Predicted steady-state error amplitude: |S_e| times the amplitude.
+  r.predicted = s.amplitude * std::abs(exact.S_e);
 
-  // The largest atan(x2) that exact tracking with e' = 0 would need.
-  double required = 0;
-  for (int k = 0; k <= 100000; ++k) {
-    const double t = tf * k / 100000.0;
-    required = std::max(required, std::abs(std::sin(t) - amplitude * std::sin(omega * t)));
+  std::ofstream f;
+  if (!csv.empty()) {
+    f.open(csv);
+    f << "t,y,y_d,e,x2,u,e_exact\n";
   }
-  double max_u_diff = 0, max_u = 0, ultimate = 0, max_error = 0;
-  double error_at[4] = {0, 0, 0, 0};  // max |e| over [0,1), [1,2), [2,5), [5,tf]
-  std::ofstream f(out_dir + "/atan_tracking.csv");
-  f << "t,y,y_d,e,x2,u\n";
   for (std::size_t k = 0; k < tr.t.size(); ++k) {
     const double t = tr.t[k];
     const Vector<double, 2>& x = tr.x[k];
     const double u_generic = controller(t, x)(0), u180 = u_paper(t, x);
-    max_u = std::max(max_u, std::abs(u180));
-    max_u_diff = std::max(max_u_diff, std::abs(u_generic - u180) / std::max(1.0, std::abs(u180)));
-    const double e = x(0) + std::cos(t);
-    max_error = std::max(max_error, std::abs(e));
+    r.max_u = std::max(r.max_u, std::abs(u180));
+    // The rounding scale of (180): (1 + x2^2) times the sum of the magnitudes inside its bracket (the
+    // bracket itself is d/dt atan(x2), which passes through 0 where atan(x2) peaks: relative to |u| the
+    // comparison would be ill-conditioned there).
+    const double scale = (1 + x(1) * x(1)) * (1 + std::abs(std::cos(t)) + 256 * std::abs(x(0) + std::cos(t)) +
+                                              16 * std::abs(std::atan(x(1))) + 16 * std::abs(std::sin(t)));
+    r.max_u_diff = std::max(r.max_u_diff, std::abs(u_generic - u180) / scale);
+    const double e = x(0) + std::cos(t), e_exact = exact.at(t).first;
+    r.max_error = std::max(r.max_error, std::abs(e));
+    r.max_error_vs_exact = std::max(r.max_error_vs_exact, std::abs(e - e_exact));
     const int bin = t < 1 ? 0 : t < 2 ? 1 : t < 5 ? 2 : 3;
-    error_at[bin] = std::max(error_at[bin], std::abs(e));
-    if (t >= tf / 2) ultimate = std::max(ultimate, std::abs(e));
-    f << t << "," << x(0) << "," << -std::cos(t) << "," << e << "," << x(1) << "," << tr.u[k](0) << "\n";
+    r.error_at[bin] = std::max(r.error_at[bin].value_or(0.0), std::abs(e));
+    if (t >= s.tf / 2) r.ultimate = std::max(r.ultimate, std::abs(e));
+    if (f.is_open())
+      f << t << "," << x(0) << "," << -std::cos(t) << "," << e << "," << x(1) << "," << tr.u[k](0) << ","
+        << e_exact << "\n";
   }
-  f.close();
-  log << "wrote " << out_dir << "/atan_tracking.csv\n";
-  // (180) and the generic controller are the same formula: agreement to rounding of |u| (1e-12 relative).
-  // max_u_diff is relative to max(1, |u|) sample by sample (|u| grows without bound near the escape).
-  // Same formula, other evaluation order: 3e-13 on a bounded run; near the escape (|x2| ~ 1e150) the
-  // products with 1 + x2^2 lose a few thousand ulps (1.7e-12 observed), hence 1e-11.
-  const bool controller_ok = max_u_diff <= 1e-11;
+  // (180) and the generic controller are the same formula, evaluated in another order: they agree to
+  // a few ulps of the rounding scale above, sample by sample, also near an escape where |x2| ~ 1e150
+  // and |u| ~ 1e303; 1e-13 leaves a wide margin.
+  r.controller_ok = r.max_u_diff <= 1e-13;
+  // The simulated error against the closed form: CVODE's global error at rtol 1e-8 on |e| <= 0.06 plus
+  // the atol 1e-10 accumulated over the run; 1e-6 leaves a wide margin (1e-9 observed away from escapes).
+  const bool exact_ok = r.max_error_vs_exact <= 1e-6;
   // The ultimate bound over the second half of the run is the steady-state amplitude (transient decays
   // as exp(-8 t): < 1e-17 after 5 s); 1 % covers the sampling of the peak on a 0.01 s grid.
-  const bool bound_ok = tf < 4 || std::abs(ultimate - predicted) <= 0.01 * predicted;
-  const bool escaped = !tr.ok();
-  // Before the escape the error obeys the linear ODE: |e| <= predicted amplitude plus the decaying
-  // transient from e(0) = 0 (which peaks below the steady amplitude here); 2 % margin for sampling.
-  const bool escape_explained = escaped && required > std::numbers::pi / 2 && max_error <= 1.02 * predicted;
-  ok = controller_ok && (escaped ? escape_explained : bound_ok);
+  r.bound_ok = s.tf < 4 || std::abs(r.ultimate - r.predicted) <= 0.01 * r.predicted;
+  // An escape is explained when the exact condition predicts one and CVODE stops inside the first
+  // interval where |z| >= pi/2 (x2 = tan z undefined): at its start for a transversal crossing (1e-7 s
+  // observed at amplitude 0.8), somewhere inside it when z only grazes pi/2 (just above the threshold
+  // the interval is ~3e-4 s wide and x2 ~ 1e8 before it). 1e-4 s of slack on either side.
+  r.escape_explained = r.escaped && r.condition.t_escape && r.t_reached >= *r.condition.t_escape - 1e-4 &&
+                       r.t_reached <= r.condition.t_escape_end + 1e-4;
+  const bool consistent = r.escaped ? r.escape_explained : (!r.condition.t_escape && r.bound_ok);
+  r.ok = r.controller_ok && exact_ok && consistent;
+  return r;
+}
+
+void print_run(const Settings& s, const RunResult& r) {
+  std::printf("amplitude %.9g: ", s.amplitude);
+  if (r.escaped)
+    std::printf("escape at t = %.6f s (predicted: |z| >= pi/2 on [%.6f, %.6f] s)", r.t_reached,
+                r.condition.t_escape.value_or(NAN), r.condition.t_escape_end);
+  else
+    std::printf("reached tf = %g s", s.tf);
+  std::printf(", max |atan(x2)| = max |z| = %.9f (pi/2 = %.9f) at t = %.4f s, %s\n", r.condition.z_max,
+              half_pi, r.condition.t_at_max, r.ok ? "consistent" : "INCONSISTENT");
+}
+
+example::Json interval_json(const RunResult& r) {
+  std::vector<example::Json> v;
+  for (const auto& b : r.error_at) v.push_back(b ? example::Json(*b) : example::Json());
+  return example::Json::array(v);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Settings s;
+  std::string out_dir = ".";
+  bool json = false, no_plot = false, find_max = false;
+  example::Cli cli(
+      "atan_tracking",
+      "The paper's system (177): feedback-linearizing tracking of -cos t under 0.8 sin 2t (Figure 8).");
+  cli.number("--tf", "final time [s]", s.tf);
+  cli.number("--eps", "eps (the paper: 1)", s.eps);
+  cli.number("--amplitude", "disturbance amplitude", s.amplitude);
+  cli.number("--omega", "disturbance frequency [rad/s]", s.omega);
+  cli.number("--rtol", "CVODE relative tolerance", s.rtol);
+  cli.number("--atol", "CVODE absolute tolerance", s.atol);
+  cli.text("--out", "DIR", "folder for CSV and PNG files", out_dir);
+  cli.flag("--find-max-amplitude",
+           "bisect the largest amplitude without escape on [0, tf] (simulated runs and the exact condition)",
+           find_max);
+  cli.flag("--json", "print the figures as one JSON object", json);
+  cli.flag("--no-plot", "do not render the PNG file", no_plot);
+  if (const auto code = cli.parse(argc, argv)) return *code;
+  if (s.tf <= 0 || s.eps <= 0 || s.rtol <= 0 || s.atol <= 0 || s.omega <= 0 || s.amplitude < 0) {
+    std::cerr
+        << "atan_tracking: expected positive --tf, --eps, --omega, --rtol, --atol and --amplitude >= 0\n";
+    return 2;
+  }
+  std::filesystem::create_directories(out_dir);
+  std::ostream& log = json ? std::cerr : std::cout;
+
+  if (find_max) {
+    // The exact threshold: max_t |z| is convex in the amplitude (z is affine in it), 1 at amplitude 0 for
+    // tf >= pi/2, so {no escape} is an interval [0, a*): bisection.
+    auto z_max = [&](double a) {
+      Settings t = s;
+      t.amplitude = a;
+      return escape_condition(ErrorDynamics(t), s.tf).z_max;
+    };
+    double lo = 0, hi = 1;
+    while (z_max(hi) < half_pi) hi *= 2;
+    while (hi - lo > 1e-12 * hi) {
+      const double mid = 0.5 * (lo + hi);
+      (z_max(mid) < half_pi ? lo : hi) = mid;
+    }
+    const double exact = lo;
+    // The simulated threshold: bisection on runs (escape or not), bracket width 1e-7 relative.
+    double slo = 0, shi = std::max(hi, 1.0);
+    int runs = 0;
+    Settings t = s;
+    while (shi - slo > 1e-7 * shi) {
+      t.amplitude = 0.5 * (slo + shi);
+      const RunResult r = run_once(t, "");
+      ++runs;
+      (r.escaped ? shi : slo) = t.amplitude;
+    }
+    Settings below = s, above = s;
+    below.amplitude = slo;
+    above.amplitude = shi;
+    const RunResult rb = run_once(below, ""), ra = run_once(above, "");
+    // The two thresholds agree when the bracket of runs contains the exact one, up to the bracket width.
+    const bool agree = slo <= exact * (1 + 1e-7) && exact <= shi * (1 + 1e-7);
+    const bool ok = !rb.escaped && rb.ok && ra.escaped && ra.ok && agree;
+    if (json) {
+      auto o = example::Json::object();
+      o.set("program", "atan_tracking").set("mode", "find_max_amplitude").set("tf", s.tf).set("eps", s.eps);
+      o.set("omega", s.omega).set("rtol", s.rtol).set("atol", s.atol);
+      o.set("max_amplitude_exact", exact)
+          .set("max_amplitude_simulated_low", slo)
+          .set("max_amplitude_simulated_high", shi);
+      o.set("bisection_runs", runs);
+      o.set("below_escaped", rb.escaped).set("below_z_max", rb.condition.z_max).set("below_ok", rb.ok);
+      o.set("above_escaped", ra.escaped).set("above_t_reached", ra.t_reached);
+      o.set("above_t_escape_predicted",
+            ra.condition.t_escape ? example::Json(*ra.condition.t_escape) : example::Json());
+      o.set("above_z_max", ra.condition.z_max).set("above_ok", ra.ok).set("ok", ok);
+      std::cout << o.str() << "\n";
+    } else {
+      std::printf(
+          "Largest disturbance amplitude without finite escape on [0, %g] s (omega = %g, eps = %g):\n", s.tf,
+          s.omega, s.eps);
+      std::printf("  exact condition max |sin t + xi(t)| < pi/2: a* = %.6f (%.12g)\n", exact, exact);
+      std::printf("  bisection on simulated runs (%d runs): a* in [%.9g, %.9g] -> %.6f\n", runs, slo, shi,
+                  slo);
+      std::printf("bracketing runs:\n  ");
+      print_run(below, rb);
+      std::printf("  ");
+      print_run(above, ra);
+      std::cout << (ok ? "check passed: the runs just below and above the threshold behave as predicted\n"
+                       : "CHECK FAILED\n");
+    }
+    return ok ? 0 : 1;
+  }
+
+  const RunResult r = run_once(s, out_dir + "/atan_tracking.csv");
+  log << "wrote " << out_dir << "/atan_tracking.csv\n";
+  bool ok = r.ok;
   if (!no_plot)
     ok &=
         example::render(std::filesystem::path(CTRLKIT_SOURCE_DIR) / "examples/control/atan_tracking.gp",
                         {{"datafile", out_dir + "/atan_tracking.csv"}}, out_dir + "/atan_tracking.png", log);
-
+  const std::string failure = r.escaped ? "the integration stopped at t = " + std::to_string(r.t_reached) +
+                                              " s: " + failure_words(r.cvode_flag)
+                                        : std::string();
   if (json) {
     auto o = example::Json::object();
-    o.set("program", "atan_tracking").set("tf", tf).set("eps", eps).set("amplitude", amplitude);
-    o.set("omega", omega)
-        .set("rtol", rtol)
-        .set("atol", atol)
-        .set("status", std::string(to_string(tr.status)));
-    o.set("max_error", max_error)
-        .set("max_error_by_interval", std::vector<double>(error_at, error_at + 4))
-        .set("ultimate_error_bound", ultimate)
-        .set("predicted_steady_amplitude", predicted);
-    o.set("controller_vs_180_max_rel_diff", max_u_diff).set("max_abs_u", max_u);
-    o.set("escaped", escaped).set("t_reached", tr.t_reached).set("required_max_atan_x2", required);
-    o.set("steps", tr.stats.steps).set("rhs_evaluations", tr.stats.rhs_evals).set("ok", ok);
+    o.set("program", "atan_tracking").set("tf", s.tf).set("eps", s.eps).set("amplitude", s.amplitude);
+    o.set("omega", s.omega).set("rtol", s.rtol).set("atol", s.atol).set("status", r.status);
+    o.set("failure", failure.empty() ? example::Json() : example::Json(failure));
+    o.set("max_error", r.max_error)
+        .set("max_error_by_interval", interval_json(r))
+        .set("ultimate_error_bound", r.escaped ? example::Json() : example::Json(r.ultimate))
+        .set("predicted_steady_amplitude", r.predicted)
+        .set("max_error_vs_exact", r.max_error_vs_exact);
+    o.set("controller_vs_180_max_scaled_diff", r.max_u_diff).set("max_abs_u", r.max_u);
+    o.set("escaped", r.escaped).set("t_reached", r.t_reached);
+    o.set("t_escape_predicted",
+          r.condition.t_escape ? example::Json(*r.condition.t_escape) : example::Json());
+    o.set("max_abs_atan_x2", r.condition.z_max).set("escape_explained", r.escape_explained);
+    o.set("steps", r.steps).set("rhs_evaluations", r.rhs_evals).set("ok", ok);
     std::cout << o.str() << "\n";
     return ok ? 0 : 1;
   }
-  std::printf("\nSystem (177): x1' = atan(x2) + %g sin %gt, x2' = u; y_d = -cos t, x0 = (-1, 0)\n", amplitude,
-              omega);
-  std::printf("FL controller alpha = (256, 16), eps = %g; CVODE BDF rtol %g, atol %g\n\n", eps, rtol, atol);
-  std::printf("max |y - y_d|:  [0,1) s %.4f   [1,2) s %.4f   [2,5) s %.4f   [5,%g] s %.4f\n", error_at[0],
-              error_at[1], error_at[2], tf, error_at[3]);
-  if (escaped) {
-    std::printf("FINITE ESCAPE: the integration stopped at t = %.4f s (%s)\n", tr.t_reached,
-                std::string(to_string(tr.status)).c_str());
-    std::printf(
-        "  exact tracking needs atan(x2) up to %.4f > pi/2 = %.4f: x2 -> inf, u -> inf (max |u| %.3g)\n",
-        required, std::numbers::pi / 2, max_u);
-    std::printf(
-        "  before that, max |y - y_d| = %.4f (predicted steady amplitude %.4f, %.1f %% of the "
-        "disturbance amplitude %g)\n",
-        max_error, predicted, 100 * max_error / amplitude, amplitude);
+  std::printf("\nSystem (177): x1' = atan(x2) + %g sin %gt, x2' = u; y_d = -cos t, x0 = (-1, 0)\n",
+              s.amplitude, s.omega);
+  std::printf("FL controller alpha = (256, 16), eps = %g; CVODE BDF rtol %g, atol %g\n\n", s.eps, s.rtol,
+              s.atol);
+  std::printf("max |y - y_d|:");
+  const char* names[4] = {"[0,1)", "[1,2)", "[2,5)", "[5,tf]"};
+  for (int b = 0; b < 4; ++b)
+    if (r.error_at[b]) std::printf("  %s s %.4f", names[b], *r.error_at[b]);
+  std::printf(
+      "\nexact condition: atan(x2) = z = sin t - d + e' must stay in (-pi/2, pi/2); max |z| on [0, %g] = "
+      "%.6f "
+      "at t = %.4f s\n",
+      s.tf, r.condition.z_max, r.condition.t_at_max);
+  if (r.escaped) {
+    std::printf("FINITE ESCAPE: %s\n", failure.c_str());
+    if (r.condition.t_escape)
+      std::printf(
+          "  predicted: |z| reaches pi/2 = %.6f at t = %.6f s, where x2 = tan z -> inf and u -> inf (max |u| "
+          "%.3g); the run stopped %.2g s from it\n",
+          half_pi, *r.condition.t_escape, r.max_u, std::abs(r.t_reached - *r.condition.t_escape));
+    else
+      std::printf("  NOT EXPLAINED: max |z| = %.6f < pi/2, the exact condition predicts no escape\n",
+                  r.condition.z_max);
+    std::printf("  before that, max |y - y_d| = %.4f (predicted steady amplitude %.4f)\n", r.max_error,
+                r.predicted);
   } else {
+    std::printf("no escape (max |z| < pi/2, as predicted: %s)\n", r.condition.t_escape ? "NO" : "yes");
     std::printf("ultimate error bound (t >= %g s): %.4f; predicted steady amplitude %.4f (%.1f %% of %g)\n",
-                tf / 2, ultimate, predicted, 100 * ultimate / amplitude, amplitude);
+                s.tf / 2, r.ultimate, r.predicted, 100 * r.ultimate / std::max(s.amplitude, 1e-300),
+                s.amplitude);
   }
-  std::printf("generic controller vs (180): max relative diff %.2e\n", max_u_diff);
-  std::printf("CVODE: %ld steps, %ld RHS evaluations\n", tr.stats.steps, tr.stats.rhs_evals);
+  std::printf("simulated error vs the closed-form linear error: max diff %.2e\n", r.max_error_vs_exact);
+  std::printf("generic controller vs (180): max diff %.2e of the rounding scale of (180)\n", r.max_u_diff);
+  std::printf("CVODE: %ld steps, %ld RHS evaluations\n", r.steps, r.rhs_evals);
   std::cout << (ok ? "check passed\n" : "CHECK FAILED\n");
   return ok ? 0 : 1;
 }
