@@ -6,7 +6,14 @@ ctrlkit_example_contract_test(biped_fl ARGS --repeats 1 --eps 0.1,0.001
                                   | --repeats 2.5 | --repeats 99999999999999999999 | --no-such-option)
 ctrlkit_add_example(quickstart SOURCES quickstart.cpp SIMULATION)
 ctrlkit_add_example(biped_pid SOURCES biped_pid.cpp SIMULATION ARGS --no-plot)
+# The paper's run (d = 0.8 sin 2t: an explained finite escape at t = 4.013 s), and the threshold
+# amplitude with its bracketing runs just below (reaches tf) and just above (escapes) it.
 ctrlkit_add_example(atan_tracking SOURCES atan_tracking.cpp SIMULATION ARGS --no-plot)
 ctrlkit_example_contract_test(biped_pid FILES biped_pid_pid.csv biped_pid_fl.csv biped_pid_fl_limited.csv
                               PNGS biped_pid.png
                               BAD --kp -1 | --theta0 0 | --eps nan | --tf inf | --rtol 0)
+if(TARGET atan_tracking)
+  add_test(NAME example.atan_tracking_threshold COMMAND atan_tracking --no-plot --find-max-amplitude
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(example.atan_tracking_threshold PROPERTIES LABELS example)
+endif()

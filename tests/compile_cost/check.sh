@@ -42,8 +42,10 @@ to_compile=("${programs[@]}")
 if [ -n "$examples_from" ]; then
   for row in "${examples[@]}"; do
     IFS='|' read -r name src _ <<<"$row"
-    cost="$examples_from/$(dirname "$src")/CMakeFiles/${name#example_}.dir/$(basename "$src").o.cost"
-    [ -f "$cost" ] || { echo "compile_cost: $cost missing: build $examples_from with CTRLKIT_EXAMPLE_COMPILE_COST=ON" >&2; exit 1; }
+    # The object of examples/<m>/<f>.cpp is examples/<m>/CMakeFiles/<target>.dir/<f>.cpp.o (a
+    # target may have several sources).
+    cost=$(compgen -G "$examples_from/$(dirname "$src")/CMakeFiles/*.dir/$(basename "$src").o.cost" | head -n 1 || true)
+    [ -n "$cost" ] && [ -f "$cost" ] || { echo "compile_cost: $cost missing: build $examples_from with CTRLKIT_EXAMPLE_COMPILE_COST=ON" >&2; exit 1; }
     tail -n 1 "$cost" >"$out/$name.time"
   done
 else
