@@ -19,6 +19,10 @@ enum class Status {
   no_convergence,       ///< An iteration stopped before meeting its tolerance.
   undefined_relative_degree,  ///< The (vector) relative degree is not defined at the point.
   integration_failure,  ///< The ODE integrator stopped before the final time.
+  not_stabilisable,     ///< A mode outside the stability region is not reached by the input.
+  not_detectable,       ///< A mode on the stability boundary is not seen by the cost or output.
+  no_stabilising_solution,  ///< A Riccati equation has no stabilising solution.
+  ill_conditioned,      ///< A result was computed, but fewer than half its digits can be trusted.
 };
 
 /// Human-readable name of a status, e.g. `"singular_decoupling"`.
@@ -32,6 +36,10 @@ enum class Status {
     case Status::no_convergence: return "no_convergence";
     case Status::undefined_relative_degree: return "undefined_relative_degree";
     case Status::integration_failure: return "integration_failure";
+    case Status::not_stabilisable: return "not_stabilisable";
+    case Status::not_detectable: return "not_detectable";
+    case Status::no_stabilising_solution: return "no_stabilising_solution";
+    case Status::ill_conditioned: return "ill_conditioned";
   }
   return "unknown";
 }
