@@ -104,6 +104,109 @@ TEST(RelativeDegree, OutputUntouchedByTheInputHasNoRelativeDegree) {
   EXPECT_NE(r.message.find("for every k < MaxOrder = 2"), std::string::npos) << r.message;
 }
 
+// Ball and beam (Hauser, Sastry, Kokotović, IEEE TAC 37(3), 1992): x = (r, r', θ, θ'), u = θ'',
+// r'' = Bc (r θ'² - G sin θ), y = r. L_g h = L_g L_f h = 0 everywhere, L_g L_f² h = 2 Bc x1 x4: relative
+// degree 3 where x1 x4 != 0 and undefined on x1 x4 = 0 (at x1 = x4 = 0 the gradient vanishes too).
+struct BallAndBeam {
+  static constexpr int state_dim = 4, input_dim = 1, output_dim = 1;
+  double Bc = 0.7143, G = 9.81;
+  template <class S>
+  Vector<S, 4> drift(const Vector<S, 4>& x) const {
+    using std::sin;
+    return Vector<S, 4>(x(1), Bc * (x(0) * x(3) * x(3) - G * sin(x(2))), x(3), S(0));
+  }
+  template <class S>
+  ctrlkit::Matrix<S, 4, 1> input_matrix(const Vector<S, 4>& /*x*/) const {
+    return ctrlkit::Matrix<S, 4, 1>(S(0), S(0), S(0), S(1));
+  }
+  template <class S>
+  Vector<S, 1> output(const Vector<S, 4>& x) const {
+    Vector<S, 1> y;
+    y(0) = x(0);
+    return y;
+  }
+};
+
+TEST(RelativeDegree, BallAndBeamHasDegreeThreeAwayFromTheDegenerateSet) {
+  const auto r = control::relative_degree(BallAndBeam{}, Vector<double, 4>(0.5, -0.2, 0.1, 0.3));
+  EXPECT_EQ(r.status, Status::success) << r.message;
+  EXPECT_EQ(r.degrees(0), 3);
+  // The decoupling entry is L_g L_f² h = 2 Bc x1 x4, exactly.
+  const auto D = ad::decoupling<3>(BallAndBeam{}, Vector<double, 4>(0.5, -0.2, 0.1, 0.3));
+  EXPECT_NEAR(D.A(0, 0), 2 * 0.7143 * 0.5 * 0.3, tol::exact);
+}
+
+TEST(RelativeDegree, BallAndBeamIsUndefinedWhereTheGainAndItsGradientVanish) {
+  // At x1 = x4 = 0 (the origin among them) 2 Bc x1 x4 has a zero value and gradient; its Hessian is not
+  // zero. The first lattice direction that moves both x1 and x4 is v = (3/4, 0, 0, 1/4), where the
+  // Taylor coefficient of order 2 is 2 Bc 3/16 = 0.26786.
+  for (const Vector<double, 4>& x : {Vector<double, 4>(0, 0, 0, 0), Vector<double, 4>(0, 0.4, -0.3, 0)}) {
+    const auto r = control::relative_degree(BallAndBeam{}, x);
+    EXPECT_EQ(r.status, Status::undefined_relative_degree) << x.transpose();
+    EXPECT_EQ(r.degrees(0), -1);
+    EXPECT_EQ(r.order, 2);
+    EXPECT_EQ(r.zero_order, 2);
+    EXPECT_NEAR(r.gradient_norm, 0.0, tol::exact);
+    EXPECT_NE(
+        r.message.find(
+            "L_g L_f^2 h vanishes at x with its gradient but a Taylor coefficient of order 2 is 0.26786"),
+        std::string::npos)
+        << r.message;
+  }
+  // Where only x1 = 0 the gradient (2 Bc x4 e1) already shows it.
+  const auto g = control::relative_degree(BallAndBeam{}, Vector<double, 4>(0, 0, 0, 0.5));
+  EXPECT_EQ(g.status, Status::undefined_relative_degree);
+  EXPECT_EQ(g.zero_order, 1);
+  EXPECT_NEAR(g.gradient_norm, 2 * 0.7143 * 0.5, tol::exact);
+}
+
+// x' = (1, x1^Q u), y = x2: L_g h = x1^Q, a zero of order Q at x1 = 0 (relative degree 1 elsewhere).
+template <int Q>
+struct PowerGain {
+  static constexpr int state_dim = 2, input_dim = 1, output_dim = 1;
+  template <class S>
+  Vector<S, 2> drift(const Vector<S, 2>& /*x*/) const {
+    return Vector<S, 2>(S(1), S(0));
+  }
+  template <class S>
+  ctrlkit::Matrix<S, 2, 1> input_matrix(const Vector<S, 2>& x) const {
+    S p = x(0);
+    for (int q = 1; q < Q; ++q) p = p * x(0);
+    return ctrlkit::Matrix<S, 2, 1>(S(0), p);
+  }
+  template <class S>
+  Vector<S, 1> output(const Vector<S, 2>& x) const {
+    Vector<S, 1> y;
+    y(0) = x(1);
+    return y;
+  }
+};
+
+TEST(RelativeDegree, ZeroOfOrderThreeIsFoundByTheTaylorTest) {
+  // Along v = e1 the Taylor coefficients of x1^3 at 0 are (0, 0, 0, 1).
+  const auto r = control::relative_degree(PowerGain<3>{}, Vector<double, 2>(0.0, 0.7));
+  EXPECT_EQ(r.status, Status::undefined_relative_degree) << r.message;
+  EXPECT_EQ(r.order, 0);
+  EXPECT_EQ(r.zero_order, 3);
+  EXPECT_NE(r.message.find("a Taylor coefficient of order 3 is 1,"), std::string::npos) << r.message;
+  const auto away = control::relative_degree(PowerGain<3>{}, Vector<double, 2>(0.5, 0.7));
+  EXPECT_EQ(away.status, Status::success) << away.message;
+  EXPECT_EQ(away.degrees(0), 1);
+}
+
+TEST(RelativeDegree, ZeroOfOrderSixIsFoundByTheProbe) {
+  // Beyond the Taylor order D = 4; at the probe x + 0.1 e1, x1^6 = 1e-6 > tol. With ProbeOrder = 6 the
+  // Taylor test finds it instead.
+  const auto r = control::relative_degree(PowerGain<6>{}, Vector<double, 2>(0.0, 0.7));
+  EXPECT_EQ(r.status, Status::undefined_relative_degree) << r.message;
+  EXPECT_EQ(r.zero_order, 0);
+  EXPECT_NE(r.message.find("vanishes at x to order 4 but is"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("nearby point"), std::string::npos) << r.message;
+  const auto t = control::relative_degree<0, 6>(PowerGain<6>{}, Vector<double, 2>(0.0, 0.7));
+  EXPECT_EQ(t.status, Status::undefined_relative_degree) << t.message;
+  EXPECT_EQ(t.zero_order, 6);
+}
+
 TEST(RelativeDegree, RejectsANonPositiveTolerance) {
   const ctrlkit::models::AtanSystem sys;
   try {
