@@ -6,6 +6,7 @@
 
 #include <ctrlkit/core.hpp>
 #include <ctrlkit/analysis/lyapunov.hpp>
+#include <ctrlkit/analysis/riccati.hpp>
 #include <ctrlkit/analysis/stability.hpp>
 #include <ctrlkit/analysis/transient_metrics.hpp>
 #include <ctrlkit/analysis/convergence_certificate.hpp>
