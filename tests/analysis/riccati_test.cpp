@@ -115,7 +115,7 @@ TEST(SolveRiccati, MatchesTheScipyReferenceValues) {
     ASSERT_EQ(res.status, Status::success) << c->name << ": " << res.message;
     // Both solutions are backward stable (relative residuals 1e-16..1e-14 each); the forward
     // difference is at most about (condition of the equation) x that. These problems have condition
-    // estimates below 150 (printed on failure) and differ by at most 3.2e-14 relative to max|X|
+    // estimates below 250 (printed on failure) and differ by at most 3.2e-14 relative to max|X|
     // (dare_random_3x1); 1e-11 relative to max(1, max|X|) leaves room for other compilers and BLAS-free
     // rounding orders.
     EXPECT_TRUE(near_rel(res.X, X, 1e-11)) << c->name << ", condition " << res.condition;
@@ -292,6 +292,32 @@ TEST(SolveCare, ReportsAnIndefiniteWeightWithoutStabilisingSolution) {
   EXPECT_EQ(res.status, Status::no_stabilising_solution) << res.message;
   EXPECT_NE(res.message.find("eigenvalue on the imaginary axis"), std::string::npos) << res.message;
   EXPECT_EQ(res.X.size(), 0);
+}
+
+TEST(SolveCare, SuccessKeepsItsAccuracyPromiseAsAModeBecomesUncontrollable) {
+  // x' = x + eps u, Q = R = 1: x = (1 + sqrt(1 + eps²)) / eps², about 2/eps², exact for every eps > 0,
+  // but the stable subspace tends to [0; 1] (not a graph) as eps -> 0 and X loses digits (the Schur
+  // vector's top entry ~1/x carries an absolute error ~u). Every X returned must be as accurate as
+  // `condition` says (relative error <= 100 u condition), a success must keep half the digits, and a
+  // failure must say why.
+  constexpr double u = 1.1102230246251565e-16;
+  for (const double eps : {1e-1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-7, 1e-8, 1e-9}) {
+    const double x = (1 + std::sqrt(1 + eps * eps)) / (eps * eps);
+    const auto res = solve_care(riccati_1x1(1.0), riccati_1x1(eps), riccati_1x1(1.0), riccati_1x1(1.0));
+    if (res.status == Status::success || res.status == Status::ill_conditioned) {
+      EXPECT_NEAR(res.X(0, 0), x, std::max(1e-14, 100 * res.condition * u) * x) << "eps = " << eps;
+      EXPECT_GT(res.stability_margin, 0.0);
+    } else {
+      EXPECT_EQ(res.status, Status::not_stabilisable) << "eps = " << eps << ": " << res.message;
+      EXPECT_EQ(res.X.size(), 0);
+    }
+    if (res.status == Status::success)
+      EXPECT_LE(std::abs(res.X(0, 0) - x), std::sqrt(u) * x) << "eps = " << eps;
+    if (eps >= 1e-3) EXPECT_EQ(res.status, Status::success) << "eps = " << eps << ": " << res.message;
+    if (eps <= 1e-4 && eps >= 1e-6) EXPECT_EQ(res.status, Status::ill_conditioned) << "eps = " << eps;
+    if (eps <= 1e-8)
+      EXPECT_EQ(res.status, Status::not_stabilisable) << "eps = " << eps << ": " << res.message;
+  }
 }
 
 // ---- bad input ------------------------------------------------------------------------------------

@@ -27,9 +27,10 @@ namespace ctrlkit::analysis {
 ///
 /// Outcomes (`status`):
 /// - `Status::success`: `X` is the symmetric stabilising solution; the closed loop A - B K has every
-///   eigenvalue at least `stability_margin` inside the stability region, and `relative_residual` <= √u.
-/// - `Status::ill_conditioned`: as success, but `relative_residual` > √u (u = 2⁻⁵³): fewer than half
-///   the digits can be trusted. `X` is kept.
+///   eigenvalue at least `stability_margin` inside the stability region, `relative_residual` <= √u and
+///   `condition` <= 1/√u (u = 2⁻⁵³), so at least about half the digits of X hold.
+/// - `Status::ill_conditioned`: as success, but `relative_residual` or `condition` √u is above 1: fewer
+///   than half the digits can be trusted. `X` is kept.
 /// - `Status::not_stabilisable`: no stabilising solution, and (A, B) has a mode outside the open
 ///   stability region that the input does not reach (PBH test, see docs/analysis.md).
 /// - `Status::not_detectable`: no stabilising solution, and (Q - N R⁻¹ Nᵀ, A - B R⁻¹ Nᵀ) has an
@@ -48,9 +49,9 @@ struct RiccatiResult {
   /// residual divided by the sum of the Frobenius norms of the equation's terms: a backward-error
   /// measure, O(n u) for a well-conditioned problem.
   double relative_residual = 0.0;
-  /// 1-norm condition estimate of U₁₁, the top block of the orthonormal basis [U₁₁; U₂₁] of the stable
-  /// subspace (X = U₂₁ U₁₁⁻¹). At least √(1 + ‖X‖₂²) up to the estimate's factor; it grows without
-  /// bound as the problem approaches one without a stabilising solution.
+  /// Estimate of ‖U₁₁⁻¹‖₁, U₁₁ the top block of the orthonormal basis [U₁₁; U₂₁] of the stable subspace
+  /// (X = U₂₁ U₁₁⁻¹); ‖U₁₁⁻¹‖₂ = √(1 + ‖X‖₂²). The relative error of X is about u times it; it grows
+  /// without bound as a mode becomes uncontrollable.
   double condition = 0.0;
   /// -max Re λ(A - B K) (continuous) or 1 - max |λ(A - B K)| (discrete): how far the closed loop is
   /// inside the stability region. Positive whenever X is returned.
@@ -131,9 +132,9 @@ Eigen::MatrixXd real_embedding(const Eigen::MatrixXcd& M) {
   return E;
 }
 
-/// Smallest reciprocal 1-norm condition estimate of W(λ) = (A - λI)(A - λI)ᴴ + B Bᵀ (through its real
-/// embedding) over the eigenvalues λ of A that `pick` selects (PBH: W(λ) is singular iff λ is an
-/// uncontrollable mode of (A, B)); `which` receives the minimising λ. +inf when none is picked.
+/// Smallest estimate of σ_min(W(λ)), W(λ) = ((A - λI)(A - λI)ᴴ + B Bᵀ) / max(1, ‖A‖_F² + ‖B‖_F²)
+/// (through its real embedding), over the eigenvalues λ of A that `pick` selects (PBH: W(λ) is singular iff λ
+/// is an uncontrollable mode of (A, B)); `which` receives the minimising λ. +inf when none is picked.
 template <class Pick>
 double pbh_min_rcond(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::VectorXcd& eig,
                      Pick pick, std::complex<double>& which) {
@@ -152,8 +153,11 @@ double pbh_min_rcond(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const E
     Eigen::MatrixXd W = E * E.transpose();
     W.topLeftCorner(n, n) += BBt;
     W.bottomRightCorner(n, n) += BBt;
-    const double rc = Eigen::PartialPivLU<Eigen::MatrixXd>(W / scale).rcond();
-    if (rc < best) best = rc, which = eig(i);
+    W /= scale;
+    // rcond is scale-invariant; rcond ‖W‖₁ estimates 1/‖W⁻¹‖₁, i.e. σ_min(W) within a factor 2n.
+    const double smin =
+        Eigen::PartialPivLU<Eigen::MatrixXd>(W).rcond() * W.cwiseAbs().colwise().sum().maxCoeff();
+    if (smin < best) best = smin, which = eig(i);
   }
   return best;
 }
@@ -183,8 +187,8 @@ void diagnose_riccati_failure(RiccatiKind kind, const Eigen::MatrixXd& A, const 
   const auto on_boundary = [&](C l) {
     return cont ? std::abs(l.real()) <= delta : std::abs(std::abs(l) - 1.0) <= delta;
   };
-  // W(λ) is squared: an rcond below 1e-12 is a smallest singular value of [A - λI, B] below 1e-6
-  // relative to ‖[A, B]‖; an exactly uncontrollable mode gives an rcond near u.
+  // W(λ) is squared: σ_min(W) below 1e-12 is a smallest singular value of [A - λI, B] below 1e-6
+  // relative to ‖[A, B]‖_F; an exactly uncontrollable mode gives about u.
   constexpr double pbh_tol = 1e-12;
   out.condition = std::numeric_limits<double>::infinity();
   Eigen::VectorXcd eig;
@@ -328,15 +332,19 @@ analysis::LqrResult solve_riccati_impl(RiccatiKind kind, const char* func,
 
   // X = U₂₁ U₁₁⁻¹, i.e. U₁₁ᵀ Xᵀ = U₂₁ᵀ, solved through the real embedding. The stable subspace is
   // real, so X is real up to rounding: its real part is kept.
-  const Eigen::PartialPivLU<MatrixXd> lu11(real_embedding(U.topLeftCorner(n, n).transpose()));
-  const double rc = lu11.rcond();
-  if (!(rc > 10.0 * double(n) * u)) {
-    diagnose_riccati_failure(
-        kind, Ad, Bd, At, Qt,
-        concat("the stable invariant subspace is not the graph of a matrix (rcond(U11) = ", rc, ")"), out);
+  const MatrixXd E11 = real_embedding(U.topLeftCorner(n, n).transpose());
+  const Eigen::PartialPivLU<MatrixXd> lu11(E11);
+  // ‖U₁₁⁻¹‖₁ = 1 / (rcond ‖U₁₁‖₁); ‖U₁₁⁻¹‖₂ = √(1 + ‖X‖₂²) for the orthonormal basis of the graph [I; X].
+  const double inv_norm = 1.0 / (lu11.rcond() * E11.cwiseAbs().colwise().sum().maxCoeff());
+  if (!(inv_norm * u < 0.1)) {
+    diagnose_riccati_failure(kind, Ad, Bd, At, Qt,
+                             concat("the stable invariant subspace is not the graph of a matrix to working "
+                                    "precision (|U11^-1| = ",
+                                    inv_norm, ")"),
+                             out);
     return out;
   }
-  out.condition = 1.0 / rc;
+  out.condition = inv_norm;
   const Eigen::MatrixXcd U21t = U.bottomLeftCorner(n, n).transpose();
   MatrixXd rhs(2 * n, n);
   rhs << U21t.real(), U21t.imag();
@@ -384,10 +392,11 @@ analysis::LqrResult solve_riccati_impl(RiccatiKind kind, const char* func,
                              out);
     return out;
   }
-  if (!(out.relative_residual <= sqrt_u)) {
+  if (!(out.relative_residual <= sqrt_u) || !(out.condition * sqrt_u <= 1.0)) {
     out.status = Status::ill_conditioned;
-    out.message = concat("relative residual ", out.relative_residual, " above sqrt(u) = ", sqrt_u,
-                         " (condition estimate ", out.condition, ")");
+    out.message =
+        concat("relative residual ", out.relative_residual, " or condition estimate ", out.condition,
+               " times sqrt(u) = ", sqrt_u, " is above 1: fewer than half the digits of X are reliable");
   }
   out.X = std::move(X);
   out.K = std::move(K);
