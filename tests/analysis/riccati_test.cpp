@@ -311,12 +311,18 @@ TEST(SolveCare, SuccessKeepsItsAccuracyPromiseAsAModeBecomesUncontrollable) {
       EXPECT_EQ(res.status, Status::not_stabilisable) << "eps = " << eps << ": " << res.message;
       EXPECT_EQ(res.X.size(), 0);
     }
-    if (res.status == Status::success)
+    if (res.status == Status::success) {
       EXPECT_LE(std::abs(res.X(0, 0) - x), std::sqrt(u) * x) << "eps = " << eps;
-    if (eps >= 1e-3) EXPECT_EQ(res.status, Status::success) << "eps = " << eps << ": " << res.message;
-    if (eps <= 1e-4 && eps >= 1e-6) EXPECT_EQ(res.status, Status::ill_conditioned) << "eps = " << eps;
-    if (eps <= 1e-8)
+    }
+    if (eps >= 1e-3) {
+      EXPECT_EQ(res.status, Status::success) << "eps = " << eps << ": " << res.message;
+    }
+    if (eps <= 1e-4 && eps >= 1e-6) {
+      EXPECT_EQ(res.status, Status::ill_conditioned) << "eps = " << eps;
+    }
+    if (eps <= 1e-8) {
       EXPECT_EQ(res.status, Status::not_stabilisable) << "eps = " << eps << ": " << res.message;
+    }
   }
 }
 
