@@ -10,5 +10,6 @@
 #include <ctrlkit/core.hpp>
 #include <ctrlkit/identification.hpp>
 #include <ctrlkit/io.hpp>
+#include <ctrlkit/lti.hpp>
 #include <ctrlkit/models.hpp>
 #include <ctrlkit/optimization.hpp>
