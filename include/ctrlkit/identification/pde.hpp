@@ -1,0 +1,8 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// Umbrella of PDE-FIND (sparse identification of partial differential equations from field data).
+
+#include <ctrlkit/core.hpp>
+#include <ctrlkit/identification/pde/field.hpp>

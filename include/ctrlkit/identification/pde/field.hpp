@@ -1,0 +1,135 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// `FieldData`: samples u(x, t) of one or several (real or complex) fields on a uniform 1-D grid.
+
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <ctrlkit/core/assert.hpp>
+
+namespace ctrlkit::identification::pde {
+
+/// A uniform grid start + i step, i = 0..size-1.
+struct UniformGrid {
+  double start = 0.0;     ///< first node
+  double step = 1.0;      ///< spacing (> 0)
+  Eigen::Index size = 0;  ///< number of nodes
+  /// The i-th node.
+  [[nodiscard]] double operator[](Eigen::Index i) const noexcept { return start + double(i) * step; }
+};
+
+/// Checks that `s` is a uniform grid and returns it: at least 2 finite nodes, strictly increasing,
+/// every node within `rtol` * step of start + i step, with step = (s_last - s_0) / (size - 1).
+/// \throws ctrlkit::invalid_argument naming `func` and `what` (e.g. "x") otherwise.
+template <class CompiledOnUse = void>
+[[nodiscard]] UniformGrid make_uniform_grid(const Eigen::Ref<const Eigen::VectorXd>& s, const char* func,
+                                            const char* what, double rtol = 1e-6) {
+  const Eigen::Index n = s.size();
+  CTRLKIT_REQUIRE(n >= 2, func, what, ": a grid needs at least 2 nodes, got ", n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    CTRLKIT_REQUIRE(std::isfinite(s(i)), func, what, ": non-finite node at index ", i);
+  const double h = (s(n - 1) - s(0)) / double(n - 1);
+  CTRLKIT_REQUIRE(h > 0.0, func, what, ": the grid must be increasing, got first ", s(0), " and last ",
+                  s(n - 1));
+  for (Eigen::Index i = 0; i < n; ++i)
+    CTRLKIT_REQUIRE(std::abs(s(i) - (s(0) + double(i) * h)) <= rtol * h, func, what,
+                    ": the grid is not uniform: node ", i, " is ", s(i), ", expected ", s(0) + double(i) * h,
+                    " (step ", h, ", tolerance ", rtol, " steps)");
+  return UniformGrid{s(0), h, n};
+}
+
+/// Samples of C fields u_c(x_i, t_j) on a uniform grid in x (rows) and t (columns). A real field is one
+/// nx x nt matrix; a complex field is stored as its real and imaginary parts, each nx x nt.
+///
+/// Complex fields are kept as stacked real and imaginary parts rather than in complex arithmetic:
+/// differentiation is real-linear, so each part is differentiated on its own (real FFTs, real
+/// stencils, exactly); the regression u_t = Theta c with complex Theta and c is solved exactly as
+/// the real system [Re Theta, -Im Theta; Im Theta, Re Theta] [Re c; Im c] = [Re u_t; Im u_t], which
+/// reuses SINDy's real Gram accumulation and optimizers unchanged (see `build_linear_system`).
+class FieldData {
+ public:
+  /// Real fields: `components[c]` is nx x nt, row i at x(i), column j at t(j). `names` (default u, v,
+  /// w, ...) name the components in the identified equations.
+  /// \throws ctrlkit::invalid_argument on a non-uniform x or t, a component whose shape is not
+  /// x.size() x t.size() (ragged data), a non-finite value, or a names list of the wrong length.
+  FieldData(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& t,
+            std::vector<Eigen::MatrixXd> components, std::vector<std::string> names = {},
+            double grid_rtol = 1e-6)
+      : FieldData(x, t, std::move(components), {}, std::move(names), grid_rtol, false) {}
+
+  /// Complex fields u_c = re[c] + i im[c] (each nx x nt). \throws as the real constructor, and if
+  /// re and im differ in count or shape.
+  [[nodiscard]] static FieldData complex(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                         const Eigen::Ref<const Eigen::VectorXd>& t,
+                                         std::vector<Eigen::MatrixXd> re, std::vector<Eigen::MatrixXd> im,
+                                         std::vector<std::string> names = {}, double grid_rtol = 1e-6) {
+    return FieldData(x, t, std::move(re), std::move(im), std::move(names), grid_rtol, true);
+  }
+
+  /// True if the fields are complex.
+  [[nodiscard]] bool is_complex() const noexcept { return complex_; }
+  /// Number of fields C.
+  [[nodiscard]] int components() const noexcept { return int(re_.size()); }
+  /// Real part (the field itself if real) of field c, nx x nt.
+  [[nodiscard]] const Eigen::MatrixXd& real(int c) const { return re_.at(std::size_t(c)); }
+  /// Imaginary part of field c (complex fields only).
+  [[nodiscard]] const Eigen::MatrixXd& imag(int c) const {
+    CTRLKIT_REQUIRE(complex_, "ctrlkit::pde::FieldData::imag", "the fields are real");
+    return im_.at(std::size_t(c));
+  }
+  /// Name of field c.
+  [[nodiscard]] const std::string& name(int c) const { return names_.at(std::size_t(c)); }
+  /// The x grid (rows).
+  [[nodiscard]] const UniformGrid& x() const noexcept { return x_; }
+  /// The t grid (columns).
+  [[nodiscard]] const UniformGrid& t() const noexcept { return t_; }
+
+ private:
+  FieldData(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& t,
+            std::vector<Eigen::MatrixXd> re, std::vector<Eigen::MatrixXd> im, std::vector<std::string> names,
+            double grid_rtol, bool is_complex)
+      : x_(make_uniform_grid(x, "ctrlkit::pde::FieldData", "x", grid_rtol)),
+        t_(make_uniform_grid(t, "ctrlkit::pde::FieldData", "t", grid_rtol)),
+        re_(std::move(re)),
+        im_(std::move(im)),
+        names_(std::move(names)),
+        complex_(is_complex) {
+    constexpr const char* fn = "ctrlkit::pde::FieldData";
+    CTRLKIT_REQUIRE(!re_.empty(), fn, "need at least one field");
+    if (complex_)
+      CTRLKIT_REQUIRE(im_.size() == re_.size(), fn, "expected ", re_.size(), " imaginary parts, got ",
+                      im_.size());
+    if (names_.empty()) {
+      static constexpr const char* defaults[] = {"u", "v", "w"};
+      for (std::size_t c = 0; c < re_.size(); ++c)
+        names_.push_back(c < 3 ? defaults[c] : "u" + std::to_string(c));
+    }
+    CTRLKIT_REQUIRE(names_.size() == re_.size(), fn, "expected ", re_.size(), " names, got ", names_.size());
+    for (std::size_t c = 0; c < re_.size(); ++c)
+      for (int part = 0; part < (complex_ ? 2 : 1); ++part) {
+        const Eigen::MatrixXd& f = part == 0 ? re_[c] : im_[c];
+        const char* which = complex_ ? (part == 0 ? " (real part)" : " (imaginary part)") : "";
+        CTRLKIT_REQUIRE(f.rows() == x_.size && f.cols() == t_.size, fn, "field ", names_[c], which,
+                        ": expected ", x_.size, "x", t_.size, " (x points x t points), got ", f.rows(), "x",
+                        f.cols());
+        if (f.allFinite()) continue;
+        for (Eigen::Index j = 0; j < f.cols(); ++j)
+          for (Eigen::Index i = 0; i < f.rows(); ++i)
+            CTRLKIT_REQUIRE(std::isfinite(f(i, j)), fn, "field ", names_[c], which,
+                            ": non-finite value at x index ", i, ", t index ", j);
+      }
+  }
+
+  UniformGrid x_, t_;
+  std::vector<Eigen::MatrixXd> re_, im_;
+  std::vector<std::string> names_;
+  bool complex_ = false;
+};
+
+}  // namespace ctrlkit::identification::pde
