@@ -5,4 +5,5 @@
 /// Umbrella of PDE-FIND (sparse identification of partial differential equations from field data).
 
 #include <ctrlkit/core.hpp>
+#include <ctrlkit/identification/pde/derivative.hpp>
 #include <ctrlkit/identification/pde/field.hpp>
