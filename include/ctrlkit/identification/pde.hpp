@@ -7,3 +7,5 @@
 #include <ctrlkit/core.hpp>
 #include <ctrlkit/identification/pde/derivative.hpp>
 #include <ctrlkit/identification/pde/field.hpp>
+#include <ctrlkit/identification/pde/library.hpp>
+#include <ctrlkit/identification/pde/linear_system.hpp>

@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// `LibrarySpec` and `library_terms`: the candidate terms of a PDE, products of polynomial terms in the
+/// fields (and |u|^2, and known functions of x) with one spatial derivative, with readable names.
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/identification/pde/field.hpp>
+
+namespace ctrlkit::identification::pde {
+
+/// A known real function of x that may multiply the terms, e.g. a potential V(x) = x^2 / 2.
+struct KnownFactor {
+  std::string name;        ///< its name in the equation, e.g. "V"
+  Eigen::VectorXd values;  ///< its value at each x node (nx)
+};
+
+/// Which terms the library holds: every product m d with
+/// - m a monomial in the factors of total degree <= `degree`: each field u (degree 1), |u|^2 for each
+///   complex field if `abs_squared` (degree 2), and each known factor (degree 1); m = 1 is degree 0;
+/// - d either 1 or one spatial derivative u_x, u_xx, ... of one field, of order 1..`derivative_order`.
+/// The term 1 (m = d = 1) is included only if `constant`. PDE-FIND's `build_Theta` with P = degree,
+/// D = derivative_order gives the same terms for a real field (its "u^2 u_xx" is ours).
+struct LibrarySpec {
+  int degree = 2;                  ///< highest total degree of the monomial m (>= 0)
+  int derivative_order = 3;        ///< highest spatial derivative (0..4)
+  bool abs_squared = true;         ///< complex fields: |u|^2 is a factor (so |u|^2 u is a term at degree 3)
+  bool constant = true;            ///< include the term 1
+  std::vector<KnownFactor> known;  ///< extra degree-1 factors, functions of x
+};
+
+/// One term m d of the library.
+struct LibraryTerm {
+  /// powers[f] of factor f; factors are the fields, then |u_c|^2 of each complex field (if
+  /// abs_squared), then the known factors.
+  std::vector<int> powers;
+  int derivative_field = -1;  ///< field differentiated in d, -1 if d = 1
+  int derivative_order = 0;   ///< order of d (0 if d = 1)
+  std::string name;           ///< e.g. "u u_x", "u^2 u_xx", "|u|^2 u", "V u", "1"
+};
+
+namespace detail {
+
+/// Spatial-derivative name u_x, u_xx, ...
+inline std::string derivative_name(const std::string& field, int order) {
+  return field + "_" + std::string(std::size_t(order), 'x');
+}
+
+/// Exponent suffix "" or "^k".
+inline std::string power_suffix(int k) { return k == 1 ? std::string() : "^" + std::to_string(k); }
+
+}  // namespace detail
+
+/// The terms of `spec` for the fields of `u`, ordered by the degree of m, then graded
+/// lexicographically in the factors (u^2, u v, v^2), then by the derivative (1, u_x, u_xx, ..., u,
+/// u u_x, ...).
+/// \throws ctrlkit::invalid_argument on a negative degree, a derivative order outside 0..4, a known
+/// factor without a name or not of nx values or not finite, or a library of no term.
+template <class CompiledOnUse = void>
+[[nodiscard]] std::vector<LibraryTerm> library_terms(const FieldData& u, const LibrarySpec& spec) {
+  constexpr const char* fn = "ctrlkit::pde::library_terms";
+  CTRLKIT_REQUIRE(spec.degree >= 0, fn, "degree must be >= 0, got ", spec.degree);
+  CTRLKIT_REQUIRE(spec.derivative_order >= 0 && spec.derivative_order <= 4, fn,
+                  "derivative_order must be in 0..4, got ", spec.derivative_order);
+  for (const KnownFactor& k : spec.known) {
+    CTRLKIT_REQUIRE(!k.name.empty(), fn, "a known factor has no name");
+    CTRLKIT_REQUIRE(k.values.size() == u.x().size, fn, "known factor ", k.name, ": expected ", u.x().size,
+                    " values (one per x node), got ", k.values.size());
+    CTRLKIT_REQUIRE(k.values.allFinite(), fn, "known factor ", k.name, ": non-finite value");
+  }
+  const int c = u.components();
+  const int na = u.is_complex() && spec.abs_squared ? c : 0;
+  const int nf = c + na + int(spec.known.size());
+  std::vector<int> fdeg(std::size_t(nf), 1);
+  std::vector<std::string> fname(static_cast<std::size_t>(nf));
+  for (int i = 0; i < c; ++i) fname[std::size_t(i)] = u.name(i);
+  for (int i = 0; i < na; ++i) {
+    fdeg[std::size_t(c + i)] = 2;
+    fname[std::size_t(c + i)] = "|" + u.name(i) + "|";
+  }
+  for (std::size_t i = 0; i < spec.known.size(); ++i) fname[std::size_t(c + na) + i] = spec.known[i].name;
+
+  // Every power vector of total degree <= spec.degree, depth-first, then stably sorted by degree
+  // (graded lexicographic: u^2, u v, v^2).
+  std::vector<std::vector<int>> monomials;
+  std::vector<int> p(std::size_t(nf), 0);
+  const auto recurse = [&](auto&& self, int f, int left) -> void {
+    if (f == nf) {
+      monomials.push_back(p);
+      return;
+    }
+    for (int k = left / fdeg[std::size_t(f)]; k >= 0; --k) {  // higher powers of earlier factors first
+      p[std::size_t(f)] = k;
+      self(self, f + 1, left - k * fdeg[std::size_t(f)]);
+    }
+    p[std::size_t(f)] = 0;
+  };
+  recurse(recurse, 0, spec.degree);
+  const auto degree_of = [&](const std::vector<int>& q) {
+    int d = 0;
+    for (int f = 0; f < nf; ++f) d += q[std::size_t(f)] * fdeg[std::size_t(f)];
+    return d;
+  };
+  std::stable_sort(monomials.begin(), monomials.end(),
+                   [&](const auto& a, const auto& b) { return degree_of(a) < degree_of(b); });
+
+  std::vector<LibraryTerm> terms;
+  for (const std::vector<int>& m : monomials) {
+    // Name order: known factors, |u|^2, fields (so "V u", "|u|^2 u", "u u_x").
+    std::string mname;
+    const auto append = [&](const std::string& s) { mname += (mname.empty() ? "" : " ") + s; };
+    for (int f = c + na; f < nf; ++f)
+      if (m[std::size_t(f)] > 0) append(fname[std::size_t(f)] + detail::power_suffix(m[std::size_t(f)]));
+    for (int f = c; f < c + na; ++f)
+      if (m[std::size_t(f)] > 0) append(fname[std::size_t(f)] + "^" + std::to_string(2 * m[std::size_t(f)]));
+    for (int f = 0; f < c; ++f)
+      if (m[std::size_t(f)] > 0) append(fname[std::size_t(f)] + detail::power_suffix(m[std::size_t(f)]));
+    for (int field = -1; field < c; ++field)
+      for (int order = field < 0 ? 0 : 1; order <= (field < 0 ? 0 : spec.derivative_order); ++order) {
+        if (field < 0 && mname.empty() && !spec.constant) continue;
+        LibraryTerm t{m, field, order, mname};
+        if (field >= 0) t.name += (mname.empty() ? "" : " ") + detail::derivative_name(u.name(field), order);
+        if (t.name.empty()) t.name = "1";
+        terms.push_back(std::move(t));
+      }
+  }
+  CTRLKIT_REQUIRE(!terms.empty(), fn, "the library has no term");
+  return terms;
+}
+
+}  // namespace ctrlkit::identification::pde
