@@ -9,3 +9,5 @@
 #include <ctrlkit/identification/pde/field.hpp>
 #include <ctrlkit/identification/pde/library.hpp>
 #include <ctrlkit/identification/pde/linear_system.hpp>
+#include <ctrlkit/identification/pde/model.hpp>
+#include <ctrlkit/identification/pde/train_stridge.hpp>

@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <Eigen/Core>
+
+#include <ctrlkit/identification/pde.hpp>
+#include <ctrlkit/identification/sindy/stlsq.hpp>
+
+#include "identification/pde/pde_test_support.hpp"
+
+namespace {
+
+namespace pde = ctrlkit::identification::pde;
+namespace sindy = ctrlkit::identification::sindy;
+
+constexpr double alpha_true = -0.5, beta_true = 0.05, gamma_true = -0.02;
+
+// u = sum_k a_k exp(-beta k^2 t) cos(k x + (alpha k - gamma k^3) t + phi_k) solves
+// u_t = alpha u_x + beta u_xx + gamma u_xxx exactly (each mode e^{ikx + lambda t} with
+// lambda = alpha (ik) + beta (ik)^2 + gamma (ik)^3). x: 64 points of [0, 2 pi) (periodic: spectral
+// derivatives exact to rounding for wavenumbers < 32); t: 61 points of [0, 0.6].
+pde::FieldData manufactured_linear_field() {
+  const Eigen::Index nx = 64, nt = 61;
+  const Eigen::VectorXd x =
+      Eigen::VectorXd::LinSpaced(nx, 0.0, 2.0 * std::numbers::pi * double(nx - 1) / double(nx));
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(nt, 0.0, 0.6);
+  const double a[3] = {1.0, 0.6, 0.3}, phi[3] = {0.0, 1.0, 2.0};
+  const int k[3] = {1, 2, 4};
+  Eigen::MatrixXd u = Eigen::MatrixXd::Zero(nx, nt);
+  for (Eigen::Index i = 0; i < nx; ++i)
+    for (Eigen::Index j = 0; j < nt; ++j)
+      for (int m = 0; m < 3; ++m) {
+        const double km = k[m];
+        u(i, j) += a[m] * std::exp(-beta_true * km * km * t(j)) *
+                   std::cos(km * x(i) + (alpha_true * km - gamma_true * km * km * km) * t(j) + phi[m]);
+      }
+  return pde::FieldData(x, t, {u});
+}
+
+// Spectral in x; u_t by the degree-6 polynomial over 13 points (error O(dt^6) ~ 1e-12 here).
+pde::SystemOptions exact_derivatives() {
+  pde::SystemOptions opt;
+  opt.space.method = pde::DerivativeMethod::spectral;
+  opt.time = pde::Differentiation{pde::DerivativeMethod::polynomial, false, 6, 6};
+  return opt;
+}
+
+void expect_linear_recovered(const pde::PdeModel& m, double tol) {
+  EXPECT_EQ(m.active_terms(), 3) << m.equation(0, 6);
+  EXPECT_NEAR(m.coefficient("u_x").real(), alpha_true, tol);
+  EXPECT_NEAR(m.coefficient("u_xx").real(), beta_true, tol);
+  EXPECT_NEAR(m.coefficient("u_xxx").real(), gamma_true, tol);
+}
+
+TEST(PdeFind, RecoversAManufacturedLinearPdeExactly) {
+  pde::LibrarySpec spec;  // degree 2, derivatives to 3: 12 terms
+  const pde::LinearSystem s =
+      pde::build_linear_system(manufactured_linear_field(), spec, exact_derivatives());
+  ASSERT_EQ(s.features(), 12);
+  sindy::Stlsq stlsq;
+  stlsq.threshold = 0.01;  // half the smallest true coefficient
+  stlsq.alpha = 0.0;
+  const pde::PdeModel a = pde::identify(s, stlsq);
+  std::printf("STLSQ:        %s\n", a.equation(0, 8).c_str());
+  // Derivative errors ~1e-10 (u_t) and ~1e-12 (spectral) in a well-conditioned 3-term fit.
+  expect_linear_recovered(a, 1e-8);
+  const pde::PdeModel b = pde::identify(s, pde::TrainStRidge{});
+  std::printf("TrainSTRidge: %s\n", b.equation(0, 8).c_str());
+  expect_linear_recovered(b, 1e-8);
+  EXPECT_EQ(a.equation(), "u_t = -0.500 u_x + 0.050 u_xx - 0.020 u_xxx");
+}
+
+TEST(PdeFind, RecoversTheManufacturedPdeFromARandomSubsample) {
+  pde::SystemOptions opt = exact_derivatives();
+  opt.samples = 500;  // of 64 x 49 interior points
+  opt.seed = 3;
+  const pde::LinearSystem s = pde::build_linear_system(manufactured_linear_field(), pde::LibrarySpec{}, opt);
+  ASSERT_EQ(s.points(), 500);
+  pde::TrainStRidge tr;
+  tr.tolerance_step = 0.1;  // normalised coefficients scale with sqrt(N): smaller for fewer points
+  expect_linear_recovered(pde::identify(s, tr), 1e-8);
+}
+
+TEST(PdeFind, RecoversAComplexManufacturedPde) {
+  // u = sum_k a_k exp(i (k x - k^2 t / 2)) solves the free Schrodinger equation u_t = 0.5 i u_xx
+  // (each mode: u_t = -0.5 i k^2 u, u_xx = -k^2 u).
+  const Eigen::Index nx = 64, nt = 41;
+  const Eigen::VectorXd x =
+      Eigen::VectorXd::LinSpaced(nx, 0.0, 2.0 * std::numbers::pi * double(nx - 1) / double(nx));
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(nt, 0.0, 0.4);
+  Eigen::MatrixXd re = Eigen::MatrixXd::Zero(nx, nt), im = re;
+  const double a[3] = {1.0, 0.5, 0.25};
+  const int k[3] = {1, -2, 3};
+  for (Eigen::Index i = 0; i < nx; ++i)
+    for (Eigen::Index j = 0; j < nt; ++j)
+      for (int m = 0; m < 3; ++m) {
+        const std::complex<double> z =
+            a[m] * std::exp(std::complex<double>(0.0, k[m] * x(i) - 0.5 * k[m] * k[m] * t(j)));
+        re(i, j) += z.real();
+        im(i, j) += z.imag();
+      }
+  pde::LibrarySpec spec;
+  spec.degree = 3;
+  spec.derivative_order = 2;
+  const pde::LinearSystem s =
+      pde::build_linear_system(pde::FieldData::complex(x, t, {re}, {im}), spec, exact_derivatives());
+  const pde::PdeModel m = pde::identify(s, pde::TrainStRidge{});
+  std::printf("complex: %s\n", m.equation(0, 8).c_str());
+  EXPECT_EQ(m.active_terms(), 1);
+  EXPECT_NEAR(std::abs(m.coefficient("u_xx") - std::complex<double>(0.0, 0.5)), 0.0, 1e-8);
+  EXPECT_EQ(m.equation(), "u_t = 0.500i u_xx");
+}
+
+TEST(PdeModel, WritesEquationsAsText) {
+  pde::PdeModel m;
+  m.terms = {{{}, -1, 0, "1"}, {{}, 0, 1, "u_x"}, {{}, 0, 2, "u u_x"}};
+  m.targets = {"u_t"};
+  m.coefficients = Eigen::MatrixXcd::Zero(3, 1);
+  EXPECT_EQ(m.equation(), "u_t = 0");
+  m.coefficients(1, 0) = -1.0;
+  m.coefficients(2, 0) = 0.1;
+  EXPECT_EQ(m.equation(), "u_t = -1.000 u_x + 0.100 u u_x");
+  m.is_complex = true;
+  m.coefficients(0, 0) = {0.25, -0.5};
+  m.coefficients(2, 0) = {0.0, -0.5};
+  EXPECT_EQ(m.equation(0, 2), "u_t = (0.25 - 0.50i) - 1.00 u_x - 0.50i u u_x");
+  PDE_EXPECT_INVALID((void)m.coefficient("u_xx"), "no term named 'u_xx'");
+  const std::vector<double> e = pde::relative_errors(m, {{"u_x", -2.0}, {"u u_x", {0.0, -0.25}}});
+  EXPECT_DOUBLE_EQ(e[0], 0.5);
+  EXPECT_DOUBLE_EQ(e[1], 1.0);
+}
+
+TEST(TrainStRidge, RejectsBadOptions) {
+  const pde::LinearSystem s = pde::build_linear_system(manufactured_linear_field(), pde::LibrarySpec{});
+  pde::TrainStRidge tr;
+  tr.split = 1.0;
+  PDE_EXPECT_INVALID((void)tr(s), "split must be in (0, 1)");
+  tr = {};
+  tr.tolerance_step = 0.0;
+  PDE_EXPECT_INVALID((void)tr(s), "tolerance_step must be > 0");
+}
+
+}  // namespace
