@@ -1,0 +1,226 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// PDE-FIND benchmarks and the Table 1 reproduction of docs/pde-find.md.
+//
+// Benchmarks (`pde_bench`): the strong form on a KdV field of the paper's size, 512 x 201 on
+// x in [-30, 30), t in [0, 20] (the exact two-soliton solution u = 2 (log F)_xx, F = 1 + e^a + e^b +
+// ((k1 - k2) / (k1 + k2))^2 e^(a + b), a = k1 x - k1^3 t + a0: generated here, so the program needs no
+// data file): finite-difference derivatives + library (degree 2, derivatives to 3: 12 terms), then
+// TrainSTRidge; the result is checked (terms u u_x, u_xxx, coefficients within 5 %: measured 0.8 % and
+// 3.0 %, the finite-difference truncation error of the narrower soliton) before timing.
+//
+// Table 1 (`pde_bench --table1 DIR [--seeds N]`, DIR = the folder of the paper's burgers / kdv /
+// schrodinger CSVs, ../shared/reference/pdefind/): identifies each data set on its full grid with no
+// noise and with 1 % Gaussian noise (N seeds, default 10) and prints the Markdown rows.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 -O3 -march=native, inside Eigen
+
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <Eigen/Core>
+
+#include <benchmarks/fail_on_error_main.hpp>
+#include <ctrlkit/identification/pde.hpp>
+
+namespace {
+
+namespace pde = ctrlkit::identification::pde;
+using Truth = std::vector<std::pair<std::string, std::complex<double>>>;
+
+// The KdV two-soliton (u_t = -6 u u_x - u_xxx) on 512 x 201 nodes.
+pde::FieldData kdv_two_soliton() {
+  const Eigen::Index nx = 512, nt = 201;
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(nx, -30.0, -30.0 + 60.0 * double(nx - 1) / double(nx));
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(nt, 0.0, 20.0);
+  const double k1 = 1.0, k2 = 1.4, a12 = std::pow((k1 - k2) / (k1 + k2), 2);
+  Eigen::MatrixXd u(nx, nt);
+  for (Eigen::Index j = 0; j < nt; ++j)
+    for (Eigen::Index i = 0; i < nx; ++i) {
+      const double ea = std::exp(k1 * (x(i) + 20.0) - k1 * k1 * k1 * t(j));
+      const double eb = std::exp(k2 * (x(i) + 24.0) - k2 * k2 * k2 * t(j)), eab = a12 * ea * eb;
+      const double f = 1.0 + ea + eb + eab, fx = k1 * ea + k2 * eb + (k1 + k2) * eab;
+      const double fxx = k1 * k1 * ea + k2 * k2 * eb + (k1 + k2) * (k1 + k2) * eab;
+      u(i, j) = 2.0 * (f * fxx - fx * fx) / (f * f);
+    }
+  return pde::FieldData(x, t, {u});
+}
+
+bool kdv_correct(const pde::PdeModel& m) {
+  if (m.active_terms() != 2) return false;
+  const std::vector<double> e = pde::relative_errors(m, {{"u u_x", -6.0}, {"u_xxx", -1.0}});
+  return e[0] < 0.05 && e[1] < 0.05;  // measured 0.8 % and 3.0 %: the FD truncation error at k2 = 1.4
+}
+
+void BM_PdeFind_KdvDerivativesAndLibrary(benchmark::State& state) {
+  const pde::FieldData u = kdv_two_soliton();
+  for (auto _ : state) {
+    pde::LinearSystem s = pde::build_linear_system(u, pde::LibrarySpec{});
+    benchmark::DoNotOptimize(s.theta.data());
+  }
+}
+
+void BM_PdeFind_KdvTrainStRidge(benchmark::State& state) {
+  const pde::FieldData u = kdv_two_soliton();
+  const pde::LinearSystem s = pde::build_linear_system(u, pde::LibrarySpec{});
+  if (!kdv_correct(pde::identify(s, pde::TrainStRidge{}))) state.SkipWithError("KdV not identified");
+  for (auto _ : state) {
+    pde::TrainStRidge::Result r = pde::TrainStRidge{}(s);
+    benchmark::DoNotOptimize(r.fit.coefficients.data());
+  }
+}
+
+void BM_PdeFind_KdvStrongForm(benchmark::State& state) {
+  const pde::FieldData u = kdv_two_soliton();
+  if (!kdv_correct(pde::identify(pde::build_linear_system(u, pde::LibrarySpec{}), pde::TrainStRidge{})))
+    state.SkipWithError("KdV not identified");
+  for (auto _ : state) {
+    pde::PdeModel m = pde::identify(pde::build_linear_system(u, pde::LibrarySpec{}), pde::TrainStRidge{});
+    benchmark::DoNotOptimize(m.coefficients.data());
+  }
+}
+
+BENCHMARK(BM_PdeFind_KdvDerivativesAndLibrary)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeFind_KdvTrainStRidge)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeFind_KdvStrongForm)->Unit(benchmark::kMillisecond);
+
+// ---- Table 1 ----
+
+Eigen::MatrixXd read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  std::vector<std::vector<double>> rows;
+  std::string line, cell;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::stringstream ss(line);
+    rows.emplace_back();
+    while (std::getline(ss, cell, ',')) rows.back().push_back(std::stod(cell));
+  }
+  Eigen::MatrixXd m(Eigen::Index(rows.size()), Eigen::Index(rows[0].size()));
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t j = 0; j < rows[i].size(); ++j) m(Eigen::Index(i), Eigen::Index(j)) = rows[i][j];
+  return m;
+}
+
+struct Row {
+  std::string name, form;
+  bool complex_field = false;
+  pde::LibrarySpec spec;
+  Truth truth;
+  pde::SystemOptions noisy;  // derivative schemes at 1 % noise (noiseless: finite differences)
+  std::string paper;         // the table's errors
+};
+
+// Gaussian noise of standard deviation level * std(u) (for complex u: the complex std, on each of
+// the real and imaginary parts).
+pde::FieldData with_noise(const Eigen::VectorXd& x, const Eigen::VectorXd& t,
+                          const std::vector<Eigen::MatrixXd>& parts, bool complex_field, double level,
+                          std::uint64_t seed) {
+  double var = 0.0;
+  for (const Eigen::MatrixXd& p : parts) var += (p.array() - p.mean()).square().mean();
+  const double sigma = level * std::sqrt(var);
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> normal;
+  std::vector<Eigen::MatrixXd> noisy = parts;
+  for (Eigen::MatrixXd& p : noisy)
+    for (Eigen::Index k = 0; k < p.size(); ++k) p.data()[k] += sigma * normal(gen);
+  if (complex_field) return pde::FieldData::complex(x, t, {noisy[0]}, {noisy[1]});
+  return pde::FieldData(x, t, {noisy[0]});
+}
+
+std::string mean_std(const std::vector<double>& v) {
+  const double m = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+  double s = 0.0;
+  for (double e : v) s += (e - m) * (e - m);
+  s = v.size() > 1 ? std::sqrt(s / double(v.size() - 1)) : 0.0;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g ± %.2g %%", 100.0 * m, 100.0 * s);
+  return buf;
+}
+
+int table1(const std::string& dir, int seeds) {
+  std::vector<Row> rows(3);
+  rows[0] = {"KdV", "u_t = -6 u u_x - u_xxx", false, {}, {{"u u_x", -6.0}, {"u_xxx", -1.0}},
+             {},    "1 ± 0.2 %, 7 ± 5 %"};
+  rows[0].noisy.space = {pde::DerivativeMethod::polynomial, false, 5, 20};
+  rows[0].noisy.time = {pde::DerivativeMethod::polynomial, false, 4, 10};
+  rows[1] = {"Burgers", "u_t = -u u_x + 0.1 u_xx",   false, {}, {{"u u_x", -1.0}, {"u_xx", 0.1}},
+             {},        "0.15 ± 0.06 %, 0.8 ± 0.6 %"};
+  rows[1].noisy.space = {pde::DerivativeMethod::polynomial, false, 6, 12};
+  rows[1].noisy.time = {pde::DerivativeMethod::polynomial, false, 6, 10};
+  rows[2] = {"Schrödinger",
+             "u_t = 0.5 i u_xx - i V u, V = x^2/2",
+             true,
+             {},
+             {{"u_xx", {0.0, 0.5}}, {"V u", {0.0, -1.0}}},
+             {},
+             "0.25 ± 0.01 %, 10 ± 7 %"};
+  rows[2].spec.derivative_order = 2;
+  rows[2].noisy.space = {pde::DerivativeMethod::polynomial, false, 5, 20};
+  rows[2].noisy.time = {pde::DerivativeMethod::polynomial, false, 4, 10};
+  const char* files[3] = {"kdv", "burgers", "schrodinger"};
+  std::printf(
+      "| PDE | identified (no noise) | error, no noise | error, 1 %% noise (%d seeds) | correct terms | "
+      "paper | grid | CPU time per fit (no noise, noise) |\n|---|---|---|---|---|---|---|---|\n",
+      seeds);
+  for (int r = 0; r < 3; ++r) {
+    Row& row = rows[std::size_t(r)];
+    const std::string base = dir + "/" + files[r];
+    const Eigen::VectorXd x = read_csv(base + "_x.csv").col(0), t = read_csv(base + "_t.csv").col(0);
+    std::vector<Eigen::MatrixXd> parts;
+    if (row.complex_field) {
+      parts = {read_csv(base + "_u_re.csv"), read_csv(base + "_u_im.csv")};
+      Eigen::VectorXd v = 0.5 * x.array().square().matrix();
+      row.spec.known.push_back({"V", v});
+    } else {
+      parts = {read_csv(base + "_u.csv")};
+    }
+    const auto fit = [&](const pde::FieldData& u, const pde::SystemOptions& opt, double& seconds) {
+      const std::clock_t c0 = std::clock();  // CPU time: the reference machine is shared
+      pde::PdeModel m = pde::identify(pde::build_linear_system(u, row.spec, opt), pde::TrainStRidge{});
+      seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
+      return m;
+    };
+    double sec0 = 0.0, sec1 = 0.0, s = 0.0;
+    const pde::FieldData clean = row.complex_field ? pde::FieldData::complex(x, t, {parts[0]}, {parts[1]})
+                                                   : pde::FieldData(x, t, {parts[0]});
+    const pde::PdeModel m0 = fit(clean, pde::SystemOptions{}, sec0);
+    const std::vector<double> e0 = pde::relative_errors(m0, row.truth);
+    std::vector<double> e1;
+    int correct = 0;
+    for (int k = 0; k < seeds; ++k) {
+      const pde::PdeModel m =
+          fit(with_noise(x, t, parts, row.complex_field, 0.01, std::uint64_t(k + 1)), row.noisy, s);
+      sec1 += s / double(seeds);
+      if (m.active_terms() == int(row.truth.size())) ++correct;
+      for (double e : pde::relative_errors(m, row.truth)) e1.push_back(e);
+      std::fprintf(stderr, "%s seed %d: %s\n", row.name.c_str(), k + 1, m.equation(0, 4).c_str());
+    }
+    std::printf("| %s | `%s` | %s | %s | %d / %d | %s | %lld x %lld | %.0f ms, %.0f ms |\n", row.name.c_str(),
+                m0.equation(0, 4).c_str(), mean_std(e0).c_str(), mean_std(e1).c_str(), correct, seeds,
+                row.paper.c_str(), static_cast<long long>(x.size()), static_cast<long long>(t.size()), sec0,
+                sec1);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 3 && std::strcmp(argv[1], "--table1") == 0) {
+    const int seeds = argc >= 5 && std::strcmp(argv[3], "--seeds") == 0 ? std::atoi(argv[4]) : 10;
+    return table1(argv[2], seeds);
+  }
+  return ctrlkit::bench::run(argc, argv);
+}
