@@ -208,8 +208,8 @@ int table1(const std::string& dir, int seeds) {
     }
     std::printf("| %s | `%s` | %s | %s | %d / %d | %s | %lld x %lld | %.0f ms, %.0f ms |\n", row.name.c_str(),
                 m0.equation(0, 4).c_str(), mean_std(e0).c_str(), mean_std(e1).c_str(), correct, seeds,
-                row.paper.c_str(), static_cast<long long>(x.size()), static_cast<long long>(t.size()), sec0,
-                sec1);
+                row.paper.c_str(), static_cast<long long>(x.size()), static_cast<long long>(t.size()),
+                1e3 * sec0, 1e3 * sec1);
     std::fflush(stdout);
   }
   return 0;
