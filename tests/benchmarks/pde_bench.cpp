@@ -12,6 +12,9 @@
 // schrodinger CSVs, ../shared/reference/pdefind/): identifies each data set on its full grid with no
 // noise and with 1 % Gaussian noise (N seeds, default 10) and prints the Markdown rows.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 -O3 -march=native, inside Eigen
+// GCC 12 at -O3 reports false -Wrestrict warnings inside std::string (GCC bug 105329) for string
+// concatenations and assignments of literals, here from the feature and field names.
+#pragma GCC diagnostic ignored "-Wrestrict"
 
 #include <cmath>
 #include <complex>

@@ -115,7 +115,10 @@ template <class CompiledOnUse = void>
   for (const std::vector<int>& m : monomials) {
     // Name order: known factors, |u|^2, fields (so "V u", "|u|^2 u", "u u_x").
     std::string mname;
-    const auto append = [&](const std::string& s) { mname += (mname.empty() ? "" : " ") + s; };
+    const auto append = [&](const std::string& s) {
+      if (!mname.empty()) mname += ' ';
+      mname += s;
+    };
     for (int f = c + na; f < nf; ++f)
       if (m[std::size_t(f)] > 0) append(fname[std::size_t(f)] + detail::power_suffix(m[std::size_t(f)]));
     for (int f = c; f < c + na; ++f)
@@ -126,8 +129,11 @@ template <class CompiledOnUse = void>
       for (int order = field < 0 ? 0 : 1; order <= (field < 0 ? 0 : spec.derivative_order); ++order) {
         if (field < 0 && mname.empty() && !spec.constant) continue;
         LibraryTerm t{m, field, order, mname};
-        if (field >= 0) t.name += (mname.empty() ? "" : " ") + detail::derivative_name(u.name(field), order);
-        if (t.name.empty()) t.name = "1";
+        if (field >= 0) {
+          if (!mname.empty()) t.name += ' ';
+          t.name += detail::derivative_name(u.name(field), order);
+        }
+        if (t.name.empty()) t.name.push_back('1');  // not = "1": GCC 12 -O3 reports a false -Wrestrict
         terms.push_back(std::move(t));
       }
   }
