@@ -5,5 +5,6 @@
 /// Umbrella of the identification module.
 
 #include <ctrlkit/identification/behavioral.hpp>
+#include <ctrlkit/identification/pde.hpp>
 #include <ctrlkit/identification/sindy.hpp>
 #include <ctrlkit/identification/subspace.hpp>

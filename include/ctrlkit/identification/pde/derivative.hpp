@@ -31,7 +31,7 @@ enum class Axis { x, t };
 
 /// A differentiation scheme along one axis.
 struct Differentiation {
-  DerivativeMethod method = DerivativeMethod::finite_difference;
+  DerivativeMethod method = DerivativeMethod::finite_difference;  ///< the scheme
   /// finite differences only: if true, points whose central stencil leaves the grid are not
   /// computed (see `margin`); if false, they take one-sided 2nd-order stencils of order + 2 points.
   bool interior_only = false;
