@@ -32,6 +32,9 @@ programs=(
   "identify_subspace|tests/compile_cost/subspace_call.cpp|30|1500"
   "sindy_fit|tests/compile_cost/sindy_call.cpp|30|1500"
   "solve_lyapunov|tests/compile_cost/lyapunov_call.cpp|30|1500"
+  "solve_care|tests/compile_cost/care_call.cpp|30|1500"
+  "solve_qp|tests/compile_cost/qp_call.cpp|30|1500"
+  "pde_identify|tests/compile_cost/pde_call.cpp|30|1500"
 )
 examples=()
 for src in "$root"/examples/*/*.cpp; do

@@ -1,0 +1,29 @@
+// Compile cost: one PDE-FIND identification, checked against the heat equation that made the data.
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include <ctrlkit/identification/pde/linear_system.hpp>
+#include <ctrlkit/identification/pde/model.hpp>
+
+int main() {
+  namespace pde = ctrlkit::identification::pde;
+  // u = exp(-c t) sin(x) on one period solves u_t = c u_xx; spectral x-derivatives are exact, so only
+  // the O(dt^2) central difference in t errs (relative c dt^2 / 6 ~ 1e-6 for dt = 0.005).
+  const double c = 0.5, dt = 0.005;
+  const int nx = 32, nt = 101;
+  Eigen::VectorXd x(nx), t(nt);
+  for (int i = 0; i < nx; ++i) x(i) = 2.0 * std::numbers::pi * i / nx;
+  for (int j = 0; j < nt; ++j) t(j) = dt * j;
+  Eigen::MatrixXd u(nx, nt);
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < nt; ++j) u(i, j) = std::exp(-c * t(j)) * std::sin(x(i));
+  pde::SystemOptions options;
+  options.space.method = pde::DerivativeMethod::spectral;
+  options.time.interior_only = true;
+  const pde::LinearSystem s = pde::build_linear_system(pde::FieldData(x, t, {u}), pde::LibrarySpec{}, options);
+  const pde::PdeModel m = pde::identify(s, ctrlkit::identification::sindy::Stlsq{});
+  const double error = std::abs(m.coefficient("u_xx") - c);
+  std::printf("PDE-FIND: %s, |c - 0.5| = %.1e\n", m.equation().c_str(), error);
+  return m.active_terms() == 1 && error < 1e-5 ? 0 : 1;
+}
