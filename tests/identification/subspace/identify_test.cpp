@@ -361,7 +361,7 @@ TEST(IdentifySubspaceStreamed, RejectsPassesOfDifferentLengthAndQr) {
                ctrlkit::invalid_argument);
 }
 
-// The accumulator does not care how the record is cut: one push or many give the same normal equations.
+// The accumulator does not care how the record is cut: one push or many give the same least-squares solution.
 TEST(InputMatrixAccumulator, ChunkingDoesNotChangeTheEstimate) {
   const auto sys = ctrlkit::testing::sys4();
   const auto est = ctrlkit::testing::sys4_record("est_1e4.csv", 3000);

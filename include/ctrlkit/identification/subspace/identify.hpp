@@ -51,15 +51,18 @@ struct SubspaceOptions {
 
 /// Result of `identify_subspace`.
 struct SubspaceResult {
-  StateSpaceModel model;            ///< identified model (K, Q, S, Rv, R when estimated)
-  Eigen::VectorXd singular_values;  ///< singular values of W1 O W2 (p s of them), descending
-  Eigen::Index order = 0;           ///< n used
-  bool order_automatic = false;     ///< true when n was chosen from the singular values
-  bool used_qr = false;             ///< the QR fallback formed the triangular factor
-  bool stability_enforced = false;  ///< A was re-estimated to be Schur stable
-  double spectral_radius = 0.0;     ///< of the returned A
-  double cholesky_min_pivot = 0.0;  ///< see `HankelFactor::min_pivot`
-  Status status = Status::success;  ///< success; rank_deficient if the B/D/x0 regressor is rank deficient
+  StateSpaceModel model;             ///< identified model (K, Q, S, Rv, R when estimated)
+  Eigen::VectorXd singular_values;   ///< singular values of W1 O W2 (p s of them), descending
+  Eigen::Index order = 0;            ///< n used
+  bool order_automatic = false;      ///< true when n was chosen from the singular values
+  bool used_qr = false;              ///< the QR fallback formed the triangular factor
+  bool stability_enforced = false;   ///< A was re-estimated to be Schur stable
+  double spectral_radius = 0.0;      ///< of the returned A
+  double cholesky_min_pivot = 0.0;   ///< see `HankelFactor::min_pivot`
+  Status status = Status::success;   ///< success; rank_deficient if the B/D/x0 regressor is rank deficient
+  Eigen::Index regression_rank = 0;  ///< rank kept in the B/D/x0 regression (see `InputMatrices::rank`)
+  Eigen::Index regression_unknowns = 0;  ///< unknowns of that regression (rank < unknowns: rank deficient)
+  Eigen::VectorXd regression_singular_values;  ///< of its column-scaled regressor, descending
   Status noise_status = Status::success;  ///< outcome of K: singular (noise-free data), no_convergence, ...
   double riccati_residual = 0.0;          ///< relative residual of the Riccati equation behind K
 };
@@ -173,7 +176,8 @@ template <class CompiledOnUse = void>
 }
 
 /// Initial state x0 minimising `Σ_k ||y_k - C A^k x0 - ŷ_k||²`, where ŷ is the model's response from x0 = 0
-/// (least squares, one pass; memory independent of N).
+/// (least squares by an incremental QR, see `detail::StreamedLeastSquares`; singular values of the
+/// column-scaled regressor below `rank_tolerance` times the largest are treated as zero).
 /// \param model A, B, C, D; \param u N x m, \param y N x p (samples as rows).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes or non-finite data.
 template <class CompiledOnUse = void>
@@ -187,15 +191,26 @@ template <class CompiledOnUse = void>
   CTRLKIT_REQUIRE_SIZE(y, u.rows(), model.outputs(), fn, "y");
   CTRLKIT_REQUIRE(u.allFinite() && y.allFinite(), fn, "u, y: contain NaN or Inf");
   const Eigen::MatrixXd e = y - simulate(model, u);
-  const Eigen::Index n = model.states();
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(n, n), cak = model.C;
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
-  for (Eigen::Index k = 0; k < u.rows(); ++k) {
-    gram.noalias() += cak.transpose() * cak;
-    rhs.noalias() += cak.transpose() * e.row(k).transpose();
+  const Eigen::Index n = model.states(), p = model.outputs();
+  // Rows [C A^k, e_k] reduced by an incremental QR (no normal equations), C A^k set to zero once decayed.
+  detail::StreamedLeastSquares ls(n);
+  constexpr Eigen::Index chunk = 512;
+  Eigen::MatrixXd rows(chunk * p, n + 1), cak = model.C;
+  const double cut = detail::decayed_output_map * model.C.cwiseAbs().maxCoeff();
+  Eigen::Index fill = 0, k = 0;
+  for (; k < u.rows(); ++k) {
+    if (!(cak.cwiseAbs().maxCoeff() > cut)) break;  // the remaining rows are zero
+    rows.middleRows(fill * p, p) << cak, e.row(k).transpose();
     cak = (cak * model.A).eval();
+    if (++fill == chunk) {
+      ls.add(rows);
+      fill = 0;
+    }
   }
-  return ::ctrlkit::detail::lstsq(gram, rhs, rank_tolerance);
+  ls.add(rows.topRows(fill * p));
+  Eigen::Index rank = 0;
+  Eigen::VectorXd sv;
+  return ls.solve(rank_tolerance, rank, sv);
 }
 
 namespace detail {
@@ -288,6 +303,9 @@ SubspaceResult finish(const HankelFactor& f, const SubspaceOptions& o, EstimateI
   res.model.D = bd.D;
   res.model.x0 = bd.x0;
   res.status = bd.status;
+  res.regression_rank = bd.rank;
+  res.regression_unknowns = bd.unknowns;
+  res.regression_singular_values = bd.singular_values;
   res.spectral_radius = st.A.eigenvalues().cwiseAbs().maxCoeff();
   if (o.estimate_noise) estimate_noise(f, st, res, o.rank_tolerance);
   return res;

@@ -5,10 +5,13 @@
 /// B, D and the initial state x0 of a state-space model by least squares on the simulation error,
 /// given A and C, from data streamed in chunks.
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include <Eigen/Core>
 #include <Eigen/QR>
+#include <Eigen/SVD>
 
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/status.hpp>
@@ -21,9 +24,72 @@ struct InputMatrices {
   Eigen::MatrixXd D;                ///< p x m (zero when not estimated)
   Eigen::VectorXd x0;               ///< n (zero when not estimated)
   Status status = Status::success;  ///< rank_deficient when the regressor lacks full column rank
+  Eigen::Index unknowns = 0;        ///< q = (n if x0) + n m + (p m if D)
+  Eigen::Index rank = 0;            ///< numerical rank of the column-scaled regressor (q when full)
+  /// Singular values of the column-scaled regressor (descending); the rank counts those above
+  /// `rank_tolerance` times the largest.
+  Eigen::VectorXd singular_values;
 };
 
 namespace detail {
+
+/// Linear least squares `min ||Φ θ - z||` over rows that arrive in blocks, by an incremental
+/// Householder QR (a TSQR with one running factor): the (q+1) x (q+1) triangular factor of `[Φ z]`
+/// is updated by the QR of `[R; new rows]`, so memory is O(q (q + block)) for any number of rows and
+/// the condition number is that of Φ, not its square (as with normal equations).
+/// `solve` scales the columns of R to unit norm, takes its SVD and drops the directions whose singular
+/// value is below `rank_tolerance` times the largest (minimum-norm solution in the kept subspace).
+class StreamedLeastSquares {
+ public:
+  explicit StreamedLeastSquares(Eigen::Index unknowns)
+      : q_(unknowns), tri_(Eigen::MatrixXd::Zero(unknowns + 1, unknowns + 1)) {}
+
+  /// Adds the rows `[Φ_block z_block]` (q + 1 columns).
+  template <class CompiledOnUse = void>
+  void add(const Eigen::Ref<const Eigen::MatrixXd>& block) {
+    if (block.rows() == 0) return;
+    work_.resize(q_ + 1 + block.rows(), q_ + 1);
+    work_.topRows(q_ + 1) = tri_;
+    work_.bottomRows(block.rows()) = block;
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(work_);
+    tri_ = qr.matrixQR().topRows(q_ + 1).triangularView<Eigen::Upper>();
+    rows_ += block.rows();
+  }
+
+  /// Rows added so far.
+  [[nodiscard]] Eigen::Index rows() const noexcept { return rows_; }
+
+  /// Least-squares θ with the rank decision described above; `rank` and `singular_values` report it.
+  template <class CompiledOnUse = void>
+  [[nodiscard]] Eigen::VectorXd solve(double rank_tolerance, Eigen::Index& rank,
+                                      Eigen::VectorXd& singular_values) const {
+    const Eigen::MatrixXd rt = tri_.topLeftCorner(q_, q_);
+    Eigen::VectorXd scale = rt.colwise().norm().transpose();
+    for (Eigen::Index i = 0; i < q_; ++i) scale(i) = scale(i) > 0.0 ? 1.0 / scale(i) : 1.0;
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(rt * scale.asDiagonal(),
+                                                Eigen::ComputeThinU | Eigen::ComputeThinV);
+    singular_values = svd.singularValues();
+    const double cut = singular_values.size() > 0 ? rank_tolerance * singular_values(0) : 0.0;
+    rank = 0;
+    while (rank < q_ && singular_values(rank) > cut && singular_values(rank) > 0.0) ++rank;
+    const Eigen::VectorXd c = svd.matrixU().leftCols(rank).transpose() * tri_.col(q_).head(q_);
+    return scale.asDiagonal() *
+           (svd.matrixV().leftCols(rank) * singular_values.head(rank).cwiseInverse().cwiseProduct(c));
+  }
+
+ private:
+  Eigen::Index q_;
+  Eigen::MatrixXd tri_;   // [R Qᵀz; 0 ρ], upper triangular
+  Eigen::MatrixXd work_;  // [tri_; rows] of the current update
+  Eigen::Index rows_ = 0;
+};
+
+/// C A^k decays geometrically for a stable A; once every entry is below this fraction of max |C| the
+/// rows are set to exact zero. Their squares, and their products with the O(1) sensitivity columns
+/// summed over 1e9 samples, are then below 1e-20 relative to the first row's, far under rounding;
+/// propagated further they would reach the subnormal range (about 8 300 samples for |λ| = 0.92), where
+/// every product costs tens to hundreds of cycles on many CPUs.
+inline constexpr double decayed_output_map = 1e-30;
 
 /// Calls `f.template operator()<Dim>()` with Dim = n for 1 <= n <= 8 and Eigen::Dynamic otherwise, so
 /// that per-sample kernels over small states run with fixed-size (unrolled) products.
@@ -62,10 +128,11 @@ void dispatch_state_dim(Eigen::Index n, F&& f) {
 }  // namespace detail
 
 /// Streaming least squares for `θ = [x0; vec B; vec D]` given A and C: the model output
-/// `ŷ_k = C A^k x0 + Σ_{i<k} C A^{k-1-i} B u_i + D u_k` is linear in θ, so the normal equations
-/// `Σ φ_kᵀ φ_k`, `Σ φ_kᵀ y_k` are accumulated chunk by chunk (memory independent of N) and solved at
-/// the end after column scaling, by a complete orthogonal decomposition (rank-revealing). Chunks must
-/// arrive in time order; their sizes are free.
+/// `ŷ_k = C A^k x0 + Σ_{i<k} C A^{k-1-i} B u_i + D u_k` is linear in θ, and the regressor rows φ_k are
+/// reduced block by block by an incremental Householder QR (`detail::StreamedLeastSquares`; memory
+/// independent of N, no normal equations). `solve` scales the columns, decides the rank from the singular
+/// values of the scaled triangular factor and reports it (`InputMatrices::rank`, `singular_values`).
+/// Chunks must arrive in time order; their sizes are free.
 class InputMatrixAccumulator {
  public:
   /// \param A n x n, \param C p x n, \param inputs m (>= 1).
@@ -80,10 +147,8 @@ class InputMatrixAccumulator {
     CTRLKIT_REQUIRE(C.cols() == n, fn, "C: expected ", n, " columns, got ", C.cols());
     CTRLKIT_REQUIRE(inputs >= 1, fn, "inputs: expected >= 1, got ", inputs);
     CTRLKIT_REQUIRE(A.allFinite() && C.allFinite(), fn, "A, C: contain NaN or Inf");
-    const Eigen::Index q = nx_ + n * m_ + nd_;
-    gram_ = Eigen::MatrixXd::Zero(q, q);
-    rhs_ = Eigen::VectorXd::Zero(q);
     cak_ = C;
+    cak_cut_ = detail::decayed_output_map * C.cwiseAbs().maxCoeff();
     xs_ = Eigen::MatrixXd::Zero(n, n * m_);
   }
 
@@ -104,23 +169,18 @@ class InputMatrixAccumulator {
   [[nodiscard]] Eigen::Index samples() const noexcept { return samples_; }
 
   /// The least-squares B, D, x0 of the samples pushed so far.
-  /// \param rank_tolerance relative pivot threshold of the orthogonal decomposition.
+  /// \param rank_tolerance singular values of the column-scaled regressor below `rank_tolerance` times the
+  /// largest are treated as zero (minimum-norm solution; `status` is then `rank_deficient`).
   /// \throws ctrlkit::invalid_argument if fewer output values than unknowns were pushed.
   template <class CompiledOnUse = void>
   [[nodiscard]] InputMatrices solve(double rank_tolerance = 1e-10) const {
-    const Eigen::Index n = a_.rows(), p = c_.rows(), q = gram_.rows(), nb = n * m_;
+    const Eigen::Index n = a_.rows(), p = c_.rows(), q = unknowns(), nb = n * m_;
     CTRLKIT_REQUIRE(samples_ * p >= q, "ctrlkit::identification::InputMatrixAccumulator::solve",
                     "expected at least ", q, " output values for ", q, " unknowns, got ", samples_ * p);
-    const Eigen::MatrixXd gram = gram_.selfadjointView<Eigen::Lower>();
-    Eigen::VectorXd scale = gram.diagonal().cwiseSqrt();
-    for (Eigen::Index i = 0; i < q; ++i) scale(i) = scale(i) > 0.0 ? 1.0 / scale(i) : 1.0;
-    const Eigen::MatrixXd gs = scale.asDiagonal() * gram * scale.asDiagonal();
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
-    cod.setThreshold(rank_tolerance);
-    cod.compute(gs);
-    const Eigen::VectorXd theta = scale.asDiagonal() * cod.solve(Eigen::VectorXd(scale.asDiagonal() * rhs_));
     InputMatrices out;
-    out.status = cod.rank() < q ? Status::rank_deficient : Status::success;
+    const Eigen::VectorXd theta = ls_.solve(rank_tolerance, out.rank, out.singular_values);
+    out.unknowns = q;
+    out.status = out.rank < q ? Status::rank_deficient : Status::success;
     out.x0 = nx_ > 0 ? Eigen::VectorXd(theta.head(n)) : Eigen::VectorXd::Zero(n);
     out.B = Eigen::Map<const Eigen::MatrixXd>(theta.data() + nx_, n, m_);
     out.D = nd_ > 0 ? Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(theta.data() + nx_ + nb, p, m_))
@@ -129,19 +189,19 @@ class InputMatrixAccumulator {
   }
 
  private:
-  // Rows `[C A^k, C X_k, u_kᵀ ⊗ I_p]` of the regressor (X_k = ∂x_k/∂vec B), gathered in blocks of
-  // `chunk` samples and added by a rank-k update; Dim = n (or Eigen::Dynamic) unrolls the small products.
+  // Rows `[C A^k, C X_k, u_kᵀ ⊗ I_p, y_k]` of the regressor (X_k = ∂x_k/∂vec B), gathered in blocks of
+  // `chunk` samples and reduced into the running QR factor; Dim = n (or Eigen::Dynamic) unrolls the small
+  // products.
   template <int Dim>
   void accumulate(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y) {
     using StateMatrix = Eigen::Matrix<double, Dim, Dim>;
     using Sensitivity = Eigen::Matrix<double, Dim, Eigen::Dynamic>;
     using OutputMap = Eigen::Matrix<double, Eigen::Dynamic, Dim>;
-    const Eigen::Index n = a_.rows(), p = c_.rows(), N = u.rows(), nb = n * m_, q = gram_.rows();
+    const Eigen::Index n = a_.rows(), p = c_.rows(), N = u.rows(), nb = n * m_, q = unknowns();
     const StateMatrix A = a_;
     const OutputMap C = c_;
-    constexpr Eigen::Index chunk = 128;
-    Eigen::MatrixXd phi(chunk * p, q);
-    Eigen::VectorXd ychunk(chunk * p);
+    constexpr Eigen::Index chunk = 512;
+    Eigen::MatrixXd phi(chunk * p, q + 1);  // [φ_k y_k] rows
     OutputMap cak = cak_, tmp2(p, n);
     Sensitivity xs = xs_, tmp(n, nb);
     Eigen::Index fill = 0;
@@ -150,22 +210,24 @@ class InputMatrixAccumulator {
       if (nx_ > 0) rows.leftCols(nx_) = cak;
       rows.middleCols(nx_, nb).noalias() = C * xs;
       if (nd_ > 0) {
-        rows.rightCols(nd_).setZero();
+        rows.middleCols(nx_ + nb, nd_).setZero();
         for (Eigen::Index c = 0; c < m_; ++c)
           rows.block(0, nx_ + nb + c * p, p, p).diagonal().setConstant(u(k, c));
       }
-      ychunk.segment(fill * p, p) = y.row(k).transpose();
+      rows.col(q) = y.row(k).transpose();
       tmp.noalias() = A * xs;  // X_{k+1} = A X_k + (u_kᵀ ⊗ I_n)
       for (Eigen::Index c = 0; c < m_; ++c) tmp.middleCols(c * n, n).diagonal().array() += u(k, c);
       xs.swap(tmp);
-      if (nx_ > 0) {
+      if (nx_ > 0 && !cak_zero_) {
         tmp2.noalias() = cak * A;
         cak.swap(tmp2);
+        if (!(cak.cwiseAbs().maxCoeff() > cak_cut_)) {  // decayed (see detail::decayed_output_map)
+          cak.setZero();
+          cak_zero_ = true;
+        }
       }
       if (++fill == chunk || k + 1 == N) {
-        const auto blk = phi.topRows(fill * p);
-        gram_.selfadjointView<Eigen::Lower>().rankUpdate(blk.transpose());
-        rhs_.noalias() += blk.transpose() * ychunk.head(fill * p);
+        ls_.add(phi.topRows(fill * p));
         fill = 0;
       }
     }
@@ -173,12 +235,15 @@ class InputMatrixAccumulator {
     xs_ = xs;
   }
 
+  [[nodiscard]] Eigen::Index unknowns() const noexcept { return nx_ + a_.rows() * m_ + nd_; }
+
   Eigen::MatrixXd a_, c_;
   Eigen::Index m_, nx_, nd_;
-  Eigen::MatrixXd gram_;
-  Eigen::VectorXd rhs_;
+  detail::StreamedLeastSquares ls_{unknowns()};
   Eigen::MatrixXd cak_;  // C A^k at the next sample
-  Eigen::MatrixXd xs_;   // ∂x_k/∂vec B at the next sample
+  double cak_cut_ = 0.0;
+  bool cak_zero_ = false;  // C A^k has decayed to (set) zero
+  Eigen::MatrixXd xs_;     // ∂x_k/∂vec B at the next sample
   Eigen::Index samples_ = 0;
 };
 

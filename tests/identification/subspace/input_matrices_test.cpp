@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// B, D, x0 and the initial state: the streamed QR regression, its rank decision and its arithmetic.
+#include <cfenv>
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include <ctrlkit/identification/subspace.hpp>
+#include <data/subspace/sys4.hpp>
+#include <identification/subspace/subspace_data.hpp>
+#include <support/test_support.hpp>
+
+namespace {
+
+namespace id = ctrlkit::identification;
+
+// Two lightly coupled resonances at almost the same frequency (0.95 e^{±0.1i} and 0.95 e^{±(0.1+1e-6)i}),
+// SISO, driven by low-pass noise (pole 0.99, a poorly exciting input): the column-scaled B/D/x0 regressor
+// has condition about 1.2e6 (computed by an explicit SVD of the 2000 x 9 regressor while building this
+// test), so its normal equations have condition 1.5e12. Solving those with the 1e-10 rank tolerance kept
+// rank 5 of 9 and missed θ by 90 %; an orthogonal factorisation loses only cond * eps ~ 3e-10 relative.
+struct IllConditioned {
+  id::StateSpaceModel sys;
+  Eigen::MatrixXd u, y;
+};
+IllConditioned ill_conditioned_case(Eigen::Index samples, std::uint64_t seed, double input_pole) {
+  IllConditioned c;
+  const double r = 0.95, w1 = 0.1, w2 = 0.1 + 1e-6;
+  c.sys.A = Eigen::MatrixXd::Zero(4, 4);
+  c.sys.A.block(0, 0, 2, 2) << r * std::cos(w1), -r * std::sin(w1), r * std::sin(w1), r * std::cos(w1);
+  c.sys.A.block(2, 2, 2, 2) << r * std::cos(w2), -r * std::sin(w2), r * std::sin(w2), r * std::cos(w2);
+  c.sys.C.resize(1, 4);
+  c.sys.C << 1.0, 0.0, 0.5, 0.3;
+  c.sys.B.resize(4, 1);
+  c.sys.B << 1.0, -0.5, 0.2, 0.7;
+  c.sys.D = Eigen::MatrixXd::Constant(1, 1, 0.3);
+  c.sys.x0.resize(4);
+  c.sys.x0 << 1.0, 2.0, -1.0, 0.5;
+  auto gen = ctrlkit::testing::rng(seed);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  c.u.resize(samples, 1);
+  double f = 0.0;
+  for (Eigen::Index k = 0; k < samples; ++k) {
+    f = input_pole * f + nd(gen);
+    c.u(k, 0) = f;
+  }
+  c.y = id::simulate(c.sys, c.u, c.sys.x0);
+  return c;
+}
+
+// Noise-free data and the true A, C: B, D, x0 are the exact solution of a consistent regression, so the
+// estimate must equal them up to cond * eps * (growth of the QR of 2000 rows) ≈ 1.2e6 * 2.2e-16 * 45 ≈ 1e-8;
+// the tolerance 1e-6 leaves a factor 100. The rank decision keeps all 9 directions (smallest scaled
+// singular value ~1e-6 of the largest, far above 1e-10) and says so.
+TEST(InputMatrices, IllConditionedRegressionIsSolvedOrthogonally) {
+  const auto c = ill_conditioned_case(2000, 3, 0.99);
+  const auto bd = id::estimate_bd_x0(c.sys.A, c.sys.C, c.u, c.y);
+  EXPECT_EQ(bd.status, ctrlkit::Status::success);
+  EXPECT_EQ(bd.unknowns, 9);
+  EXPECT_EQ(bd.rank, 9);
+  ASSERT_EQ(bd.singular_values.size(), 9);
+  const double cond = bd.singular_values(0) / bd.singular_values(8);
+  EXPECT_GT(cond, 1e5);  // the case is as ill-conditioned as intended
+  EXPECT_LT(cond, 1e8);
+  EXPECT_TRUE(ctrlkit::testing::near_rel(bd.B, c.sys.B, 1e-6));
+  EXPECT_TRUE(ctrlkit::testing::near_rel(bd.D, c.sys.D, 1e-6));
+  EXPECT_TRUE(ctrlkit::testing::near_rel(bd.x0, c.sys.x0, 1e-6));
+  // The estimated model predicts a differently excited (white) validation input as the true one does.
+  const auto val = ill_conditioned_case(2000, 11, 0.0);
+  id::StateSpaceModel est = c.sys;
+  est.B = bd.B;
+  est.D = bd.D;
+  const Eigen::VectorXd fit = id::fit_percent(val.y, id::simulate(est, val.u, val.sys.x0));
+  EXPECT_GT(fit(0), 99.999);
+  // The initial state alone (B, D known) by the same route.
+  EXPECT_TRUE(ctrlkit::testing::near_rel(id::estimate_initial_state(c.sys, c.u, c.y), c.sys.x0, 1e-6));
+}
+
+// An exactly rank-deficient regression: two identical decoupled modes seen through C = [1 1] make the two
+// x0 columns and the two B columns equal (q = 5, rank 3). The rank is reported, the status says so, and the
+// minimum-norm solution splits the identifiable sums evenly: x0 = (x01 + x02)/2 (1, 1), B likewise.
+TEST(InputMatrices, RankDeficiencyIsReportedWithTheMinimumNormSolution) {
+  id::StateSpaceModel sys;
+  sys.A = 0.9 * Eigen::MatrixXd::Identity(2, 2);
+  sys.B = Eigen::MatrixXd(2, 1);
+  sys.B << 1.0, 0.5;
+  sys.C = Eigen::MatrixXd::Ones(1, 2);
+  sys.D = Eigen::MatrixXd::Constant(1, 1, -0.2);
+  sys.x0 = Eigen::Vector2d(2.0, -1.0);
+  auto gen = ctrlkit::testing::rng(5);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  Eigen::MatrixXd u(500, 1);
+  for (Eigen::Index k = 0; k < u.rows(); ++k) u(k, 0) = nd(gen);
+  const Eigen::MatrixXd y = id::simulate(sys, u, sys.x0);
+  const auto bd = id::estimate_bd_x0(sys.A, sys.C, u, y);
+  EXPECT_EQ(bd.status, ctrlkit::Status::rank_deficient);
+  EXPECT_EQ(bd.unknowns, 5);
+  EXPECT_EQ(bd.rank, 3);
+  EXPECT_LT(bd.singular_values(3), 1e-13 * bd.singular_values(0));  // exact zeros up to rounding
+  EXPECT_TRUE(ctrlkit::testing::near(bd.x0, Eigen::Vector2d(0.5, 0.5), 1e-10));
+  EXPECT_TRUE(ctrlkit::testing::near(bd.B, Eigen::Vector2d(0.75, 0.75), 1e-10));
+  EXPECT_NEAR(bd.D(0, 0), -0.2, 1e-10);
+}
+
+// C A^k of a stable A decays geometrically and, propagated naively, sits in the subnormal range from about
+// sample 8 300 on for sys4 (|λ|max = 0.919), where each product can cost 10-100x (the 10x slowdown of the
+// N = 1e5 benchmark on CPUs with slow subnormals). The regression sets the decayed rows to zero instead:
+// on 1e4 samples no operation underflows (FE_UNDERFLOW stays clear).
+TEST(InputMatrices, DecayedInitialStateRowsDoNotUnderflow) {
+  const auto sys = ctrlkit::testing::sys4();
+  const auto est = ctrlkit::testing::sys4_record("est_1e4.csv");
+  ASSERT_GE(est.u.rows(), 10000);
+  std::feclearexcept(FE_ALL_EXCEPT);
+  const auto bd = id::estimate_bd_x0(sys.A, sys.C, est.u, est.y);
+  EXPECT_FALSE(std::fetestexcept(FE_UNDERFLOW)) << "estimate_bd_x0 computed with subnormal numbers";
+  std::feclearexcept(FE_ALL_EXCEPT);
+  const Eigen::VectorXd x0 = id::estimate_initial_state(sys, est.u, est.y);
+  EXPECT_FALSE(std::fetestexcept(FE_UNDERFLOW)) << "estimate_initial_state computed with subnormal numbers";
+  EXPECT_TRUE(x0.allFinite());
+  // With the true A, C the estimate is the true B, D up to the 5 % output noise over 1e4 samples.
+  EXPECT_TRUE(ctrlkit::testing::near(bd.B, sys.B, 0.03));
+  EXPECT_TRUE(ctrlkit::testing::near(bd.D, sys.D, 0.03));
+}
+
+// identify_subspace reports the regression's rank decision.
+TEST(InputMatrices, IdentifyReportsTheRegressionRank) {
+  const auto est = ctrlkit::testing::sys4_record("est_1e4.csv", 2000);
+  id::SubspaceOptions o;
+  o.order = 4;
+  const auto r = id::identify_subspace(est.u, est.y, o);
+  EXPECT_EQ(r.regression_unknowns, 4 + 4 * 2 + 2 * 2);
+  EXPECT_EQ(r.regression_rank, r.regression_unknowns);
+  EXPECT_EQ(r.regression_singular_values.size(), 16);
+}
+
+}  // namespace
