@@ -20,12 +20,14 @@ namespace ctrlkit::identification {
 
 /// Result of `estimate_bd_x0` and `InputMatrixAccumulator::solve`.
 struct InputMatrices {
-  Eigen::MatrixXd B;                ///< n x m
-  Eigen::MatrixXd D;                ///< p x m (zero when not estimated)
-  Eigen::VectorXd x0;               ///< n (zero when not estimated)
-  Status status = Status::success;  ///< rank_deficient when the regressor lacks full column rank
-  Eigen::Index unknowns = 0;        ///< q = (n if x0) + n m + (p m if D)
-  Eigen::Index rank = 0;            ///< numerical rank of the column-scaled regressor (q when full)
+  Eigen::MatrixXd B;   ///< n x m
+  Eigen::MatrixXd D;   ///< p x m (zero when not estimated)
+  Eigen::VectorXd x0;  ///< n (zero when not estimated)
+  /// rank_deficient when the regressor lacks full column rank; not_hurwitz when A is so unstable that
+  /// the regression overflows within the record (B, D, x0 are then zero)
+  Status status = Status::success;
+  Eigen::Index unknowns = 0;  ///< q = (n if x0) + n m + (p m if D)
+  Eigen::Index rank = 0;      ///< numerical rank of the column-scaled regressor (q when full)
   /// Singular values of the column-scaled regressor (descending); the rank counts those above
   /// `rank_tolerance` times the largest.
   Eigen::VectorXd singular_values;
@@ -42,7 +44,9 @@ namespace detail {
 class StreamedLeastSquares {
  public:
   explicit StreamedLeastSquares(Eigen::Index unknowns)
-      : q_(unknowns), tri_(Eigen::MatrixXd::Zero(unknowns + 1, unknowns + 1)) {}
+      : q_(unknowns),
+        tri_(Eigen::MatrixXd::Zero(unknowns + 1, unknowns + 1)),
+        colscale_(Eigen::VectorXd::Ones(unknowns + 1)) {}
 
   /// Adds the rows `[Φ_block z_block]` (q + 1 columns).
   template <class CompiledOnUse = void>
@@ -50,7 +54,18 @@ class StreamedLeastSquares {
     if (block.rows() == 0) return;
     work_.resize(q_ + 1 + block.rows(), q_ + 1);
     work_.topRows(q_ + 1) = tri_;
-    work_.bottomRows(block.rows()) = block;
+    work_.bottomRows(block.rows()) = block * colscale_.asDiagonal();
+    // Columns that grow without bound (an unstable A makes C A^k and the sensitivities grow like ρ^k)
+    // would overflow in the squared norms of the QR: such a column is rescaled by a power of two (exact;
+    // a column scaling of [Φ z] only reparametrises θ, undone in `solve`).
+    for (Eigen::Index j = 0; j <= q_; ++j) {
+      const double big = work_.col(j).cwiseAbs().maxCoeff();
+      if (big > 1e100 && std::isfinite(big)) {
+        const double f = std::ldexp(1.0, -std::ilogb(big));
+        work_.col(j) *= f;
+        colscale_(j) *= f;
+      }
+    }
     const Eigen::HouseholderQR<Eigen::MatrixXd> qr(work_);
     tri_ = qr.matrixQR().topRows(q_ + 1).triangularView<Eigen::Upper>();
     rows_ += block.rows();
@@ -73,14 +88,17 @@ class StreamedLeastSquares {
     rank = 0;
     while (rank < q_ && singular_values(rank) > cut && singular_values(rank) > 0.0) ++rank;
     const Eigen::VectorXd c = svd.matrixU().leftCols(rank).transpose() * tri_.col(q_).head(q_);
-    return scale.asDiagonal() *
-           (svd.matrixV().leftCols(rank) * singular_values.head(rank).cwiseInverse().cwiseProduct(c));
+    const Eigen::VectorXd theta =
+        scale.asDiagonal() *
+        (svd.matrixV().leftCols(rank) * singular_values.head(rank).cwiseInverse().cwiseProduct(c));
+    return colscale_.head(q_).asDiagonal() * theta / colscale_(q_);
   }
 
  private:
   Eigen::Index q_;
-  Eigen::MatrixXd tri_;   // [R Qᵀz; 0 ρ], upper triangular
-  Eigen::MatrixXd work_;  // [tri_; rows] of the current update
+  Eigen::MatrixXd tri_;       // [R Qᵀz; 0 ρ], upper triangular
+  Eigen::VectorXd colscale_;  // column scaling of [Φ z] inside tri_ (powers of two)
+  Eigen::MatrixXd work_;      // [tri_; rows] of the current update
   Eigen::Index rows_ = 0;
 };
 
@@ -178,9 +196,16 @@ class InputMatrixAccumulator {
     CTRLKIT_REQUIRE(samples_ * p >= q, "ctrlkit::identification::InputMatrixAccumulator::solve",
                     "expected at least ", q, " output values for ", q, " unknowns, got ", samples_ * p);
     InputMatrices out;
-    const Eigen::VectorXd theta = ls_.solve(rank_tolerance, out.rank, out.singular_values);
+    Eigen::VectorXd theta = ls_.solve(rank_tolerance, out.rank, out.singular_values);
     out.unknowns = q;
     out.status = out.rank < q ? Status::rank_deficient : Status::success;
+    if (!theta.allFinite()) {
+      // An unstable A whose powers overflow within the record: the simulation-error regression is not
+      // defined in floating point. B, D, x0 = 0 (the zero model's error, ||y||) and the status says why.
+      theta.setZero();
+      out.rank = 0;
+      out.status = Status::not_hurwitz;
+    }
     out.x0 = nx_ > 0 ? Eigen::VectorXd(theta.head(n)) : Eigen::VectorXd::Zero(n);
     out.B = Eigen::Map<const Eigen::MatrixXd>(theta.data() + nx_, n, m_);
     out.D = nd_ > 0 ? Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(theta.data() + nx_ + nb, p, m_))
