@@ -38,6 +38,7 @@ programs=(
 )
 examples=()
 for src in "$root"/examples/*/*.cpp; do
+  case "$src" in "$root"/examples/common/*) continue ;; esac  # the examples' toolkit, not an example
   examples+=("example_$(basename "$src" .cpp)|${src#"$root"/}|60|2000")
 done
 rows=("${programs[@]}" "${examples[@]}")
@@ -47,8 +48,9 @@ if [ -n "$examples_from" ]; then
     IFS='|' read -r name src _ <<<"$row"
     # The object of examples/<m>/<f>.cpp is examples/<m>/CMakeFiles/<target>.dir/<f>.cpp.o (a
     # target may have several sources).
-    cost=$(compgen -G "$examples_from/$(dirname "$src")/CMakeFiles/*.dir/$(basename "$src").o.cost" | head -n 1 || true)
-    [ -n "$cost" ] && [ -f "$cost" ] || { echo "compile_cost: $cost missing: build $examples_from with CTRLKIT_EXAMPLE_COMPILE_COST=ON" >&2; exit 1; }
+    pattern="$examples_from/$(dirname "$src")/CMakeFiles/*.dir/$(basename "$src").o.cost"
+    cost=$(compgen -G "$pattern" | head -n 1 || true)
+    [ -n "$cost" ] || { echo "compile_cost: no $pattern: build $examples_from with CTRLKIT_EXAMPLE_COMPILE_COST=ON" >&2; exit 1; }
     tail -n 1 "$cost" >"$out/$name.time"
   done
 else

@@ -8,8 +8,9 @@
 
 int main() {
   namespace pde = ctrlkit::identification::pde;
-  // u = exp(-c t) sin(x) on one period solves u_t = c u_xx; spectral x-derivatives are exact, so only
-  // the O(dt^2) central difference in t errs (relative c dt^2 / 6 ~ 1e-6 for dt = 0.005).
+  // u = exp(-c t) sin(x) + exp(-4 c t) sin(2 x) on one period solves u_t = c u_xx (two modes, so
+  // u_xx is not a multiple of u); spectral x-derivatives are exact, so only the O(dt^2) central
+  // difference in t errs (relative (4 c)^2 dt^2 / 6 ~ 2e-5 for dt = 0.005).
   const double c = 0.5, dt = 0.005;
   const int nx = 32, nt = 101;
   Eigen::VectorXd x(nx), t(nt);
@@ -17,7 +18,7 @@ int main() {
   for (int j = 0; j < nt; ++j) t(j) = dt * j;
   Eigen::MatrixXd u(nx, nt);
   for (int i = 0; i < nx; ++i)
-    for (int j = 0; j < nt; ++j) u(i, j) = std::exp(-c * t(j)) * std::sin(x(i));
+    for (int j = 0; j < nt; ++j) u(i, j) = std::exp(-c * t(j)) * std::sin(x(i)) + std::exp(-4 * c * t(j)) * std::sin(2 * x(i));
   pde::SystemOptions options;
   options.space.method = pde::DerivativeMethod::spectral;
   options.time.interior_only = true;
@@ -25,5 +26,5 @@ int main() {
   const pde::PdeModel m = pde::identify(s, ctrlkit::identification::sindy::Stlsq{});
   const double error = std::abs(m.coefficient("u_xx") - c);
   std::printf("PDE-FIND: %s, |c - 0.5| = %.1e\n", m.equation().c_str(), error);
-  return m.active_terms() == 1 && error < 1e-5 ? 0 : 1;
+  return m.active_terms() == 1 && error < 1e-4 ? 0 : 1;
 }
