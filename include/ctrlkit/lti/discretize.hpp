@@ -70,6 +70,17 @@ Eigen::MatrixXd hold_exponential(const char* func, const Eigen::Ref<const Eigen:
   return M.exp();
 }
 
+/// The result of a discretisation whose exponential overflowed: no matrices (never Inf), the status
+/// `ill_conditioned`, and the size of h A that caused it.
+template <class Result>
+[[nodiscard]] Result overflowed(const Eigen::Ref<const Eigen::MatrixXd>& A, double h) {
+  Result out;
+  out.status = Status::ill_conditioned;
+  out.message = concat(
+      "e^{A h} overflows the double range (h ||A||_1 = ", h * A.cwiseAbs().colwise().sum().maxCoeff(), ")");
+  return out;
+}
+
 }  // namespace ctrlkit::detail
 
 namespace ctrlkit::lti {
@@ -85,14 +96,9 @@ template <class CompiledOnUse = void>
 [[nodiscard]] ZohDiscretization discretize_zoh(Eigen::Ref<const Eigen::MatrixXd> A,
                                                Eigen::Ref<const Eigen::MatrixXd> B, double h) {
   const Eigen::MatrixXd E = detail::hold_exponential("ctrlkit::lti::discretize_zoh", A, B, h, false);
-  ZohDiscretization out;
+  if (!E.allFinite()) return detail::overflowed<ZohDiscretization>(A, h);
   const Eigen::Index n = A.rows(), m = B.cols();
-  if (!E.allFinite()) {
-    out.status = Status::ill_conditioned;
-    out.message = detail::concat(
-        "e^{A h} overflows the double range (h ||A||_1 = ", h * A.cwiseAbs().colwise().sum().maxCoeff(), ")");
-    return out;
-  }
+  ZohDiscretization out;
   out.A = E.topLeftCorner(n, n);
   out.B = E.block(0, n, n, m);
   return out;
@@ -107,14 +113,9 @@ template <class CompiledOnUse = void>
 [[nodiscard]] FohDiscretization discretize_foh(Eigen::Ref<const Eigen::MatrixXd> A,
                                                Eigen::Ref<const Eigen::MatrixXd> B, double h) {
   const Eigen::MatrixXd E = detail::hold_exponential("ctrlkit::lti::discretize_foh", A, B, h, true);
-  FohDiscretization out;
+  if (!E.allFinite()) return detail::overflowed<FohDiscretization>(A, h);
   const Eigen::Index n = A.rows(), m = B.cols();
-  if (!E.allFinite()) {
-    out.status = Status::ill_conditioned;
-    out.message = detail::concat(
-        "e^{A h} overflows the double range (h ||A||_1 = ", h * A.cwiseAbs().colwise().sum().maxCoeff(), ")");
-    return out;
-  }
+  FohDiscretization out;
   out.A = E.topLeftCorner(n, n);
   out.Gamma0 = E.block(0, n, n, m);
   out.Gamma1 = E.block(0, n + m, n, m);
