@@ -4,6 +4,8 @@ set(CTRLKIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 option(CTRLKIT_UNITY_TESTS "Compile each test suite as one translation unit (faster cold builds)" ON)
 option(CTRLKIT_EXAMPLE_COMPILE_COST
        "Compile the examples at -O2, as a user would, and record each one's compile CPU time and memory" OFF)
+set(CTRLKIT_SANITIZE "" CACHE STRING
+    "Sanitizers for the unit-test executables (-fsanitize=<list>, e.g. address,undefined; the dev preset sets it)")
 
 # ctrlkit_add_test_suite(<module> SOURCES <files...> [SIMULATION])
 # One GoogleTest executable per module, ctrlkit_<module>_tests. SIMULATION links ctrlkit::simulation;
@@ -32,6 +34,14 @@ function(ctrlkit_add_test_suite module)
   target_link_libraries(${exe} PRIVATE ${lib} GTest::gtest_main)
   target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_options(${exe} PRIVATE ${CTRLKIT_WARNINGS})
+  if(CTRLKIT_SANITIZE)
+    # The unit tests are built once, instrumented: a second, plain Debug build of the same tests would
+    # double the build for little (docs/contributing.md, "Build cost"). Examples stay uninstrumented,
+    # compiled as a user compiles them.
+    target_compile_options(${exe} PRIVATE -fsanitize=${CTRLKIT_SANITIZE} -fno-sanitize-recover=all
+                                          -fno-omit-frame-pointer)
+    target_link_options(${exe} PRIVATE -fsanitize=${CTRLKIT_SANITIZE})
+  endif()
   target_compile_definitions(${exe} PRIVATE CTRLKIT_DATA_DIR="${CTRLKIT_DATA_DIR}"
                                             CTRLKIT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
