@@ -80,3 +80,14 @@ add_test(NAME package.pkg_config
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer-pkg-config
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/pkg_config_check.cmake)
 set_tests_properties(package.pkg_config PROPERTIES FIXTURES_REQUIRED ctrlkit_installed LABELS package)
+
+# Layering (docs/architecture.md): no header includes a module above its layer; the fixture, which
+# breaks it on purpose, shows that the check can fail.
+add_test(NAME package.layering
+         COMMAND ${CMAKE_COMMAND} -DINCLUDE=${PROJECT_SOURCE_DIR}/include -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.cmake)
+add_test(NAME package.layering_detects_violation
+         COMMAND ${CMAKE_COMMAND} -DINCLUDE=${CMAKE_CURRENT_SOURCE_DIR}/layering_fixture
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.cmake)
+set_tests_properties(package.layering PROPERTIES LABELS package)
+set_tests_properties(package.layering_detects_violation PROPERTIES LABELS package
+  PASS_REGULAR_EXPRESSION "breaks_layering.hpp: includes <ctrlkit/control/feedback_linearization.hpp>, but 'identification/sindy' may include only: core")
