@@ -31,3 +31,6 @@ if(TARGET lorenz_sindy)
                    --out ${CMAKE_CURRENT_BINARY_DIR}/lorenz_reference_file)
   set_tests_properties(example.lorenz_sindy_reference_file PROPERTIES LABELS example)
 endif()
+ctrlkit_add_example(sindy_fl SOURCES sindy_fl.cpp SIMULATION ARGS --no-plot)
+ctrlkit_example_contract_test(sindy_fl FILES sindy_fl.csv PNGS sindy_fl.png
+                              BAD --train 0 | --dt 1 | --threshold -1 | --amplitude nan)

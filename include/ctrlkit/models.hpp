@@ -15,3 +15,4 @@
 #include <ctrlkit/models/two_link_arm.hpp>
 #include <ctrlkit/models/additive_disturbance.hpp>
 #include <ctrlkit/models/lorenz.hpp>
+#include <ctrlkit/models/duffing.hpp>

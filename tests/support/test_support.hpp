@@ -7,22 +7,40 @@
 #include <random>
 #include <string>
 
-#include <Eigen/Core>
 #include <gtest/gtest.h>
+#include <Eigen/Core>
+
+#include <ctrlkit/core/assert.hpp>
+
+/// Expects `expr` to throw `ctrlkit::invalid_argument` whose message contains `text` (the message is
+/// printed when it does not).
+#define CTRLKIT_EXPECT_INVALID(expr, text)                                            \
+  EXPECT_THROW(                                                                       \
+      {                                                                               \
+        try {                                                                         \
+          expr;                                                                       \
+        } catch (const ctrlkit::invalid_argument& e) {                                \
+          EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what(); \
+          throw;                                                                      \
+        }                                                                             \
+      },                                                                              \
+      ctrlkit::invalid_argument)
 
 namespace ctrlkit::testing {
 
 /// Named tolerances. Each use says why the value fits the computation under test.
 namespace tol {
-inline constexpr double exact = 1e-13;        ///< a few ulps of O(1) results: same math, other order
-inline constexpr double tight = 1e-12;        ///< two derivations of the same quantity
-inline constexpr double fd_step = 1e-6;       ///< central-difference step: error O(h^2) ~ 1e-12 * f'''
-inline constexpr double finite_diff = 1e-6;   ///< central differences vs exact derivatives (rounding/h ~ 1e-10 and truncation)
+inline constexpr double exact = 1e-13;   ///< a few ulps of O(1) results: same math, other order
+inline constexpr double tight = 1e-12;   ///< two derivations of the same quantity
+inline constexpr double fd_step = 1e-6;  ///< central-difference step: error O(h^2) ~ 1e-12 * f'''
+inline constexpr double finite_diff =
+    1e-6;  ///< central differences vs exact derivatives (rounding/h ~ 1e-10 and truncation)
 }  // namespace tol
 
 /// Max-norm comparison of two matrices of equal shape, with a message naming the worst entry.
 template <class A, class B>
-::testing::AssertionResult near(const Eigen::MatrixBase<A>& actual, const Eigen::MatrixBase<B>& expected, double tol) {
+::testing::AssertionResult near(const Eigen::MatrixBase<A>& actual, const Eigen::MatrixBase<B>& expected,
+                                double tol) {
   if (actual.rows() != expected.rows() || actual.cols() != expected.cols())
     return ::testing::AssertionFailure() << "shape " << actual.rows() << "x" << actual.cols() << " vs "
                                          << expected.rows() << "x" << expected.cols();
@@ -31,11 +49,16 @@ template <class A, class B>
   for (Eigen::Index j = 0; j < actual.cols(); ++j)
     for (Eigen::Index i = 0; i < actual.rows(); ++i) {
       const double e = std::abs(double(actual(i, j)) - double(expected(i, j)));
-      if (!(e <= worst)) { worst = e; wi = i; wj = j; }
+      if (!(e <= worst)) {
+        worst = e;
+        wi = i;
+        wj = j;
+      }
     }
   if (worst <= tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "max |difference| " << worst << " > " << tol << " at (" << wi << "," << wj
-                                       << "): " << double(actual(wi, wj)) << " vs " << double(expected(wi, wj));
+  return ::testing::AssertionFailure()
+         << "max |difference| " << worst << " > " << tol << " at (" << wi << "," << wj
+         << "): " << double(actual(wi, wj)) << " vs " << double(expected(wi, wj));
 }
 
 /// Like `near`, relative to max(1, |expected|_max).

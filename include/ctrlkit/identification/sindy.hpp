@@ -18,6 +18,7 @@
 #include <ctrlkit/identification/sindy/sindy_stream.hpp>
 #include <ctrlkit/identification/sindy/stlsq.hpp>
 #include <ctrlkit/identification/sindy/constrained_lstsq.hpp>
+#include <ctrlkit/identification/sindy/control_affine_sindy.hpp>
 #include <ctrlkit/identification/sindy/ensemble.hpp>
 #include <ctrlkit/identification/sindy/savitzky_golay.hpp>
 #include <ctrlkit/identification/sindy/spectral_derivative.hpp>

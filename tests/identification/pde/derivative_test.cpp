@@ -153,23 +153,23 @@ TEST(PolynomialDerivative, ExactForPolynomialsOfItsDegreeOnASubsetOfPoints) {
 
 TEST(Derivative, RejectsTooFewPointsBadOrdersAndRangesOutsideTheMargin) {
   const Eigen::MatrixXd f = sampled_exp_sin(5, 0.0, 0.1);
-  PDE_EXPECT_INVALID((void)pde::derivative(f, pde::Axis::x, 4, 0.1),
-                     "too few points along x for the order-4");
-  PDE_EXPECT_INVALID((void)pde::derivative(f, pde::Axis::t, 1, 0.1), "too few points along t");
-  PDE_EXPECT_INVALID((void)pde::derivative(f, pde::Axis::x, 5, 0.1), "order must be in 1..4, got 5");
-  PDE_EXPECT_INVALID((void)pde::derivative(f, pde::Axis::x, 1, 0.0), "step must be positive");
+  CTRLKIT_EXPECT_INVALID((void)pde::derivative(f, pde::Axis::x, 4, 0.1),
+                         "too few points along x for the order-4");
+  CTRLKIT_EXPECT_INVALID((void)pde::derivative(f, pde::Axis::t, 1, 0.1), "too few points along t");
+  CTRLKIT_EXPECT_INVALID((void)pde::derivative(f, pde::Axis::x, 5, 0.1), "order must be in 1..4, got 5");
+  CTRLKIT_EXPECT_INVALID((void)pde::derivative(f, pde::Axis::x, 1, 0.0), "step must be positive");
   const pde::Differentiation poly{pde::DerivativeMethod::polynomial, false, 4, 3};
-  PDE_EXPECT_INVALID((void)pde::derivative(f, pde::Axis::x, 1, 0.1, poly),
-                     "for the polynomial window: need 7, got 5");
+  CTRLKIT_EXPECT_INVALID((void)pde::derivative(f, pde::Axis::x, 1, 0.1, poly),
+                         "for the polynomial window: need 7, got 5");
   const Eigen::MatrixXd g = sampled_exp_sin(20, 0.0, 0.1);
-  PDE_EXPECT_INVALID((void)pde::derivative(g, pde::Axis::x, 1, 0.1, poly, 2, 10),
-                     "outside the computable points [3, 17)");
+  CTRLKIT_EXPECT_INVALID((void)pde::derivative(g, pde::Axis::x, 1, 0.1, poly, 2, 10),
+                         "outside the computable points [3, 17)");
   const pde::Differentiation low{pde::DerivativeMethod::polynomial, false, 2, 3};
-  PDE_EXPECT_INVALID((void)pde::derivative(g, pde::Axis::x, 3, 0.1, low),
-                     "polynomial degree must be in [3, 6]");
+  CTRLKIT_EXPECT_INVALID((void)pde::derivative(g, pde::Axis::x, 3, 0.1, low),
+                         "polynomial degree must be in [3, 6]");
   Eigen::MatrixXd bad = g;
   bad(4, 1) = std::nan("");
-  PDE_EXPECT_INVALID((void)pde::derivative(bad, pde::Axis::x, 1, 0.1), "non-finite");
+  CTRLKIT_EXPECT_INVALID((void)pde::derivative(bad, pde::Axis::x, 1, 0.1), "non-finite");
 }
 
 }  // namespace

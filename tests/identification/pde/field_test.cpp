@@ -40,20 +40,20 @@ TEST(FieldData, RejectsNonUniformRaggedAndNonFiniteData) {
   Eigen::VectorXd x = field_grid(8, 0.25), t = field_grid(5, 0.1);
   Eigen::VectorXd bent = x;
   bent(3) += 0.01;  // 4 % of a step: far above the 1e-6-step default tolerance
-  PDE_EXPECT_INVALID(pde::FieldData(bent, t, {u}), "x: the grid is not uniform: node 3");
-  PDE_EXPECT_INVALID(pde::FieldData(x.reverse(), t, {u}), "x: the grid must be increasing");
-  PDE_EXPECT_INVALID(pde::FieldData(x.head(1), t, {u.topRows(1)}), "at least 2 nodes");
-  PDE_EXPECT_INVALID(pde::FieldData(x, t, {u, Eigen::MatrixXd::Ones(8, 4)}), "field v: expected 8x5");
-  PDE_EXPECT_INVALID(pde::FieldData(x, t.head(4), {u}), "field u: expected 8x4");
+  CTRLKIT_EXPECT_INVALID(pde::FieldData(bent, t, {u}), "x: the grid is not uniform: node 3");
+  CTRLKIT_EXPECT_INVALID(pde::FieldData(x.reverse(), t, {u}), "x: the grid must be increasing");
+  CTRLKIT_EXPECT_INVALID(pde::FieldData(x.head(1), t, {u.topRows(1)}), "at least 2 nodes");
+  CTRLKIT_EXPECT_INVALID(pde::FieldData(x, t, {u, Eigen::MatrixXd::Ones(8, 4)}), "field v: expected 8x5");
+  CTRLKIT_EXPECT_INVALID(pde::FieldData(x, t.head(4), {u}), "field u: expected 8x4");
   Eigen::MatrixXd bad = u;
   bad(2, 3) = std::numeric_limits<double>::quiet_NaN();
-  PDE_EXPECT_INVALID(pde::FieldData(x, t, {bad}), "field u: non-finite value at x index 2, t index 3");
-  PDE_EXPECT_INVALID((void)pde::FieldData::complex(x, t, {u}, {bad}),
-                     "field u (imaginary part): non-finite value at x index 2");
-  PDE_EXPECT_INVALID((void)pde::FieldData::complex(x, t, {u}, {}), "expected 1 imaginary parts, got 0");
-  PDE_EXPECT_INVALID(pde::FieldData(x, t, {u}, {"u", "v"}), "expected 1 names, got 2");
-  PDE_EXPECT_INVALID(pde::FieldData(x, t, {}), "need at least one field");
-  PDE_EXPECT_INVALID((void)pde::FieldData(x, t, {u}).imag(0), "the fields are real");
+  CTRLKIT_EXPECT_INVALID(pde::FieldData(x, t, {bad}), "field u: non-finite value at x index 2, t index 3");
+  CTRLKIT_EXPECT_INVALID((void)pde::FieldData::complex(x, t, {u}, {bad}),
+                         "field u (imaginary part): non-finite value at x index 2");
+  CTRLKIT_EXPECT_INVALID((void)pde::FieldData::complex(x, t, {u}, {}), "expected 1 imaginary parts, got 0");
+  CTRLKIT_EXPECT_INVALID(pde::FieldData(x, t, {u}, {"u", "v"}), "expected 1 names, got 2");
+  CTRLKIT_EXPECT_INVALID(pde::FieldData(x, t, {}), "need at least one field");
+  CTRLKIT_EXPECT_INVALID((void)pde::FieldData(x, t, {u}).imag(0), "the fields are real");
 }
 
 }  // namespace

@@ -73,10 +73,10 @@ TEST(LibraryTerms, ComplexFieldsHaveAbsSquaredAndKnownFactors) {
             (std::vector<std::string>{"1", "u_x", "u", "u u_x", "V", "V u_x", "u^2", "u^2 u_x", "V u",
                                       "V u u_x", "V^2", "V^2 u_x"}));
   spec.known[0].values = x.head(3);
-  PDE_EXPECT_INVALID((void)pde::library_terms(f, spec), "known factor V: expected 7 values");
+  CTRLKIT_EXPECT_INVALID((void)pde::library_terms(f, spec), "known factor V: expected 7 values");
   spec.known.clear();
   spec.derivative_order = 5;
-  PDE_EXPECT_INVALID((void)pde::library_terms(f, spec), "derivative_order must be in 0..4");
+  CTRLKIT_EXPECT_INVALID((void)pde::library_terms(f, spec), "derivative_order must be in 0..4");
 }
 
 TEST(BuildLinearSystem, FeatureValuesEqualHandComputedProducts) {
@@ -171,13 +171,13 @@ TEST(BuildLinearSystem, RejectsALibraryLargerThanThePointsAndEmptyRegions) {
   spec.derivative_order = 2;  // 5 x 3 = 15 terms
   pde::SystemOptions opt;
   opt.samples = 10;
-  PDE_EXPECT_INVALID((void)pde::build_linear_system(f, spec, opt),
-                     "the library has 15 terms but there are only 10");
+  CTRLKIT_EXPECT_INVALID((void)pde::build_linear_system(f, spec, opt),
+                         "the library has 15 terms but there are only 10");
   opt.samples = 36;
-  PDE_EXPECT_INVALID((void)pde::build_linear_system(f, spec, opt), "samples must be in [0, 35]");
+  CTRLKIT_EXPECT_INVALID((void)pde::build_linear_system(f, spec, opt), "samples must be in [0, 35]");
   opt.samples = 0;
   opt.time = pde::Differentiation{pde::DerivativeMethod::polynomial, false, 3, 3};
-  PDE_EXPECT_INVALID((void)pde::build_linear_system(f, spec, opt), "no grid point left");
+  CTRLKIT_EXPECT_INVALID((void)pde::build_linear_system(f, spec, opt), "no grid point left");
 }
 
 }  // namespace

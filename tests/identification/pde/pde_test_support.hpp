@@ -14,22 +14,11 @@
 
 #include <ctrlkit/identification/pde.hpp>
 
+#include "support/test_support.hpp"
+
 namespace pde_test {
 
 namespace pde = ctrlkit::identification::pde;
-
-// Expects `expr` to throw ctrlkit::invalid_argument whose message contains `text`.
-#define PDE_EXPECT_INVALID(expr, text)                                                \
-  EXPECT_THROW(                                                                       \
-      {                                                                               \
-        try {                                                                         \
-          expr;                                                                       \
-        } catch (const ctrlkit::invalid_argument& e) {                                \
-          EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what(); \
-          throw;                                                                      \
-        }                                                                             \
-      },                                                                              \
-      ctrlkit::invalid_argument)
 
 // A comma-separated matrix (one row a line).
 inline Eigen::MatrixXd read_csv(const std::string& path) {

@@ -130,7 +130,7 @@ TEST(PdeModel, WritesEquationsAsText) {
   m.coefficients(0, 0) = {0.25, -0.5};
   m.coefficients(2, 0) = {0.0, -0.5};
   EXPECT_EQ(m.equation(0, 2), "u_t = (0.25 - 0.50i) - 1.00 u_x - 0.50i u u_x");
-  PDE_EXPECT_INVALID((void)m.coefficient("u_xx"), "no term named 'u_xx'");
+  CTRLKIT_EXPECT_INVALID((void)m.coefficient("u_xx"), "no term named 'u_xx'");
   const std::vector<double> e = pde::relative_errors(m, {{"u_x", -2.0}, {"u u_x", {0.0, -0.25}}});
   EXPECT_DOUBLE_EQ(e[0], 0.5);
   EXPECT_DOUBLE_EQ(e[1], 1.0);
@@ -140,10 +140,10 @@ TEST(TrainStRidge, RejectsBadOptions) {
   const pde::LinearSystem s = pde::build_linear_system(manufactured_linear_field(), pde::LibrarySpec{});
   pde::TrainStRidge tr;
   tr.split = 1.0;
-  PDE_EXPECT_INVALID((void)tr(s), "split must be in (0, 1)");
+  CTRLKIT_EXPECT_INVALID((void)tr(s), "split must be in (0, 1)");
   tr = {};
   tr.tolerance_step = 0.0;
-  PDE_EXPECT_INVALID((void)tr(s), "tolerance_step must be > 0");
+  CTRLKIT_EXPECT_INVALID((void)tr(s), "tolerance_step must be > 0");
 }
 
 }  // namespace

@@ -13,19 +13,6 @@ namespace {
 
 namespace sindy = ctrlkit::identification::sindy;
 
-// Expects `expr` to throw ctrlkit::invalid_argument whose message contains `text`.
-#define EXPECT_INVALID(expr, text)                                                    \
-  EXPECT_THROW(                                                                       \
-      {                                                                               \
-        try {                                                                         \
-          expr;                                                                       \
-        } catch (const ctrlkit::invalid_argument& e) {                                \
-          EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what(); \
-          throw;                                                                      \
-        }                                                                             \
-      },                                                                              \
-      ctrlkit::invalid_argument)
-
 Eigen::MatrixXd smooth_data(Eigen::Index n) {
   Eigen::MatrixXd x(n, 2);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -37,43 +24,45 @@ Eigen::MatrixXd smooth_data(Eigen::Index n) {
 
 TEST(SindyBadInput, FewerSamplesThanFeatures) {
   const Eigen::MatrixXd x = smooth_data(5);  // poly-2 in 2 variables: 6 features
-  EXPECT_INVALID((void)sindy::fit(sindy::polynomial_library(2), x, 2, 0.1),
-                 "fewer samples (5) than library features (6)");
+  CTRLKIT_EXPECT_INVALID((void)sindy::fit(sindy::polynomial_library(2), x, 2, 0.1),
+                         "fewer samples (5) than library features (6)");
 }
 
 TEST(SindyBadInput, NaNInData) {
   Eigen::MatrixXd x = smooth_data(50);
   x(17, 1) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_INVALID((void)sindy::fit(sindy::polynomial_library(2), x, 2, 0.1), "non-finite entry at (17,1)");
-  EXPECT_INVALID((void)sindy::fit(sindy::polynomial_library(2), smooth_data(50), x, sindy::Stlsq{}),
-                 "derivatives: non-finite entry at (17,1)");
+  CTRLKIT_EXPECT_INVALID((void)sindy::fit(sindy::polynomial_library(2), x, 2, 0.1),
+                         "non-finite entry at (17,1)");
+  CTRLKIT_EXPECT_INVALID((void)sindy::fit(sindy::polynomial_library(2), smooth_data(50), x, sindy::Stlsq{}),
+                         "derivatives: non-finite entry at (17,1)");
 }
 
 TEST(SindyBadInput, ConstantColumnDuplicatingTheBias) {
   Eigen::MatrixXd x = smooth_data(50);
   x.col(1).setConstant(3.0);
-  EXPECT_INVALID((void)sindy::fit(sindy::polynomial_library(2), x, 2, 0.1),
-                 "feature 'x1' is constant on the data and duplicates the constant feature '1'");
+  CTRLKIT_EXPECT_INVALID((void)sindy::fit(sindy::polynomial_library(2), x, 2, 0.1),
+                         "feature 'x1' is constant on the data and duplicates the constant feature '1'");
 }
 
 TEST(SindyBadInput, MismatchedTimeVector) {
   const Eigen::MatrixXd x = smooth_data(50);
-  EXPECT_INVALID((void)sindy::finite_difference(x, Eigen::VectorXd::LinSpaced(49, 0.0, 1.0)),
-                 "t: expected 50 time points (one per sample), got 49");
+  CTRLKIT_EXPECT_INVALID((void)sindy::finite_difference(x, Eigen::VectorXd::LinSpaced(49, 0.0, 1.0)),
+                         "t: expected 50 time points (one per sample), got 49");
   Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(50, 0.0, 1.0);
   t(10) = t(9);
-  EXPECT_INVALID((void)sindy::finite_difference(x, t), "t must be strictly increasing");
-  EXPECT_INVALID(
+  CTRLKIT_EXPECT_INVALID((void)sindy::finite_difference(x, t), "t must be strictly increasing");
+  CTRLKIT_EXPECT_INVALID(
       (void)sindy::fit(sindy::polynomial_library(2), x, Eigen::MatrixXd(smooth_data(49)), sindy::Stlsq{}),
       "derivatives: expected 50x2, got 49x2");
 }
 
 TEST(SindyBadInput, BadOptions) {
   const Eigen::MatrixXd x = smooth_data(50);
-  EXPECT_INVALID((void)sindy::fit(sindy::polynomial_library(2), x, 2, 0.1, sindy::Stlsq{.threshold = -1.0}),
-                 "threshold must be >= 0");
-  EXPECT_INVALID((void)sindy::finite_difference(x, 0.1, 3), "order must be 2 or 4, got 3");
-  EXPECT_INVALID((void)sindy::savitzky_golay_smooth(x, 10, 3), "window must be odd");
+  CTRLKIT_EXPECT_INVALID(
+      (void)sindy::fit(sindy::polynomial_library(2), x, 2, 0.1, sindy::Stlsq{.threshold = -1.0}),
+      "threshold must be >= 0");
+  CTRLKIT_EXPECT_INVALID((void)sindy::finite_difference(x, 0.1, 3), "order must be 2 or 4, got 3");
+  CTRLKIT_EXPECT_INVALID((void)sindy::savitzky_golay_smooth(x, 10, 3), "window must be odd");
 }
 
 TEST(SindyBadInput, RankDeficientRegressorIsAStatus) {

@@ -294,13 +294,22 @@ class FeatureLibrary {
   static S apply_custom(const CustomFunction& fn, const S& x) {
     if constexpr (std::is_same_v<S, double>) {
       return fn.value(x);
-    } else {
-      static_assert(std::is_same_v<std::decay_t<decltype(x.value())>, double>,
-                    "custom SINDy features propagate only first-order AD scalars whose value() is double");
+    } else if constexpr (requires {
+                           S::directions;  // a first-order dual (ad::Dual<double, N>), not a Taylor scalar
+                           { x.value() } -> std::same_as<const double&>;
+                         }) {
       CTRLKIT_REQUIRE(bool(fn.derivative), "ctrlkit::sindy::FeatureLibrary::evaluate_point",
                       "custom function '", fn.name, "' has no derivative, needed for AD scalars");
       const double v = x.value();
       return S(fn.value(v)) + fn.derivative(v) * (x - S(v));  // exact to first order
+    } else {
+      // Nested duals and Taylor scalars (Lie derivatives; a controller differentiating a model that
+      // CVODE differentiates again) need higher derivatives than a custom function gives. A run-time
+      // error, not a compile-time one: libraries without custom features evaluate in any scalar, and
+      // which features a library holds is known only at run time.
+      throw invalid_argument("ctrlkit::sindy::FeatureLibrary::evaluate_point: custom function '" + fn.name +
+                             "' supports double and first-order ad::Dual<double, N> only, not nested or "
+                             "Taylor AD scalars");
     }
   }
 
