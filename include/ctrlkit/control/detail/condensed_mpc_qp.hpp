@@ -1,0 +1,176 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// Internal: the condensed MPC QP of `LinearMpc` in the variables z = (U, ε) (inputs, slacks), with
+/// every parametric quantity affine in θ = (x₀, d, r, u₋₁), so that one step is three matrix-vector
+/// products and a warm-started solve.
+
+#include <cstddef>
+#include <limits>
+#include <map>
+#include <tuple>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <ctrlkit/optimization/qp_solver.hpp>
+
+namespace ctrlkit::detail {
+
+/// One constraint before assembly: lo ≤ g U + w θ ≤ hi, soft or hard, identified by (family, component)
+/// and its stage (for the shifted warm start).
+struct MpcConstraintRow {
+  Eigen::RowVectorXd g, w;
+  double lo = 0.0, hi = 0.0;
+  bool soft = false;
+  int family = 0, component = 0, stage = 0;
+};
+
+/// The condensed QP  min ½ zᵀHz + (q₀ + Fθ)ᵀz  s.t.  lo − Eθ ≤ A z ≤ hi − Eθ,  z = (U, ε);
+/// J(U) = ½ zᵀHz + (q₀ + Fθ)ᵀz + θᵀ C_θ θ.
+struct CondensedMpcQp {
+  Eigen::Index nU = 0, ns = 0, nz = 0, m = 0;
+  Eigen::MatrixXd H, F, C_theta, A, E;
+  Eigen::VectorXd q0, lo, hi;
+  std::vector<Eigen::Index> next_row;    // the same row one stage later (itself at the last stage)
+  std::vector<Eigen::Index> next_slack;  // the same slack one stage later (itself at the last stage)
+  std::vector<char> slack_bound;         // rows ε_s ≥ 0
+  int hard_state_rows = 0;               // hard rows on x or y (an infeasible QP is possible)
+  optimization::QpSolver solver;
+  Eigen::VectorXd q, l, u, tmp, wx, wy;
+  bool has_plan = false;  // the last solve of this QP succeeded (shifted warm start available)
+
+  /// Assembles the QP from the cost (H, F, C_θ on U) and the rows, and sets the solver up.
+  template <class CompiledOnUse = void>
+  void assemble(const Eigen::MatrixXd& H_U, const Eigen::MatrixXd& F_U, const Eigen::MatrixXd& C_th,
+                const std::vector<MpcConstraintRow>& rows, double rho1, double rho2,
+                const optimization::QpSettings& settings) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    nU = H_U.rows();
+    const Eigen::Index nth = F_U.cols();
+    // Slacks: one per soft row (ε ≥ 0 relaxes both of its sides); rows split by side when soft.
+    struct Built {
+      Eigen::Index src;
+      int side;  // 0 hard (two-sided), 1 upper (g U − ε ≤ hi), 2 lower (g U + ε ≥ lo), 3 slack bound
+    };
+    std::vector<Built> built;
+    std::vector<Eigen::Index> slack_of(rows.size(), -1);
+    ns = 0;
+    hard_state_rows = 0;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const MpcConstraintRow& r = rows[i];
+      const auto idx = static_cast<Eigen::Index>(i);
+      if (!r.soft) {
+        built.push_back({idx, 0});
+        if (r.family >= 3) ++hard_state_rows;
+        continue;
+      }
+      slack_of[i] = ns++;
+      if (r.hi < inf) built.push_back({idx, 1});
+      if (r.lo > -inf) built.push_back({idx, 2});
+    }
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      if (slack_of[i] >= 0) built.push_back({static_cast<Eigen::Index>(i), 3});
+    nz = nU + ns;
+    m = static_cast<Eigen::Index>(built.size());
+
+    H = Eigen::MatrixXd::Zero(nz, nz);
+    H.topLeftCorner(nU, nU) = H_U;
+    H.bottomRightCorner(ns, ns).diagonal().setConstant(2.0 * rho2);
+    F = Eigen::MatrixXd::Zero(nz, nth);
+    F.topRows(nU) = F_U;
+    C_theta = C_th;
+    q0 = Eigen::VectorXd::Zero(nz);
+    q0.tail(ns).setConstant(rho1);
+    A = Eigen::MatrixXd::Zero(m, nz);
+    E = Eigen::MatrixXd::Zero(m, nth);
+    lo.resize(m);
+    hi.resize(m);
+    slack_bound.assign(static_cast<std::size_t>(m), 0);
+    using Key = std::tuple<int, int, int, int>;  // family, component, side, stage
+    std::map<Key, Eigen::Index> row_at, slack_at;
+    std::vector<Key> row_key(static_cast<std::size_t>(m)), slack_key(static_cast<std::size_t>(ns));
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const Built& b = built[static_cast<std::size_t>(j)];
+      const MpcConstraintRow& r = rows[static_cast<std::size_t>(b.src)];
+      const Eigen::Index s = slack_of[static_cast<std::size_t>(b.src)];
+      if (b.side == 3) {
+        A(j, nU + s) = 1.0;
+        lo(j) = 0.0;
+        hi(j) = inf;
+        slack_bound[static_cast<std::size_t>(j)] = 1;
+      } else {
+        A.row(j).head(nU) = r.g;
+        E.row(j) = r.w;
+        lo(j) = b.side == 1 ? -inf : r.lo;
+        hi(j) = b.side == 2 ? inf : r.hi;
+        if (b.side == 1) A(j, nU + s) = -1.0;
+        if (b.side == 2) A(j, nU + s) = 1.0;
+      }
+      const Key k{r.family, r.component, b.side, r.stage};
+      row_key[static_cast<std::size_t>(j)] = k;
+      row_at[k] = j;
+      if (b.side == 3) {
+        slack_key[static_cast<std::size_t>(s)] = k;
+        slack_at[k] = s;
+      }
+    }
+    next_row.resize(static_cast<std::size_t>(m));
+    for (Eigen::Index j = 0; j < m; ++j) {
+      Key k = row_key[static_cast<std::size_t>(j)];
+      ++std::get<3>(k);
+      const auto it = row_at.find(k);
+      next_row[static_cast<std::size_t>(j)] = it == row_at.end() ? j : it->second;
+    }
+    next_slack.resize(static_cast<std::size_t>(ns));
+    for (Eigen::Index s = 0; s < ns; ++s) {
+      Key k = slack_key[static_cast<std::size_t>(s)];
+      ++std::get<3>(k);
+      const auto it = slack_at.find(k);
+      next_slack[static_cast<std::size_t>(s)] = it == slack_at.end() ? s : it->second;
+    }
+    q = q0;
+    l = lo;
+    u = hi;
+    tmp.resize(m);
+    wx.resize(nz);
+    wy.resize(m);
+    solver.setup(H, q, A, l, u, settings);
+    has_plan = false;
+  }
+
+  /// Updates q and the bounds for θ, warm-starts as asked, solves. \return the solver's result.
+  template <class CompiledOnUse = void>
+  const optimization::QpResult& solve(const Eigen::VectorXd& theta, bool shifted, bool cold) {
+    q = q0;
+    q.noalias() += F * theta;
+    tmp.noalias() = E * theta;
+    l = lo - tmp;
+    u = hi - tmp;
+    solver.update_q(q);
+    solver.update_bounds(l, u);
+    if (shifted && has_plan) {
+      const optimization::QpResult& prev = solver.result();
+      const Eigen::Index nu_shift = nU - (nU > 0 ? last_block_ : 0);
+      wx.head(nu_shift) = prev.x.segment(last_block_, nu_shift);
+      wx.segment(nu_shift, last_block_) = prev.x.segment(nu_shift, last_block_);
+      for (Eigen::Index s = 0; s < ns; ++s) wx(nU + s) = prev.x(nU + next_slack[static_cast<std::size_t>(s)]);
+      for (Eigen::Index j = 0; j < m; ++j) wy(j) = prev.y(next_row[static_cast<std::size_t>(j)]);
+      solver.warm_start(wx, wy);
+    } else if (cold) {
+      solver.cold_start();
+    }
+    const optimization::QpResult& r = solver.solve();
+    has_plan = r.status == optimization::QpStatus::solved;
+    return r;
+  }
+
+  /// The size of one input block (nu): the shift of the warm start.
+  void set_block(Eigen::Index nu) { last_block_ = nu; }
+
+ private:
+  Eigen::Index last_block_ = 0;
+};
+
+}  // namespace ctrlkit::detail

@@ -1,0 +1,465 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// Constrained linear model predictive control in condensed form (inputs as the QP variables, the
+/// Hessian factorised once), with a DARE terminal cost, soft constraints with exact ℓ1 penalties,
+/// offset-free tracking by a state-disturbance estimate, and warm starts from the shifted previous
+/// plan. See docs/predictive-control.md.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
+#include <ctrlkit/analysis/riccati.hpp>
+#include <ctrlkit/control/detail/condensed_mpc_qp.hpp>
+#include <ctrlkit/control/mpc_problem.hpp>
+#include <ctrlkit/control/mpc_result.hpp>
+#include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/identification/subspace/state_space.hpp>
+#include <ctrlkit/lti/discretize.hpp>
+#include <ctrlkit/optimization/qp_solver.hpp>
+
+namespace ctrlkit::detail {
+
+/// Throws unless M is symmetric (1e-10 relative) and positive semidefinite (`definite`: definite).
+template <class CompiledOnUse = void>
+void require_mpc_weight(const Eigen::MatrixXd& M, Eigen::Index n, bool definite, const char* fn,
+                        const char* what) {
+  CTRLKIT_REQUIRE_SIZE(M, n, n, fn, what);
+  CTRLKIT_REQUIRE(M.allFinite(), fn, what, ": contains NaN or Inf");
+  const double scale = std::max(1.0, M.cwiseAbs().maxCoeff());
+  CTRLKIT_REQUIRE((M - M.transpose()).cwiseAbs().maxCoeff() <= 1e-10 * scale, fn, what,
+                  ": expected symmetric");
+  const Eigen::MatrixXd Ms = 0.5 * (M + M.transpose());
+  const double lmin =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  if (definite)
+    CTRLKIT_REQUIRE(lmin > 1e-12 * scale, fn, what, ": expected positive definite, got smallest eigenvalue ",
+                    lmin);
+  else
+    CTRLKIT_REQUIRE(lmin >= -1e-10 * scale, fn, what,
+                    ": expected positive semidefinite, got smallest eigenvalue ", lmin);
+}
+
+/// Throws unless lo/hi are empty or of size n, not NaN, lo ≤ hi.
+template <class CompiledOnUse = void>
+void require_mpc_bounds(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, Eigen::Index n, const char* fn,
+                        const char* what_lo, const char* what_hi) {
+  if (lo.size() > 0) CTRLKIT_REQUIRE_SIZE(lo, n, 1, fn, what_lo);
+  if (hi.size() > 0) CTRLKIT_REQUIRE_SIZE(hi, n, 1, fn, what_hi);
+  CTRLKIT_REQUIRE(!lo.array().isNaN().any() && !hi.array().isNaN().any(), fn, what_lo, ", ", what_hi,
+                  ": contain NaN");
+  if (lo.size() > 0 && hi.size() > 0)
+    for (Eigen::Index i = 0; i < n; ++i)
+      CTRLKIT_REQUIRE(lo(i) <= hi(i), fn, what_lo, " <= ", what_hi, ": violated at ", i, " (", lo(i), " > ",
+                      hi(i), ")");
+}
+
+/// Throws unless (F, f) is empty or F has n columns, f as many rows, F finite, f not NaN.
+template <class CompiledOnUse = void>
+void require_mpc_polytope(const Eigen::MatrixXd& F, const Eigen::VectorXd& f, Eigen::Index n, const char* fn,
+                          const char* what) {
+  if (F.size() == 0 && f.size() == 0) return;
+  CTRLKIT_REQUIRE(F.cols() == n, fn, what, ": expected ", n, " columns, got ", F.rows(), "x", F.cols());
+  CTRLKIT_REQUIRE_SIZE(f, F.rows(), 1, fn, what);
+  CTRLKIT_REQUIRE(F.allFinite() && !f.array().isNaN().any(), fn, what, ": contains NaN or Inf");
+}
+
+}  // namespace ctrlkit::detail
+
+namespace ctrlkit::control {
+
+/// Constrained linear MPC for x⁺ = A x + B u (+ d), y = C x + D u. At each `step(x, r)`:
+///
+///   minimise  Σ_{k=0}^{N−1} ‖y_k − r‖²_Q + ‖u_k − u_s‖²_R + ‖Δu_k‖²_S + ‖x_N − x_s‖²_P + ρ₁ Σε + ρ₂ Σε²
+///   subject to the model from x_0 = x, the constraints of `MpcConstraints` (soft ones relaxed by ε ≥ 0),
+///
+/// solved as a dense QP in (u_0..u_{N−1}, ε) by `optimization::QpSolver` (dual active set), whose
+/// Hessian is built and factorised once at construction; per step only q = q₀ + Fθ and the bounds
+/// lo − Eθ, hi − Eθ change, θ = (x, d, r, u_{−1}). P defaults to the DARE solution (`MpcWeights::P`),
+/// (x_s, u_s) solve x_s = A x_s + B u_s + d, C x_s + D u_s = r (least squares / minimum norm when that
+/// system is not square, via its pseudo-inverse). `step` allocates nothing.
+///
+/// Infeasibility: the QP's status is reported (`MpcResult::qp_status`) and `MpcSettings::fallback`
+/// gives the input (`MpcStatus`). See docs/predictive-control.md for the derivation.
+class LinearMpc {
+ public:
+  /// Builds the controller (prediction matrices, QP, factorisations).
+  /// \param A nx x nx, \param B nx x nu, \param C ny x nx, \param D ny x nu: the discrete model, finite.
+  /// \param weights see MpcWeights (Q ny x ny PSD, R nu x nu PD, S, P optional).
+  /// \param constraints see MpcConstraints.
+  /// \param settings see MpcSettings (horizon ≥ 1, gains in range).
+  /// \throws ctrlkit::invalid_argument on a size mismatch, a non-finite entry, an asymmetric or
+  /// indefinite weight, R not positive definite, N < 1, min > max, or settings out of range;
+  /// ctrlkit::numerical_error when the DARE for the default terminal weight has no stabilising solution.
+  template <class CompiledOnUse = void>
+  LinearMpc(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::MatrixXd> B,
+            Eigen::Ref<const Eigen::MatrixXd> C, Eigen::Ref<const Eigen::MatrixXd> D,
+            const MpcWeights& weights, const MpcConstraints& constraints = {},
+            const MpcSettings& settings = {}) {
+    init(A, B, C, D, weights, constraints, settings);
+  }
+
+  /// From an identified (or any) discrete `StateSpaceModel` (A, B, C, D; the noise model is unused).
+  /// \throws as the constructor.
+  template <class CompiledOnUse = void>
+  [[nodiscard]] static LinearMpc from_model(const identification::StateSpaceModel& model,
+                                            const MpcWeights& weights, const MpcConstraints& constraints = {},
+                                            const MpcSettings& settings = {}) {
+    return LinearMpc(model.A, model.B, model.C, model.D, weights, constraints, settings);
+  }
+
+  /// From a continuous model x' = A_c x + B_c u, y = C x + D u sampled with period h by zero-order hold
+  /// (`lti::discretize_zoh`). \throws as the constructor and `discretize_zoh`; ctrlkit::numerical_error
+  /// when e^{A_c h} overflows.
+  template <class CompiledOnUse = void>
+  [[nodiscard]] static LinearMpc from_continuous(
+      Eigen::Ref<const Eigen::MatrixXd> Ac, Eigen::Ref<const Eigen::MatrixXd> Bc,
+      Eigen::Ref<const Eigen::MatrixXd> C, Eigen::Ref<const Eigen::MatrixXd> D, double h,
+      const MpcWeights& weights, const MpcConstraints& constraints = {}, const MpcSettings& settings = {}) {
+    const lti::ZohDiscretization z = lti::discretize_zoh(Ac, Bc, h);
+    if (z.status != Status::success)
+      throw numerical_error("ctrlkit::control::LinearMpc::from_continuous: " + z.message);
+    return LinearMpc(z.A, z.B, C, D, weights, constraints, settings);
+  }
+
+  /// One receding-horizon step from the measured state x with the output reference r: updates the
+  /// disturbance estimate (offset-free), solves the QP warm-started, applies the fallback if needed,
+  /// and remembers u for Δu and the estimate. Allocates nothing.
+  /// \param x nx, finite.  \param r ny, finite.
+  /// \return the result (valid until the next step).
+  /// \throws ctrlkit::invalid_argument on a size mismatch or a non-finite x or r.
+  template <class CompiledOnUse = void>
+  const MpcResult& step(Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<const Eigen::VectorXd> r) {
+    constexpr const char* fn = "ctrlkit::control::LinearMpc::step";
+    const auto t0 = std::chrono::steady_clock::now();
+    CTRLKIT_REQUIRE_SIZE(x, nx_, 1, fn, "x");
+    CTRLKIT_REQUIRE_SIZE(r, ny_, 1, fn, "r");
+    CTRLKIT_REQUIRE(x.allFinite() && r.allFinite(), fn, "x, r: contain NaN or Inf");
+    if (settings_.offset_free && has_previous_) {
+      pred_ = d_;
+      pred_.noalias() += A_ * x_prev_;
+      pred_.noalias() += B_ * u_prev_;
+      d_ += settings_.disturbance_gain * (x - pred_);
+    }
+    theta_.segment(0, nx_) = x;
+    theta_.segment(nx_, nx_) = d_;
+    theta_.segment(2 * nx_, ny_) = r;
+    theta_.segment(2 * nx_ + ny_, nu_) = u_prev_;
+
+    const bool shifted = settings_.warm_start == MpcWarmStart::shifted;
+    const bool cold = settings_.warm_start == MpcWarmStart::cold;
+    res_.iterations = 0;
+    const optimization::QpResult& qr = main_.solve(theta_, shifted, cold);
+    res_.qp_status = qr.status;
+    res_.iterations += qr.iterations;
+    if (qr.status == optimization::QpStatus::solved) {
+      take(main_, qr, MpcStatus::solved);
+    } else {
+      bool done = false;
+      if (settings_.fallback == MpcFallback::soften && has_relaxed_) {
+        const optimization::QpResult& fr = relaxed_.solve(theta_, shifted, cold);
+        res_.iterations += fr.iterations;
+        if (fr.status == optimization::QpStatus::solved) {
+          take(relaxed_, fr, MpcStatus::relaxed);
+          done = true;
+        }
+      }
+      if (!done) shift_plan();
+    }
+    res_.x_target.noalias() = Xs_ * theta_;
+    res_.u_target.noalias() = Us_ * theta_;
+    res_.disturbance = d_;
+    u_prev_ = res_.u;
+    x_prev_ = x;
+    has_previous_ = true;
+    res_.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res_;
+  }
+
+  /// `step(x, r)` with r = 0 (regulation).
+  template <class CompiledOnUse = void>
+  const MpcResult& step(Eigen::Ref<const Eigen::VectorXd> x) {
+    return step(x, zero_r_);
+  }
+
+  /// Forgets the plan, the warm starts, the disturbance estimate, and sets the previous input to 0.
+  void reset() {
+    d_.setZero();
+    u_prev_.setZero();
+    has_previous_ = false;
+    has_plan_ = false;
+    main_.has_plan = false;
+    main_.solver.cold_start();
+    if (has_relaxed_) {
+      relaxed_.has_plan = false;
+      relaxed_.solver.cold_start();
+    }
+  }
+
+  /// Sets the input applied at the previous sample (u_{−1} of the Δu terms and of the disturbance
+  /// estimate), e.g. when the plant saturated or another controller ran. \param u nu, finite.
+  /// \throws ctrlkit::invalid_argument on a size mismatch or non-finite u.
+  template <class CompiledOnUse = void>
+  void set_previous_input(Eigen::Ref<const Eigen::VectorXd> u) {
+    constexpr const char* fn = "ctrlkit::control::LinearMpc::set_previous_input";
+    CTRLKIT_REQUIRE_SIZE(u, nu_, 1, fn, "u");
+    CTRLKIT_REQUIRE(u.allFinite(), fn, "u: contains NaN or Inf");
+    u_prev_ = u;
+  }
+
+  [[nodiscard]] Eigen::Index states() const noexcept { return nx_; }      ///< nx
+  [[nodiscard]] Eigen::Index inputs() const noexcept { return nu_; }      ///< nu
+  [[nodiscard]] Eigen::Index outputs() const noexcept { return ny_; }     ///< ny
+  [[nodiscard]] int horizon() const noexcept { return N_; }               ///< N
+  [[nodiscard]] const Eigen::MatrixXd& A() const noexcept { return A_; }  ///< discrete A
+  [[nodiscard]] const Eigen::MatrixXd& B() const noexcept { return B_; }  ///< discrete B
+  /// The terminal weight P used (given, or the DARE solution).
+  [[nodiscard]] const Eigen::MatrixXd& terminal_weight() const noexcept { return P_; }
+  /// QP variables (N nu inputs plus the slacks) and constraint rows of the MPC QP.
+  [[nodiscard]] Eigen::Index qp_variables() const noexcept { return main_.nz; }
+  [[nodiscard]] Eigen::Index qp_constraints() const noexcept { return main_.m; }  ///< rows of the MPC QP
+  /// The QP Hessian (nz x nz): 2(ΣGᵀMG) on the inputs, 2ρ₂I on the slacks.
+  [[nodiscard]] const Eigen::MatrixXd& qp_hessian() const noexcept { return main_.H; }
+  /// The result of the last step.
+  [[nodiscard]] const MpcResult& result() const noexcept { return res_; }
+
+ private:
+  // θ = (x₀, d, r, u₋₁): offsets.
+  [[nodiscard]] Eigen::Index ix() const { return 0; }
+  [[nodiscard]] Eigen::Index id() const { return nx_; }
+  [[nodiscard]] Eigen::Index ir() const { return 2 * nx_; }
+  [[nodiscard]] Eigen::Index ip() const { return 2 * nx_ + ny_; }
+
+  template <class CompiledOnUse = void>
+  void init(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::MatrixXd>& B,
+            const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::MatrixXd>& D,
+            const MpcWeights& w, const MpcConstraints& c, const MpcSettings& s) {
+    constexpr const char* fn = "ctrlkit::control::LinearMpc";
+    nx_ = A.rows();
+    CTRLKIT_REQUIRE(nx_ >= 1 && A.cols() == nx_, fn, "A: expected a non-empty square matrix, got ", A.rows(),
+                    "x", A.cols());
+    nu_ = B.cols();
+    CTRLKIT_REQUIRE(B.rows() == nx_ && nu_ >= 1, fn, "B: expected ", nx_, "xnu with nu >= 1, got ", B.rows(),
+                    "x", B.cols());
+    ny_ = C.rows();
+    CTRLKIT_REQUIRE(C.cols() == nx_ && ny_ >= 1, fn, "C: expected nyx", nx_, " with ny >= 1, got ", C.rows(),
+                    "x", C.cols());
+    CTRLKIT_REQUIRE_SIZE(D, ny_, nu_, fn, "D");
+    CTRLKIT_REQUIRE(A.allFinite() && B.allFinite() && C.allFinite() && D.allFinite(), fn,
+                    "A, B, C, D: contain NaN or Inf");
+    CTRLKIT_REQUIRE(s.horizon >= 1, fn, "horizon: expected N >= 1, got ", s.horizon);
+    CTRLKIT_REQUIRE(s.disturbance_gain > 0.0 && s.disturbance_gain <= 1.0, fn,
+                    "disturbance_gain: expected in (0, 1], got ", s.disturbance_gain);
+    CTRLKIT_REQUIRE(s.soft_penalty > 0.0 && std::isfinite(s.soft_penalty), fn,
+                    "soft_penalty: expected positive and finite, got ", s.soft_penalty);
+    CTRLKIT_REQUIRE(s.soft_quadratic > 0.0 && std::isfinite(s.soft_quadratic), fn,
+                    "soft_quadratic: expected positive and finite, got ", s.soft_quadratic);
+    detail::require_mpc_weight(w.Q, ny_, false, fn, "Q");
+    detail::require_mpc_weight(w.R, nu_, true, fn, "R");
+    if (w.S.size() > 0) detail::require_mpc_weight(w.S, nu_, false, fn, "S");
+    if (w.P.size() > 0) detail::require_mpc_weight(w.P, nx_, false, fn, "P");
+    detail::require_mpc_bounds(c.u_min, c.u_max, nu_, fn, "u_min", "u_max");
+    detail::require_mpc_bounds(c.du_min, c.du_max, nu_, fn, "du_min", "du_max");
+    detail::require_mpc_bounds(c.x_min, c.x_max, nx_, fn, "x_min", "x_max");
+    detail::require_mpc_bounds(c.y_min, c.y_max, ny_, fn, "y_min", "y_max");
+    detail::require_mpc_polytope(c.Fu, c.fu, nu_, fn, "Fu, fu");
+    detail::require_mpc_polytope(c.Fx, c.fx, nx_, fn, "Fx, fx");
+    detail::require_mpc_polytope(c.Fy, c.fy, ny_, fn, "Fy, fy");
+
+    A_ = A;
+    B_ = B;
+    settings_ = s;
+    N_ = s.horizon;
+    const Eigen::MatrixXd Cm = C, Dm = D;
+    const Eigen::MatrixXd Q = 0.5 * (w.Q + w.Q.transpose()), R = 0.5 * (w.R + w.R.transpose());
+    if (w.P.size() > 0) {
+      P_ = 0.5 * (w.P + w.P.transpose());
+    } else {
+      Eigen::MatrixXd Qx = Cm.transpose() * Q * Cm;
+      Qx = (0.5 * (Qx + Qx.transpose())).eval();
+      Eigen::MatrixXd Ru = R + Dm.transpose() * Q * Dm;
+      Ru = (0.5 * (Ru + Ru.transpose())).eval();
+      const Eigen::MatrixXd Nx = Cm.transpose() * Q * Dm;
+      const analysis::RiccatiResult dare = analysis::solve_dare(A_, B_, Qx, Ru, Nx);
+      if (dare.status != Status::success && dare.status != Status::ill_conditioned)
+        throw numerical_error(std::string(fn) +
+                              ": no terminal weight: the DARE with CᵀQC, R + DᵀQD, CᵀQD has no stabilising "
+                              "solution (" +
+                              std::string(to_string(dare.status)) + "); give MpcWeights::P. " + dare.message);
+      P_ = dare.X;
+    }
+    const Eigen::Index N = N_, nU = N * nu_, nth = 2 * nx_ + ny_ + nu_;
+
+    // Steady-state target: [I − A, −B; C, D] [x_s; u_s] = [d; r].
+    Eigen::MatrixXd M(nx_ + ny_, nx_ + nu_);
+    M << Eigen::MatrixXd::Identity(nx_, nx_) - A_, -B_, Cm, Dm;
+    const Eigen::MatrixXd T = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(M).pseudoInverse();
+    Xs_ = Eigen::MatrixXd::Zero(nx_, nth);
+    Us_ = Eigen::MatrixXd::Zero(nu_, nth);
+    Xs_.middleCols(id(), nx_) = T.block(0, 0, nx_, nx_);
+    Xs_.middleCols(ir(), ny_) = T.block(0, nx_, nx_, ny_);
+    if (s.input_target) {
+      Us_.middleCols(id(), nx_) = T.block(nx_, 0, nu_, nx_);
+      Us_.middleCols(ir(), ny_) = T.block(nx_, nx_, nu_, ny_);
+    }
+
+    // Predictions x_k = Φ_k U + Ψ_k θ, k = 0..N.
+    Eigen::MatrixXd Phi = Eigen::MatrixXd::Zero((N + 1) * nx_, nU),
+                    Psi = Eigen::MatrixXd::Zero((N + 1) * nx_, nth);
+    Psi.block(0, ix(), nx_, nx_).setIdentity();
+    for (Eigen::Index k = 0; k < N; ++k) {
+      Phi.middleRows((k + 1) * nx_, nx_) = A_ * Phi.middleRows(k * nx_, nx_);
+      Phi.block((k + 1) * nx_, k * nu_, nx_, nu_) += B_;
+      Psi.middleRows((k + 1) * nx_, nx_) = A_ * Psi.middleRows(k * nx_, nx_);
+      Psi.block((k + 1) * nx_, id(), nx_, nx_) += Eigen::MatrixXd::Identity(nx_, nx_);
+    }
+    auto sel = [&](Eigen::Index k) {  // u_k = Sel_k U
+      Eigen::MatrixXd S = Eigen::MatrixXd::Zero(nu_, nU);
+      S.middleCols(k * nu_, nu_).setIdentity();
+      return S;
+    };
+
+    // Cost: residuals e = G U + W θ with weights M.
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nU, nU), F = Eigen::MatrixXd::Zero(nU, nth),
+                    Cth = Eigen::MatrixXd::Zero(nth, nth);
+    auto add = [&](const Eigen::MatrixXd& G, const Eigen::MatrixXd& W, const Eigen::MatrixXd& Wt) {
+      const Eigen::MatrixXd WtG = Wt * G, WtW = Wt * W;
+      H.noalias() += 2.0 * G.transpose() * WtG;
+      F.noalias() += 2.0 * WtG.transpose() * W;
+      Cth.noalias() += W.transpose() * WtW;
+    };
+    Eigen::MatrixXd Rsel = Eigen::MatrixXd::Zero(ny_, nth), Psel = Eigen::MatrixXd::Zero(nu_, nth);
+    Rsel.middleCols(ir(), ny_).setIdentity();
+    Psel.middleCols(ip(), nu_).setIdentity();
+    for (Eigen::Index k = 0; k < N; ++k) {
+      const Eigen::MatrixXd Sk = sel(k);
+      add(Cm * Phi.middleRows(k * nx_, nx_) + Dm * Sk, Cm * Psi.middleRows(k * nx_, nx_) - Rsel, Q);
+      add(Sk, -Us_, R);
+      if (w.S.size() > 0) {
+        const Eigen::MatrixXd Sw = 0.5 * (w.S + w.S.transpose());
+        if (k == 0)
+          add(Sk, -Psel, Sw);
+        else
+          add(Sk - sel(k - 1), Eigen::MatrixXd::Zero(nu_, nth), Sw);
+      }
+    }
+    add(Phi.middleRows(N * nx_, nx_), Psi.middleRows(N * nx_, nx_) - Xs_, P_);
+    H = (0.5 * (H + H.transpose())).eval();
+
+    // Constraint rows.
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    auto rows_for = [&](bool soft_x, bool soft_y) {
+      std::vector<detail::MpcConstraintRow> rows;
+      auto push = [&](int family, int comp, Eigen::Index stage, const Eigen::RowVectorXd& g,
+                      const Eigen::RowVectorXd& wv, double lo, double hi, bool soft) {
+        if (lo == -inf && hi == inf) return;
+        rows.push_back({g, wv, lo, hi, soft, family, comp, static_cast<int>(stage)});
+      };
+      const Eigen::RowVectorXd w0 = Eigen::RowVectorXd::Zero(nth);
+      auto lo_of = [&](const Eigen::VectorXd& v, Eigen::Index i) { return v.size() > 0 ? v(i) : -inf; };
+      auto hi_of = [&](const Eigen::VectorXd& v, Eigen::Index i) { return v.size() > 0 ? v(i) : inf; };
+      for (Eigen::Index k = 0; k < N; ++k) {
+        const Eigen::MatrixXd Sk = sel(k);
+        for (Eigen::Index i = 0; i < nu_; ++i)
+          push(0, static_cast<int>(i), k, Sk.row(i), w0, lo_of(c.u_min, i), hi_of(c.u_max, i), false);
+        for (Eigen::Index i = 0; i < nu_; ++i) {
+          const Eigen::RowVectorXd g =
+              k == 0 ? Eigen::RowVectorXd(Sk.row(i)) : Eigen::RowVectorXd(Sk.row(i) - sel(k - 1).row(i));
+          const Eigen::RowVectorXd wv = k == 0 ? Eigen::RowVectorXd(-Psel.row(i)) : w0;
+          push(1, static_cast<int>(i), k, g, wv, lo_of(c.du_min, i), hi_of(c.du_max, i), false);
+        }
+        for (Eigen::Index j = 0; j < c.Fu.rows(); ++j)
+          push(2, static_cast<int>(j), k, c.Fu.row(j) * Sk, w0, -inf, c.fu(j), false);
+      }
+      for (Eigen::Index k = 1; k <= N; ++k) {
+        const Eigen::MatrixXd Px = Phi.middleRows(k * nx_, nx_), Wx = Psi.middleRows(k * nx_, nx_);
+        const Eigen::MatrixXd Py = Cm * Px + Dm * sel(std::min(k, N - 1)), Wy = Cm * Wx;
+        for (Eigen::Index i = 0; i < nx_; ++i)
+          push(3, static_cast<int>(i), k, Px.row(i), Wx.row(i), lo_of(c.x_min, i), hi_of(c.x_max, i), soft_x);
+        for (Eigen::Index j = 0; j < c.Fx.rows(); ++j)
+          push(4, static_cast<int>(j), k, c.Fx.row(j) * Px, c.Fx.row(j) * Wx, -inf, c.fx(j), soft_x);
+        for (Eigen::Index i = 0; i < ny_; ++i)
+          push(5, static_cast<int>(i), k, Py.row(i), Wy.row(i), lo_of(c.y_min, i), hi_of(c.y_max, i), soft_y);
+        for (Eigen::Index j = 0; j < c.Fy.rows(); ++j)
+          push(6, static_cast<int>(j), k, c.Fy.row(j) * Py, c.Fy.row(j) * Wy, -inf, c.fy(j), soft_y);
+      }
+      return rows;
+    };
+    main_.set_block(nu_);
+    main_.assemble(H, F, Cth, rows_for(c.soft_state, c.soft_output), s.soft_penalty, s.soft_quadratic, s.qp);
+    has_relaxed_ = s.fallback == MpcFallback::soften && main_.hard_state_rows > 0;
+    if (has_relaxed_) {
+      relaxed_.set_block(nu_);
+      relaxed_.assemble(H, F, Cth, rows_for(true, true), s.soft_penalty, s.soft_quadratic, s.qp);
+    }
+
+    theta_ = Eigen::VectorXd::Zero(nth);
+    theta_tmp_ = Eigen::VectorXd::Zero(nth);
+    d_ = Eigen::VectorXd::Zero(nx_);
+    pred_ = Eigen::VectorXd::Zero(nx_);
+    x_prev_ = Eigen::VectorXd::Zero(nx_);
+    u_prev_ = Eigen::VectorXd::Zero(nu_);
+    zero_r_ = Eigen::VectorXd::Zero(ny_);
+    res_.u = Eigen::VectorXd::Zero(nu_);
+    res_.plan = Eigen::VectorXd::Zero(nU);
+    res_.disturbance = Eigen::VectorXd::Zero(nx_);
+    res_.x_target = Eigen::VectorXd::Zero(nx_);
+    res_.u_target = Eigen::VectorXd::Zero(nu_);
+  }
+
+  // Copies a solved QP's plan into the result.
+  void take(const detail::CondensedMpcQp& qp, const optimization::QpResult& qr, MpcStatus status) {
+    res_.status = status;
+    res_.plan = qr.x.head(qp.nU);
+    res_.u = qr.x.head(nu_);
+    int active = 0;
+    for (Eigen::Index j = 0; j < qp.m; ++j)
+      if (qr.y(j) != 0.0 && !qp.slack_bound[static_cast<std::size_t>(j)]) ++active;
+    res_.active_constraints = active;
+    res_.max_slack = qp.ns > 0 ? std::max(0.0, qr.x.tail(qp.ns).maxCoeff()) : 0.0;
+    res_.total_slack = qp.ns > 0 ? qr.x.tail(qp.ns).cwiseMax(0.0).sum() : 0.0;
+    theta_tmp_.noalias() = qp.C_theta * theta_;
+    res_.objective = qr.objective + theta_.dot(theta_tmp_);
+    has_plan_ = true;
+  }
+
+  // Fallback without a QP solution: the previous plan shifted by one step, or the held input.
+  void shift_plan() {
+    const Eigen::Index nU = res_.plan.size();
+    if (has_plan_) {
+      for (Eigen::Index i = 0; i + nu_ < nU; ++i) res_.plan(i) = res_.plan(i + nu_);
+      res_.u = res_.plan.head(nu_);
+      res_.status = MpcStatus::shifted_plan;
+    } else {
+      for (Eigen::Index k = 0; k < N_; ++k) res_.plan.segment(k * nu_, nu_) = u_prev_;
+      res_.u = u_prev_;
+      res_.status = MpcStatus::held_input;
+    }
+    res_.active_constraints = 0;
+    res_.max_slack = 0.0;
+    res_.total_slack = 0.0;
+    res_.objective = std::numeric_limits<double>::infinity();
+  }
+
+  Eigen::Index nx_ = 0, nu_ = 0, ny_ = 0;
+  int N_ = 0;
+  Eigen::MatrixXd A_, B_, P_, Xs_, Us_;
+  MpcSettings settings_;
+  detail::CondensedMpcQp main_, relaxed_;
+  bool has_relaxed_ = false;
+  Eigen::VectorXd theta_, theta_tmp_, d_, pred_, x_prev_, u_prev_, zero_r_;
+  bool has_previous_ = false, has_plan_ = false;
+  MpcResult res_;
+};
+
+}  // namespace ctrlkit::control
