@@ -16,11 +16,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
-#include <Eigen/QR>
 
-#include <ctrlkit/analysis/riccati.hpp>
 #include <ctrlkit/control/detail/condensed_mpc_qp.hpp>
+#include <ctrlkit/control/detail/mpc_terminal_weight.hpp>
 #include <ctrlkit/control/mpc_problem.hpp>
 #include <ctrlkit/control/mpc_result.hpp>
 #include <ctrlkit/core/assert.hpp>
@@ -39,15 +37,10 @@ void require_mpc_weight(const Eigen::MatrixXd& M, Eigen::Index n, bool definite,
   const double scale = std::max(1.0, M.cwiseAbs().maxCoeff());
   CTRLKIT_REQUIRE((M - M.transpose()).cwiseAbs().maxCoeff() <= 1e-10 * scale, fn, what,
                   ": expected symmetric");
-  const Eigen::MatrixXd Ms = 0.5 * (M + M.transpose());
-  const double lmin =
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
   if (definite)
-    CTRLKIT_REQUIRE(lmin > 1e-12 * scale, fn, what, ": expected positive definite, got smallest eigenvalue ",
-                    lmin);
+    CTRLKIT_REQUIRE(cholesky_definite(M, true), fn, what, ": expected positive definite");
   else
-    CTRLKIT_REQUIRE(lmin >= -1e-10 * scale, fn, what,
-                    ": expected positive semidefinite, got smallest eigenvalue ", lmin);
+    CTRLKIT_REQUIRE(cholesky_definite(M, false), fn, what, ": expected positive semidefinite");
 }
 
 /// Throws unless lo/hi are empty or of size n, not NaN, lo ≤ hi.
@@ -290,20 +283,18 @@ class LinearMpc {
       Eigen::MatrixXd Ru = R + Dm.transpose() * Q * Dm;
       Ru = (0.5 * (Ru + Ru.transpose())).eval();
       const Eigen::MatrixXd Nx = Cm.transpose() * Q * Dm;
-      const analysis::RiccatiResult dare = analysis::solve_dare(A_, B_, Qx, Ru, Nx);
-      if (dare.status != Status::success && dare.status != Status::ill_conditioned)
-        throw numerical_error(std::string(fn) +
-                              ": no terminal weight: the DARE with CᵀQC, R + DᵀQD, CᵀQD has no stabilising "
-                              "solution (" +
-                              std::string(to_string(dare.status)) + "); give MpcWeights::P. " + dare.message);
-      P_ = dare.X;
+      if (!detail::doubling_dare(A_, B_, Qx, Ru, Nx, P_))
+        throw numerical_error(
+            std::string(fn) +
+            ": no terminal weight: the DARE with CᵀQC, R + DᵀQD, CᵀQD has no stabilising "
+            "solution ((A, B) not stabilisable or the cost not detectable); give MpcWeights::P");
     }
     const Eigen::Index N = N_, nU = N * nu_, nth = 2 * nx_ + ny_ + nu_;
 
     // Steady-state target: [I − A, −B; C, D] [x_s; u_s] = [d; r].
     Eigen::MatrixXd M(nx_ + ny_, nx_ + nu_);
     M << Eigen::MatrixXd::Identity(nx_, nx_) - A_, -B_, Cm, Dm;
-    const Eigen::MatrixXd T = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(M).pseudoInverse();
+    const Eigen::MatrixXd T = detail::gram_pseudo_inverse(M);
     Xs_ = Eigen::MatrixXd::Zero(nx_, nth);
     Us_ = Eigen::MatrixXd::Zero(nu_, nth);
     Xs_.middleCols(id(), nx_) = T.block(0, 0, nx_, nx_);

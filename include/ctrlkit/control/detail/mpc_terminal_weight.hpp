@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// \file
+/// Internal: the DARE solution for the MPC terminal weight by the structure-preserving doubling
+/// algorithm, and a pseudo-inverse for the steady-state target, both from Cholesky/LU factorisations
+/// only: `analysis::solve_dare` (ordered complex Schur) costs about 25 s of compile time at -O2, more
+/// than a program that builds an MPC may spend (docs/predictive-control.md, "Compile cost"). The
+/// test suite checks the result against `analysis::dlqr`.
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+namespace ctrlkit::detail {
+
+/// Stabilising X of Aᵀ X A − X − (Aᵀ X B + N)(R + Bᵀ X B)⁻¹(Bᵀ X A + Nᵀ) + Q = 0 by the doubling
+/// algorithm (Chu, Fan, Lin, "A structure-preserving doubling algorithm for continuous-time algebraic
+/// Riccati equations", Lin. Alg. Appl. 396, 2005; the discrete form of E. K.-W. Chu et al., SIAM J.
+/// Matrix Anal. Appl. 26, 2004): with Ã = A − B R⁻¹ Nᵀ, G = B R⁻¹ Bᵀ, H = Q − N R⁻¹ Nᵀ,
+///   W = I + G_k H_k,  A_{k+1} = A_k W⁻¹ A_k,  G_{k+1} = G_k + A_k W⁻¹ G_k A_kᵀ,
+///   H_{k+1} = H_k + A_kᵀ H_k W⁻¹ A_k,
+/// H_k → X quadratically and A_k → 0 (A_k is the closed loop raised to 2ᵏ) when (A, B) is
+/// stabilisable and the cost detectable. \return false when it does not converge in 64 doublings,
+/// A_k does not vanish, or X is not finite.
+template <class CompiledOnUse = void>
+bool doubling_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                   const Eigen::MatrixXd& R, const Eigen::MatrixXd& N, Eigen::MatrixXd& X) {
+  const Eigen::Index n = A.rows();
+  const Eigen::LLT<Eigen::MatrixXd> llt(R);
+  if (llt.info() != Eigen::Success) return false;
+  Eigen::MatrixXd Ak = A - B * llt.solve(N.transpose());
+  Eigen::MatrixXd Gk = B * llt.solve(B.transpose());
+  Eigen::MatrixXd Hk = Q - N * llt.solve(N.transpose());
+  Gk = (0.5 * (Gk + Gk.transpose())).eval();
+  Hk = (0.5 * (Hk + Hk.transpose())).eval();
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  bool converged = false;
+  for (int k = 0; k < 64 && !converged; ++k) {
+    const Eigen::PartialPivLU<Eigen::MatrixXd> W(I + Gk * Hk);
+    const Eigen::MatrixXd WA = W.solve(Ak), WG = W.solve(Gk);
+    const Eigen::MatrixXd dH = Ak.transpose() * Hk * WA;
+    Gk += Ak * WG * Ak.transpose();
+    Gk = (0.5 * (Gk + Gk.transpose())).eval();
+    Ak = (Ak * WA).eval();
+    Hk += dH;
+    Hk = (0.5 * (Hk + Hk.transpose())).eval();
+    if (!Hk.allFinite()) return false;
+    converged = dH.cwiseAbs().maxCoeff() <= 1e-15 * std::max(1.0, Hk.cwiseAbs().maxCoeff());
+  }
+  if (!converged || !(Ak.cwiseAbs().maxCoeff() <= 1e-8)) return false;
+  X = Hk;
+  return true;
+}
+
+/// M⁺ for an m x n M: (MᵀM)⁻¹Mᵀ when m ≥ n, Mᵀ(MMᵀ)⁻¹ when m < n (the least-squares and the
+/// minimum-norm solutions); a rank-deficient Gram matrix gets a relative shift 1e-12 (then M⁺ is the
+/// Tikhonov-regularised inverse, the least-squares solution of smallest norm to about 1e-12).
+template <class CompiledOnUse = void>
+Eigen::MatrixXd gram_pseudo_inverse(const Eigen::MatrixXd& M) {
+  const bool tall = M.rows() >= M.cols();
+  Eigen::MatrixXd G = tall ? Eigen::MatrixXd(M.transpose() * M) : Eigen::MatrixXd(M * M.transpose());
+  Eigen::LLT<Eigen::MatrixXd> llt(G);
+  const double scale = std::max(1e-300, G.diagonal().maxCoeff());
+  if (llt.info() != Eigen::Success || llt.matrixLLT().diagonal().minCoeff() <= 1e-7 * std::sqrt(scale)) {
+    G.diagonal().array() += 1e-12 * scale;
+    llt.compute(G);
+  }
+  if (tall) return llt.solve(M.transpose());
+  return M.transpose() * llt.solve(Eigen::MatrixXd::Identity(M.rows(), M.rows()));
+}
+
+/// Whether the symmetric M is positive definite (`definite`) or semidefinite, by Cholesky of M, or of
+/// M + 1e-10 max|M| I for semidefinite.
+template <class CompiledOnUse = void>
+bool cholesky_definite(const Eigen::MatrixXd& M, bool definite) {
+  const double scale = std::max(1.0, M.cwiseAbs().maxCoeff());
+  Eigen::MatrixXd S = 0.5 * (M + M.transpose());
+  if (!definite) S.diagonal().array() += 1e-10 * scale;
+  const Eigen::LLT<Eigen::MatrixXd> llt(S);
+  if (llt.info() != Eigen::Success) return false;
+  const double d = llt.matrixLLT().diagonal().minCoeff();
+  return !definite || d * d > 1e-12 * scale;
+}
+
+}  // namespace ctrlkit::detail
