@@ -18,7 +18,7 @@
 //
 // Options, output and exit statuses follow docs/examples.md: --help, --json, --out DIR, --no-plot.
 // Writes mpc_tracking.csv (t, r, theta, omega, u, theta_no_estimate, u_no_estimate, active, slack,
-// solve_us) and mpc_tracking.png (output, input and constraints).
+// solve_us, iterations) and mpc_tracking.png (output, input and constraints).
 
 #include <algorithm>
 #include <cmath>
@@ -138,8 +138,8 @@ int run(int argc, char** argv) {
   double u_peak = 0, du_peak = 0, y_peak = -1e300, slack_peak = 0;
   int relaxed = 0;
   std::vector<double> solve_us;
-  example::Csv csv(
-      {"t", "r", "theta", "omega", "u", "theta_no_estimate", "u_no_estimate", "active", "slack", "solve_us"});
+  example::Csv csv({"t", "r", "theta", "omega", "u", "theta_no_estimate", "u_no_estimate", "active", "slack",
+                    "solve_us", "iterations"});
   for (std::size_t k = 0; ok && k < a.steps.size(); ++k) {
     const auto& s1 = a.steps[k];
     const auto& s2 = b.steps[k];
@@ -150,7 +150,8 @@ int run(int argc, char** argv) {
     relaxed += s1.status != "solved";
     solve_us.push_back(1e6 * s1.solve_time);
     csv.row({s1.t, s1.reference(0), s1.x(0), s1.x(1), s1.u(0), s2.x(0), s2.u(0),
-             static_cast<double>(s1.active_constraints), s1.max_slack, 1e6 * s1.solve_time});
+             static_cast<double>(s1.active_constraints), s1.max_slack, 1e6 * s1.solve_time,
+             static_cast<double>(s1.iterations)});
   }
   const double err = ok ? std::abs(a.trajectory.x.back()(0) - 1.0) : 1e300;
   const double err_plain = ok ? std::abs(b.trajectory.x.back()(0) - 1.0) : 0.0;

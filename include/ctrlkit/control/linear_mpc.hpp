@@ -278,11 +278,12 @@ class LinearMpc {
     if (w.P.size() > 0) {
       P_ = 0.5 * (w.P + w.P.transpose());
     } else {
-      Eigen::MatrixXd Qx = Cm.transpose() * Q * Cm;
+      const Eigen::MatrixXd CtQ = detail::mpc_mul(detail::mpc_t(Cm), Q);
+      Eigen::MatrixXd Qx = detail::mpc_mul(CtQ, Cm);
       Qx = (0.5 * (Qx + Qx.transpose())).eval();
-      Eigen::MatrixXd Ru = R + Dm.transpose() * Q * Dm;
+      Eigen::MatrixXd Ru = R + detail::mpc_mul(detail::mpc_mul(detail::mpc_t(Dm), Q), Dm);
       Ru = (0.5 * (Ru + Ru.transpose())).eval();
-      const Eigen::MatrixXd Nx = Cm.transpose() * Q * Dm;
+      const Eigen::MatrixXd Nx = detail::mpc_mul(CtQ, Dm);
       if (!detail::doubling_dare(A_, B_, Qx, Ru, Nx, P_))
         throw numerical_error(
             std::string(fn) +
@@ -309,9 +310,9 @@ class LinearMpc {
                     Psi = Eigen::MatrixXd::Zero((N + 1) * nx_, nth);
     Psi.block(0, ix(), nx_, nx_).setIdentity();
     for (Eigen::Index k = 0; k < N; ++k) {
-      Phi.middleRows((k + 1) * nx_, nx_) = A_ * Phi.middleRows(k * nx_, nx_);
+      Phi.middleRows((k + 1) * nx_, nx_) = detail::mpc_mul(A_, Phi.middleRows(k * nx_, nx_));
       Phi.block((k + 1) * nx_, k * nu_, nx_, nu_) += B_;
-      Psi.middleRows((k + 1) * nx_, nx_) = A_ * Psi.middleRows(k * nx_, nx_);
+      Psi.middleRows((k + 1) * nx_, nx_) = detail::mpc_mul(A_, Psi.middleRows(k * nx_, nx_));
       Psi.block((k + 1) * nx_, id(), nx_, nx_) += Eigen::MatrixXd::Identity(nx_, nx_);
     }
     auto sel = [&](Eigen::Index k) {  // u_k = Sel_k U
@@ -324,17 +325,19 @@ class LinearMpc {
     Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nU, nU), F = Eigen::MatrixXd::Zero(nU, nth),
                     Cth = Eigen::MatrixXd::Zero(nth, nth);
     auto add = [&](const Eigen::MatrixXd& G, const Eigen::MatrixXd& W, const Eigen::MatrixXd& Wt) {
-      const Eigen::MatrixXd WtG = Wt * G, WtW = Wt * W;
-      H.noalias() += 2.0 * G.transpose() * WtG;
-      F.noalias() += 2.0 * WtG.transpose() * W;
-      Cth.noalias() += W.transpose() * WtW;
+      const Eigen::MatrixXd WtG = detail::mpc_mul(Wt, G), WtW = detail::mpc_mul(Wt, W);
+      const Eigen::MatrixXd Gt = detail::mpc_t(G), Wtr = detail::mpc_t(W);
+      H += 2.0 * detail::mpc_mul(Gt, WtG);
+      F += 2.0 * detail::mpc_mul(detail::mpc_t(WtG), W);
+      Cth += detail::mpc_mul(Wtr, WtW);
     };
     Eigen::MatrixXd Rsel = Eigen::MatrixXd::Zero(ny_, nth), Psel = Eigen::MatrixXd::Zero(nu_, nth);
     Rsel.middleCols(ir(), ny_).setIdentity();
     Psel.middleCols(ip(), nu_).setIdentity();
     for (Eigen::Index k = 0; k < N; ++k) {
       const Eigen::MatrixXd Sk = sel(k);
-      add(Cm * Phi.middleRows(k * nx_, nx_) + Dm * Sk, Cm * Psi.middleRows(k * nx_, nx_) - Rsel, Q);
+      add(detail::mpc_mul(Cm, Phi.middleRows(k * nx_, nx_)) + detail::mpc_mul(Dm, Sk),
+          detail::mpc_mul(Cm, Psi.middleRows(k * nx_, nx_)) - Rsel, Q);
       add(Sk, -Us_, R);
       if (w.S.size() > 0) {
         const Eigen::MatrixXd Sw = 0.5 * (w.S + w.S.transpose());
@@ -369,20 +372,27 @@ class LinearMpc {
           const Eigen::RowVectorXd wv = k == 0 ? Eigen::RowVectorXd(-Psel.row(i)) : w0;
           push(1, static_cast<int>(i), k, g, wv, lo_of(c.du_min, i), hi_of(c.du_max, i), false);
         }
+        const Eigen::MatrixXd FuS = c.Fu.rows() > 0 ? detail::mpc_mul(c.Fu, Sk) : Eigen::MatrixXd();
         for (Eigen::Index j = 0; j < c.Fu.rows(); ++j)
-          push(2, static_cast<int>(j), k, c.Fu.row(j) * Sk, w0, -inf, c.fu(j), false);
+          push(2, static_cast<int>(j), k, FuS.row(j), w0, -inf, c.fu(j), false);
       }
       for (Eigen::Index k = 1; k <= N; ++k) {
         const Eigen::MatrixXd Px = Phi.middleRows(k * nx_, nx_), Wx = Psi.middleRows(k * nx_, nx_);
-        const Eigen::MatrixXd Py = Cm * Px + Dm * sel(std::min(k, N - 1)), Wy = Cm * Wx;
+        const Eigen::MatrixXd Py = detail::mpc_mul(Cm, Px) + detail::mpc_mul(Dm, sel(std::min(k, N - 1))),
+                              Wy = detail::mpc_mul(Cm, Wx);
+        const bool hx = c.Fx.rows() > 0, hy = c.Fy.rows() > 0;
+        const Eigen::MatrixXd FxP = hx ? detail::mpc_mul(c.Fx, Px) : Eigen::MatrixXd(),
+                              FxW = hx ? detail::mpc_mul(c.Fx, Wx) : Eigen::MatrixXd(),
+                              FyP = hy ? detail::mpc_mul(c.Fy, Py) : Eigen::MatrixXd(),
+                              FyW = hy ? detail::mpc_mul(c.Fy, Wy) : Eigen::MatrixXd();
         for (Eigen::Index i = 0; i < nx_; ++i)
           push(3, static_cast<int>(i), k, Px.row(i), Wx.row(i), lo_of(c.x_min, i), hi_of(c.x_max, i), soft_x);
         for (Eigen::Index j = 0; j < c.Fx.rows(); ++j)
-          push(4, static_cast<int>(j), k, c.Fx.row(j) * Px, c.Fx.row(j) * Wx, -inf, c.fx(j), soft_x);
+          push(4, static_cast<int>(j), k, FxP.row(j), FxW.row(j), -inf, c.fx(j), soft_x);
         for (Eigen::Index i = 0; i < ny_; ++i)
           push(5, static_cast<int>(i), k, Py.row(i), Wy.row(i), lo_of(c.y_min, i), hi_of(c.y_max, i), soft_y);
         for (Eigen::Index j = 0; j < c.Fy.rows(); ++j)
-          push(6, static_cast<int>(j), k, c.Fy.row(j) * Py, c.Fy.row(j) * Wy, -inf, c.fy(j), soft_y);
+          push(6, static_cast<int>(j), k, FyP.row(j), FyW.row(j), -inf, c.fy(j), soft_y);
       }
       return rows;
     };

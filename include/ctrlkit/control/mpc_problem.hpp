@@ -58,7 +58,7 @@ enum class MpcFallback {
 enum class MpcWarmStart {
   shifted,   ///< The previous plan and multipliers shifted by one step (the receding-horizon guess).
   previous,  ///< The previous QP solution as it is (the solver's own warm start).
-  cold,      ///< No warm start.
+  cold,      ///< No warm start (with soft constraints: every slack starts at its bound ε = 0).
 };
 
 /// Settings of `LinearMpc`.

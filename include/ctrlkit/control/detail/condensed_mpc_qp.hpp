@@ -158,6 +158,13 @@ struct CondensedMpcQp {
       for (Eigen::Index s = 0; s < ns; ++s) wx(nU + s) = prev.x(nU + next_slack[static_cast<std::size_t>(s)]);
       for (Eigen::Index j = 0; j < m; ++j) wy(j) = prev.y(next_row[static_cast<std::size_t>(j)]);
       solver.warm_start(wx, wy);
+    } else if (ns > 0 && (cold || !has_plan)) {
+      // No plan to start from: start with every slack at its bound ε = 0 (working set of the ε ≥ 0
+      // rows). A cold start would begin at the unconstrained minimiser, where ε = −ρ₁/(2ρ₂) violates
+      // every soft row, and take hundreds of active-set changes (measured: 593 on mpc_tracking).
+      wx.setZero();
+      for (Eigen::Index j = 0; j < m; ++j) wy(j) = slack_bound[static_cast<std::size_t>(j)] ? -1.0 : 0.0;
+      solver.warm_start(wx, wy);
     } else if (cold) {
       solver.cold_start();
     }

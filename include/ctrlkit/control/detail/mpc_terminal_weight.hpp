@@ -17,6 +17,19 @@
 
 namespace ctrlkit::detail {
 
+/// a b for column-major dense matrices: every product of the MPC construction goes through this one
+/// instantiation (each product expression of Eigen with another operand type or storage order
+/// instantiates its own kernels, seconds of compile time each at -O2).
+template <class CompiledOnUse = void>
+Eigen::MatrixXd mpc_mul(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  Eigen::MatrixXd c(a.rows(), b.cols());
+  c.noalias() = a * b;
+  return c;
+}
+
+/// aᵀ as a column-major matrix (for mpc_mul).
+inline Eigen::MatrixXd mpc_t(const Eigen::MatrixXd& a) { return a.transpose(); }
+
 /// Stabilising X of Aᵀ X A − X − (Aᵀ X B + N)(R + Bᵀ X B)⁻¹(Bᵀ X A + Nᵀ) + Q = 0 by the doubling
 /// algorithm (Chu, Fan, Lin, "A structure-preserving doubling algorithm for continuous-time algebraic
 /// Riccati equations", Lin. Alg. Appl. 396, 2005; the discrete form of E. K.-W. Chu et al., SIAM J.
@@ -32,20 +45,21 @@ bool doubling_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eig
   const Eigen::Index n = A.rows();
   const Eigen::LLT<Eigen::MatrixXd> llt(R);
   if (llt.info() != Eigen::Success) return false;
-  Eigen::MatrixXd Ak = A - B * llt.solve(N.transpose());
-  Eigen::MatrixXd Gk = B * llt.solve(B.transpose());
-  Eigen::MatrixXd Hk = Q - N * llt.solve(N.transpose());
+  const Eigen::MatrixXd RiNt = llt.solve(mpc_t(N)), RiBt = llt.solve(mpc_t(B));
+  Eigen::MatrixXd Ak = A - mpc_mul(B, RiNt);
+  Eigen::MatrixXd Gk = mpc_mul(B, RiBt);
+  Eigen::MatrixXd Hk = Q - mpc_mul(N, RiNt);
   Gk = (0.5 * (Gk + Gk.transpose())).eval();
   Hk = (0.5 * (Hk + Hk.transpose())).eval();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
   bool converged = false;
   for (int k = 0; k < 64 && !converged; ++k) {
-    const Eigen::PartialPivLU<Eigen::MatrixXd> W(I + Gk * Hk);
-    const Eigen::MatrixXd WA = W.solve(Ak), WG = W.solve(Gk);
-    const Eigen::MatrixXd dH = Ak.transpose() * Hk * WA;
-    Gk += Ak * WG * Ak.transpose();
+    const Eigen::PartialPivLU<Eigen::MatrixXd> W(I + mpc_mul(Gk, Hk));
+    const Eigen::MatrixXd WA = W.solve(Ak), WG = W.solve(Gk), At = mpc_t(Ak);
+    const Eigen::MatrixXd dH = mpc_mul(mpc_mul(At, Hk), WA);
+    Gk += mpc_mul(mpc_mul(Ak, WG), At);
     Gk = (0.5 * (Gk + Gk.transpose())).eval();
-    Ak = (Ak * WA).eval();
+    Ak = mpc_mul(Ak, WA);
     Hk += dH;
     Hk = (0.5 * (Hk + Hk.transpose())).eval();
     if (!Hk.allFinite()) return false;
@@ -62,15 +76,16 @@ bool doubling_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eig
 template <class CompiledOnUse = void>
 Eigen::MatrixXd gram_pseudo_inverse(const Eigen::MatrixXd& M) {
   const bool tall = M.rows() >= M.cols();
-  Eigen::MatrixXd G = tall ? Eigen::MatrixXd(M.transpose() * M) : Eigen::MatrixXd(M * M.transpose());
+  const Eigen::MatrixXd Mt = mpc_t(M);
+  Eigen::MatrixXd G = tall ? mpc_mul(Mt, M) : mpc_mul(M, Mt);
   Eigen::LLT<Eigen::MatrixXd> llt(G);
   const double scale = std::max(1e-300, G.diagonal().maxCoeff());
   if (llt.info() != Eigen::Success || llt.matrixLLT().diagonal().minCoeff() <= 1e-7 * std::sqrt(scale)) {
     G.diagonal().array() += 1e-12 * scale;
     llt.compute(G);
   }
-  if (tall) return llt.solve(M.transpose());
-  return M.transpose() * llt.solve(Eigen::MatrixXd::Identity(M.rows(), M.rows()));
+  if (tall) return llt.solve(Mt);
+  return mpc_mul(Mt, llt.solve(Eigen::MatrixXd::Identity(M.rows(), M.rows())));
 }
 
 /// Whether the symmetric M is positive definite (`definite`) or semidefinite, by Cholesky of M, or of
