@@ -18,3 +18,5 @@ if(TARGET atan_tracking)
   set_tests_properties(example.atan_tracking_threshold PROPERTIES LABELS example)
 endif()
 ctrlkit_add_example(mpc_tracking SOURCES mpc_tracking.cpp SIMULATION ARGS --no-plot)
+ctrlkit_example_contract_test(mpc_tracking FILES mpc_tracking.csv PNGS mpc_tracking.png
+                              BAD --horizon 0 | --umax nan | --tf -1 | --no-such-option)

@@ -11,3 +11,6 @@
 #include <ctrlkit/control/tracking_gains.hpp>
 #include <ctrlkit/control/feedback_linearization.hpp>
 #include <ctrlkit/control/computed_torque.hpp>
+#include <ctrlkit/control/mpc_problem.hpp>
+#include <ctrlkit/control/mpc_result.hpp>
+#include <ctrlkit/control/linear_mpc.hpp>

@@ -10,3 +10,4 @@
 #include <ctrlkit/simulation/closed_loop.hpp>
 #include <ctrlkit/simulation/sampled_data.hpp>
 #include <ctrlkit/simulation/identified_model.hpp>
+#include <ctrlkit/simulation/receding_horizon.hpp>

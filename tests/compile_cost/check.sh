@@ -35,6 +35,7 @@ programs=(
   "solve_care|tests/compile_cost/care_call.cpp|30|1500"
   "solve_qp|tests/compile_cost/qp_call.cpp|30|1500"
   "pde_identify|tests/compile_cost/pde_call.cpp|30|1500"
+  "linear_mpc_step|tests/compile_cost/mpc_call.cpp|30|1500"
 )
 examples=()
 for src in "$root"/examples/*/*.cpp; do

@@ -11,5 +11,7 @@ static_assert(std::is_class_v<ctrlkit::optimization::QpSolver>);
 static_assert(std::is_class_v<ctrlkit::io::Table>);
 static_assert(std::is_class_v<ctrlkit::identification::pde::FieldData>);
 static_assert(std::is_class_v<ctrlkit::lti::ZohDiscretization>);
+static_assert(std::is_class_v<ctrlkit::control::LinearMpc>);
+static_assert(std::is_class_v<ctrlkit::identification::sindy::ControlAffineSindy<2, 1, 1>>);
 
 int main() { return ctrlkit::identification::SubspaceOptions{}.block_rows > 0 ? 0 : 1; }
