@@ -115,6 +115,23 @@ TEST(SolveDiscreteLyapunov, DiagonalMatrixMatchesClosedForm) {
 // Random non-normal Hurwitz A of sizes 2..200. The tolerance of the brief, relative residual
 // below 1e-12 * condition, is loose; the measured relative residual is O(n u) and is also
 // checked against 1e-13 (n u <= 2.2e-14 for n = 200, with a margin for the GEMM roundings).
+TEST(SolveLyap, SolvesTheMatlabConventionAXPlusXAt) {
+  // A non-normal A, for which the two conventions have different solutions: each must satisfy its own
+  // equation, checked by its residual (an identity independent of the solver), and they must differ.
+  const Eigen::Matrix2d A{{0.0, 1.0}, {-2.0, -3.0}}, Q = Eigen::Matrix2d::Identity();
+  const auto gramian = ctrlkit::analysis::solve_lyap(A, Q), lyapunov = solve_lyapunov(A, Q);
+  ASSERT_EQ(gramian.status, Status::success);
+  // O(1) data: residuals of a few ulps times the solution's size.
+  EXPECT_TRUE(near(A * gramian.X + gramian.X * A.transpose() + Q, Eigen::Matrix2d::Zero(), 1e-14));
+  EXPECT_TRUE(near(A.transpose() * lyapunov.X + lyapunov.X * A + Q, Eigen::Matrix2d::Zero(), 1e-14));
+  EXPECT_GT((gramian.X - lyapunov.X).cwiseAbs().maxCoeff(), 0.1);
+  const Eigen::Matrix2d Ad = 0.5 * A + 0.3 * Eigen::Matrix2d::Identity();  // eigenvalues -0.2, -0.7
+  const auto discrete = ctrlkit::analysis::solve_dlyap(Ad, Q);
+  ASSERT_EQ(discrete.status, Status::success);
+  EXPECT_TRUE(near(Ad * discrete.X * Ad.transpose() - discrete.X + Q, Eigen::Matrix2d::Zero(), 1e-14));
+  EXPECT_GT((discrete.X - solve_discrete_lyapunov(Ad, Q).X).cwiseAbs().maxCoeff(), 1e-3);
+}
+
 TEST(SolveLyapunov, ResidualBelowTolForStableA) {
   auto gen = ctrlkit::testing::rng(20261213);
   for (int n : {2, 3, 5, 10, 31, 64, 120, 200}) {
@@ -227,7 +244,7 @@ TEST(SolveLyapunov, RejectsBadArguments) {
     (void)solve_lyapunov(A, Eigen::MatrixXd::Identity(4, 3));
     FAIL();
   } catch (const ctrlkit::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "ctrlkit::solve_lyapunov: Q: expected 4x4, got 4x3");
+    EXPECT_STREQ(e.what(), "ctrlkit::analysis::solve_lyapunov: Q: expected 4x4, got 4x3");
   }
   Eigen::MatrixXd Qa = Eigen::MatrixXd::Identity(4, 4);
   Qa(0, 1) = 0.5;
@@ -243,7 +260,7 @@ TEST(SolveLyapunov, RejectsBadArguments) {
     (void)solve_discrete_lyapunov(An, Eigen::MatrixXd::Identity(4, 4));
     FAIL();
   } catch (const ctrlkit::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "ctrlkit::solve_discrete_lyapunov: A: expected finite entries");
+    EXPECT_STREQ(e.what(), "ctrlkit::analysis::solve_discrete_lyapunov: A: expected finite entries");
   }
   EXPECT_THROW((void)solve_lyapunov(Eigen::MatrixXd(0, 0), Eigen::MatrixXd(0, 0)), ctrlkit::invalid_argument);
 }

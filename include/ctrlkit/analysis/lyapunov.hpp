@@ -129,7 +129,9 @@ analysis::LyapunovResult solve_lyapunov_impl(LyapunovKind kind, const char* func
 
 namespace ctrlkit::analysis {
 
-/// Solves the continuous Lyapunov equation Aᵀ X + X A + Q = 0 for the symmetric X.
+/// Solves the continuous Lyapunov equation **Aᵀ X + X A + Q = 0** for the symmetric X: the control-theory
+/// form, whose X gives the Lyapunov function V = xᵀ X x of x' = A x (the paper's (113)). MATLAB's and
+/// python-control's `lyap(A, Q)` solve the transposed equation A X + X Aᵀ + Q = 0: that is `solve_lyap`.
 ///
 /// Bartels–Stewart: A = U T Uᵀ (real Schur), then Tᵀ Y + Y T = -Uᵀ Q U by quasi-triangular block
 /// back-substitution, X = U Y Uᵀ, symmetrised. O(n³); about 25 n³ flops of which the Schur
@@ -145,10 +147,12 @@ namespace ctrlkit::analysis {
 template <class CompiledOnUse = void>
 [[nodiscard]] LyapunovResult solve_lyapunov(Eigen::Ref<const Eigen::MatrixXd> A,
                                             Eigen::Ref<const Eigen::MatrixXd> Q) {
-  return detail::solve_lyapunov_impl(detail::LyapunovKind::continuous, "ctrlkit::solve_lyapunov", A, Q);
+  return detail::solve_lyapunov_impl(detail::LyapunovKind::continuous, "ctrlkit::analysis::solve_lyapunov", A,
+                                     Q);
 }
 
-/// Solves the discrete Lyapunov (Stein) equation Aᵀ X A - X + Q = 0 for the symmetric X.
+/// Solves the discrete Lyapunov (Stein) equation **Aᵀ X A - X + Q = 0** for the symmetric X (the
+/// control-theory form, as `solve_lyapunov`; MATLAB's `dlyap(A, Q)` is `solve_dlyap`).
 ///
 /// Bartels–Stewart on the real Schur form as for solve_lyapunov, with the block equation
 /// Tkkᵀ Y_kl Tll - Y_kl = (known terms). For a Schur-stable A (spectral radius < 1) and Q ≻ 0,
@@ -160,8 +164,29 @@ template <class CompiledOnUse = void>
 template <class CompiledOnUse = void>
 [[nodiscard]] LyapunovResult solve_discrete_lyapunov(Eigen::Ref<const Eigen::MatrixXd> A,
                                                      Eigen::Ref<const Eigen::MatrixXd> Q) {
-  return detail::solve_lyapunov_impl(detail::LyapunovKind::discrete, "ctrlkit::solve_discrete_lyapunov", A,
+  return detail::solve_lyapunov_impl(detail::LyapunovKind::discrete,
+                                     "ctrlkit::analysis::solve_discrete_lyapunov", A, Q);
+}
+
+/// MATLAB's and python-control's `lyap(A, Q)`: solves **A X + X Aᵀ + Q = 0** (the controllability-Gramian
+/// form), i.e. `solve_lyapunov(Aᵀ, Q)`, with the same diagnostics.
+/// \throws ctrlkit::invalid_argument as for solve_lyapunov.
+template <class CompiledOnUse = void>
+[[nodiscard]] LyapunovResult solve_lyap(Eigen::Ref<const Eigen::MatrixXd> A,
+                                        Eigen::Ref<const Eigen::MatrixXd> Q) {
+  const Eigen::MatrixXd At = A.transpose();
+  return detail::solve_lyapunov_impl(detail::LyapunovKind::continuous, "ctrlkit::analysis::solve_lyap", At,
                                      Q);
+}
+
+/// MATLAB's and python-control's `dlyap(A, Q)`: solves **A X Aᵀ - X + Q = 0**, i.e.
+/// `solve_discrete_lyapunov(Aᵀ, Q)`, with the same diagnostics.
+/// \throws ctrlkit::invalid_argument as for solve_lyapunov.
+template <class CompiledOnUse = void>
+[[nodiscard]] LyapunovResult solve_dlyap(Eigen::Ref<const Eigen::MatrixXd> A,
+                                         Eigen::Ref<const Eigen::MatrixXd> Q) {
+  const Eigen::MatrixXd At = A.transpose();
+  return detail::solve_lyapunov_impl(detail::LyapunovKind::discrete, "ctrlkit::analysis::solve_dlyap", At, Q);
 }
 
 }  // namespace ctrlkit::analysis
