@@ -264,7 +264,7 @@ TEST(Deepc, RegularizedTracksWithBoundedCostUnderMeasurementNoise) {
   s.lambda_y = 1e3;
   const double J_reg = loop_cost(e, s, noise, 40, &mu, &ef);
   EXPECT_LE(mu, 0.6 + constraint_tol);  // hard input bounds hold at every step
-  EXPECT_LT(J_reg, 1.3 * J_exact);      // bounded cost: within 30 % of the noise-free optimum (observed ~2 %)
+  EXPECT_LT(J_reg, 1.3 * J_exact);      // bounded cost: within 30 % of the noise-free optimum (observed 3.7 %)
   EXPECT_LT(ef, 0.1);                   // tracks: final error of the order of the noise, not of r
 }
 
