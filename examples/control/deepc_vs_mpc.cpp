@@ -18,9 +18,10 @@
 //
 // The model-based controller here is a small condensed QP (inputs only, box bounds) on QpSolver.
 //
-// Expected output: equivalence errors ~1e-12; with noise, the unregularised DeePC (λ_g = 0) costs
-// several times the optimum, moderate λ_g brings it within a few per cent to tens of per cent of the
-// optimum; the identified-model controller is close to the optimum at low noise.
+// Expected output: equivalence errors ~1e-13; with noise, the unregularised DeePC (λ_g = 0) never
+// moves (noisy data make every future consistent: it predicts y = r with u = 0, J/J* = 34); λ_g of 1
+// to 10 brings it within 0.5-8.5 % of the optimum for σ up to 0.05, where the identified-model
+// controller loses 41 %; at σ = 0.005 both are within 0.5 %.
 //
 // Options, output and exit statuses follow docs/examples.md: --help, --json, --out DIR, --no-plot.
 // Writes deepc_vs_mpc_equivalence.csv (k, u and y of both loops), deepc_vs_mpc_noise.csv (the table),
