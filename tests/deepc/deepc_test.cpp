@@ -264,14 +264,14 @@ TEST(Deepc, RegularizedTracksWithBoundedCostUnderMeasurementNoise) {
   s.lambda_y = 1e3;
   const double J_reg = loop_cost(e, s, noise, 40, &mu, &ef);
   EXPECT_LE(mu, 0.6 + constraint_tol);  // hard input bounds hold at every step
-  EXPECT_LT(J_reg, 1.3 * J_exact);      // bounded cost: within 30 % of the noise-free optimum (observed 3.7 %)
-  EXPECT_LT(ef, 0.1);                   // tracks: final error of the order of the noise, not of r
+  EXPECT_LT(J_reg, 1.3 * J_exact);  // bounded cost: within 30 % of the noise-free optimum (observed 3.7 %)
+  EXPECT_LT(ef, 0.1);               // tracks: final error of the order of the noise, not of r
 }
 
 TEST(Deepc, L1RegularizationWithSmallWeightGivesTheNoiseFreePlan) {
-  // λ_g ‖g‖₁ (split g = g⁺ − g⁻, 2 × 137 variables, ADMM with polishing): with a small λ_g the plan
+  // λ_g ‖g‖₁ (split g = g⁺ − g⁻, ADMM with polishing): with a small λ_g the plan
   // moves by O(λ_g) from the unregularised one, which equals the true-model plan.
-  const Experiment e = experiment();
+  const Experiment e = experiment(60);  // 47 columns, 94 split variables: a short ADMM solve
   DeepcSettings s = base_settings();
   s.regularization = DeepcRegularization::l1;
   s.lambda_g = 1e-6;
