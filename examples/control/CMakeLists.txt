@@ -20,3 +20,4 @@ endif()
 ctrlkit_add_example(mpc_tracking SOURCES mpc_tracking.cpp SIMULATION ARGS --no-plot)
 ctrlkit_example_contract_test(mpc_tracking FILES mpc_tracking.csv PNGS mpc_tracking.png
                               BAD --horizon 0 | --umax nan | --tf -1 | --no-such-option)
+ctrlkit_add_example(deepc_vs_mpc SOURCES deepc_vs_mpc.cpp ARGS --no-plot)
