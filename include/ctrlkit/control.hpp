@@ -14,3 +14,4 @@
 #include <ctrlkit/control/mpc_problem.hpp>
 #include <ctrlkit/control/mpc_result.hpp>
 #include <ctrlkit/control/linear_mpc.hpp>
+#include <ctrlkit/control/deepc.hpp>

@@ -5,7 +5,7 @@
 // warm-started closed loop. Every result is checked before timing: the cold solve against zref
 // (‖g − g_ref‖∞ and ‖u − u_ref‖∞ ≤ 1e-8), every loop step against an independent solve of the full
 // 185-variable QP (tests/optimization/qp_problems.hpp, QpSolver, cold). Same-run baseline: QpSolver on
-// that full QP (setup + solve, as tests/benchmarks/qp_bench.cpp). See docs/deepc.md.
+// that full QP (setup + solve, as tests/benchmarks/qp_bench.cpp). See docs/predictive-control.md ("DeePC").
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored \
     "-Wmaybe-uninitialized"  // Eigen 3.4 GEMM at -O3 -march=native (lyapunov_bench.cpp)

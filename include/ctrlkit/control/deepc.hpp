@@ -4,7 +4,7 @@
 /// \file
 /// Data-enabled predictive control (DeePC; Coulson, Lygeros, Dörfler, ECC 2019): a receding-horizon
 /// controller whose prediction model is the Hankel matrix of one input/output experiment (Willems'
-/// fundamental lemma) instead of a state-space model. See docs/deepc.md for the derivation.
+/// fundamental lemma) instead of a state-space model. See docs/predictive-control.md ("DeePC") for the derivation.
 ///
 /// With H_L = [U_p; Y_p; U_f; Y_f] the depth-L (L = T_ini + N) Hankel matrix of (u_d, y_d), every
 /// length-L trajectory of the (noise-free) system is H_L g for some g, and at each step
@@ -34,7 +34,7 @@ namespace ctrlkit::control {
 
 /// Norm of the regulariser λ_g ‖g‖ of `Deepc`.
 enum class DeepcRegularization {
-  l2_squared,  ///< λ_g ‖g‖₂² (ridge; exact reduction of g to the row space of H_L, see docs/deepc.md).
+  l2_squared,  ///< λ_g ‖g‖₂² (ridge; exact reduction of g to the row space of H_L, see docs/predictive-control.md ("DeePC")).
   l1,          ///< λ_g ‖g‖₁ through g = g⁺ − g⁻, g± ≥ 0 (the QP has 2 × columns variables).
 };
 
@@ -394,7 +394,7 @@ class Deepc {
     Rbar_ = Rbar;
     // Augmented Lagrangian term ½ρ‖E z − b‖² of the equality rows: zero on the feasible set, so the
     // solution is unchanged, but P + ρ EᵀE is positive definite (active-set method) whenever the
-    // tracking cost is only semidefinite (λ_g = 0, noise-free data; docs/deepc.md).
+    // tracking cost is only semidefinite (λ_g = 0, noise-free data; docs/predictive-control.md ("DeePC")).
     const Eigen::MatrixXd E = A.topRows(ne);
     const double pscale = P.diagonal().cwiseAbs().maxCoeff();
     const double rho = std::max(1.0, pscale);
