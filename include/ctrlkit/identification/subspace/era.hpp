@@ -69,9 +69,10 @@ template <class CompiledOnUse = void>
       h0.block(i * p, j * m, p, m) = markov.middleRows((i + j + 1) * p, p);
       h1.block(i * p, j * m, p, m) = markov.middleRows((i + j + 2) * p, p);
     }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(h0, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const ::ctrlkit::detail::Svd svd =
+      ::ctrlkit::detail::svd(h0, ::ctrlkit::detail::svd_u | ::ctrlkit::detail::svd_v);
   EraResult out;
-  out.singular_values = svd.singularValues();
+  out.singular_values = svd.values;
   out.order_automatic = options.order == 0;
   out.order = out.order_automatic ? ::ctrlkit::detail::choose_order(
                                         out.singular_values, std::min(r * p, c * m), options.rank_tolerance)
@@ -80,7 +81,7 @@ template <class CompiledOnUse = void>
   const Eigen::VectorXd root = out.singular_values.head(n).cwiseSqrt();
   Eigen::VectorXd inv_root(n);
   for (Eigen::Index i = 0; i < n; ++i) inv_root(i) = root(i) > 0.0 ? 1.0 / root(i) : 0.0;
-  const Eigen::MatrixXd un = svd.matrixU().leftCols(n), vn = svd.matrixV().leftCols(n);
+  const Eigen::MatrixXd un = svd.U.leftCols(n), vn = svd.V.leftCols(n);
   out.model.A = inv_root.asDiagonal() * (un.transpose() * h1 * vn) * inv_root.asDiagonal();
   out.model.B = (root.asDiagonal() * vn.transpose()).leftCols(m);
   out.model.C = (un * root.asDiagonal()).topRows(p);

@@ -10,10 +10,10 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/identification/subspace/detail/linalg.hpp>
 #include <ctrlkit/identification/subspace/hankel_correlation.hpp>
 
 namespace ctrlkit::identification {
@@ -72,11 +72,12 @@ bool cholesky_factor(const Eigen::MatrixXd& r, double tol, Eigen::MatrixXd& l, d
   return l.allFinite() && min_pivot >= tol;
 }
 
-/// Lower-triangular L with L Lᵀ = R for a positive semidefinite R (eigen square root, then QR).
+/// Lower-triangular L with L Lᵀ = R for a positive semidefinite R (symmetric square root, then QR).
 template <class CompiledOnUse = void>
 Eigen::MatrixXd psd_triangular_factor(const Eigen::MatrixXd& r) {
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (r + r.transpose()));
-  const Eigen::MatrixXd f = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  const ::ctrlkit::detail::Svd d =
+      ::ctrlkit::detail::symmetric_abs(r);  // R is a correlation matrix: |R| = R up to rounding
+  const Eigen::MatrixXd f = d.V * d.values.cwiseSqrt().asDiagonal();
   Eigen::HouseholderQR<Eigen::MatrixXd> qr(f.transpose());
   return qr.matrixQR().triangularView<Eigen::Upper>().toDenseMatrix().transpose();
 }

@@ -15,8 +15,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
-#include <Eigen/QR>
-#include <Eigen/SVD>
 
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/status.hpp>
@@ -80,28 +78,28 @@ struct FactorRows {
   }
 };
 
-/// Coefficients (in the Q basis of H = L Qᵀ) of the Kalman-filter state estimate at sample i:
-/// X̂_i = Γ_{2s-i}^+ (Y_{i..2s-1} /_{U_{i..2s-1}} W_{0..i-1}).
+/// Coefficients (in the Q basis of H = L Qᵀ) of the Kalman-filter state estimate at sample i = s or s + 1:
+/// X̂_i = Γ_{2s-i}^+ (Y_{i..2s-1} /_{U_{i..2s-1}} W_{0..i-1}). In the row order of L the regressors
+/// U_{i..2s-1} and W_{0..i-1} are exactly the leading r = 2sm + ip rows (for i = s + 1, U_s and Y_s are the
+/// first rows of U_f and Y_f), so the regression is a right division by the leading r x r triangular block.
 template <class CompiledOnUse = void>
 Eigen::MatrixXd state_coefficients(const HankelFactor& f, const Eigen::MatrixXd& gamma, Eigen::Index i,
                                    double rtol) {
   const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows, t = f.L.rows();
-  const FactorRows idx{m, p, s};
-  const Eigen::Index nf = 2 * s - i;  // future blocks
-  Eigen::MatrixXd uf(nf * m, t), wp(i * (m + p), t), yf(nf * p, t);
-  for (Eigen::Index a = 0; a < nf; ++a) {
-    for (Eigen::Index c = 0; c < m; ++c) uf.row(a * m + c) = f.L.row(idx.u(i + a, c));
-    for (Eigen::Index c = 0; c < p; ++c) yf.row(a * p + c) = f.L.row(idx.y(i + a, c));
-  }
-  for (Eigen::Index a = 0; a < i; ++a) {
-    for (Eigen::Index c = 0; c < m; ++c) wp.row(a * m + c) = f.L.row(idx.u(a, c));
-    for (Eigen::Index c = 0; c < p; ++c) wp.row(i * m + a * p + c) = f.L.row(idx.y(a, c));
-  }
-  Eigen::MatrixXd z(uf.rows() + wp.rows(), t);
-  z << uf, wp;
-  const Eigen::MatrixXd theta = ::ctrlkit::detail::lstsq(z.transpose(), yf.transpose(), rtol).transpose();
-  const Eigen::MatrixXd oblique = theta.rightCols(wp.rows()) * wp;
+  const Eigen::Index r = 2 * s * m + i * p, nf = 2 * s - i;  // regressor rows; future blocks (t - r = nf p)
+  const Eigen::Index skip = (i - s) * m;                     // rows of U_s..U_{i-1}: past inputs in U_f
+  const Eigen::MatrixXd theta = ::ctrlkit::detail::right_divide_lower(
+      f.L.block(r, 0, t - r, r), f.L.topLeftCorner(r, r), !f.used_qr, rtol);
+  // Oblique projection: the part of the regression on the past rows [0, skip) and [s m, r).
+  Eigen::MatrixXd oblique = theta.rightCols(r - s * m) * f.L.middleRows(s * m, r - s * m);
+  if (skip > 0) oblique.noalias() += theta.leftCols(skip) * f.L.topRows(skip);
   return ::ctrlkit::detail::lstsq(gamma.topRows(nf * p), oblique, rtol);
+}
+
+/// Spectral radius of a square matrix (0 for an empty one).
+template <class CompiledOnUse = void>
+double spectral_radius(const Eigen::MatrixXd& a) {
+  return a.size() == 0 ? 0.0 : a.eigenvalues().cwiseAbs().maxCoeff();
 }
 
 }  // namespace detail
@@ -134,9 +132,9 @@ template <class CompiledOnUse = void>
   const Eigen::Index n_max = p * (s - 1);
   CTRLKIT_REQUIRE(options.order >= 0 && options.order <= n_max, fn,
                   "order: expected 0 (automatic) or 1..p(s-1) = ", n_max, ", got ", options.order);
-  const Eigen::MatrixXd z = f.L.topLeftCorner(ku + kw, ku + kw);
-  const Eigen::MatrixXd yz = f.L.bottomLeftCorner(ky, ku + kw);
-  const Eigen::MatrixXd theta = ::ctrlkit::detail::lstsq(z.transpose(), yz.transpose(), rtol).transpose();
+  // θ = L[Y_f, 0:k] L[0:k, 0:k]^+ (k = ku + kw): a right division by the leading triangular block.
+  const Eigen::MatrixXd theta = ::ctrlkit::detail::right_divide_lower(
+      f.L.bottomLeftCorner(ky, ku + kw), f.L.topLeftCorner(ku + kw, ku + kw), !f.used_qr, rtol);
   const Eigen::MatrixXd theta_w = theta.rightCols(kw);
   Eigen::MatrixXd g;
   Eigen::MatrixXd unweight;  // W1^{-1}, empty = identity
@@ -152,20 +150,19 @@ template <class CompiledOnUse = void>
       unweight = roots.sqrt;
     }
   }
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(g, Eigen::ComputeThinU);
+  const ::ctrlkit::detail::Svd svd = ::ctrlkit::detail::svd(g, ::ctrlkit::detail::svd_u);
   SubspaceStep st;
-  st.singular_values = svd.singularValues();
+  st.singular_values = svd.values;
   st.order_automatic = options.order == 0;
   st.order =
       st.order_automatic ? ::ctrlkit::detail::choose_order(st.singular_values, n_max, rtol) : options.order;
   const Eigen::Index n = st.order;
-  st.gamma = svd.matrixU().leftCols(n) * st.singular_values.head(n).cwiseSqrt().asDiagonal();
+  st.gamma = svd.U.leftCols(n) * st.singular_values.head(n).cwiseSqrt().asDiagonal();
   if (unweight.size() > 0) st.gamma = (unweight * st.gamma).eval();
   st.C = st.gamma.topRows(p);
   st.A = ::ctrlkit::detail::lstsq(st.gamma.topRows(p * (s - 1)), st.gamma.bottomRows(p * (s - 1)), rtol);
   if (options.enforce_stability) {
-    const double rho = st.A.eigenvalues().cwiseAbs().maxCoeff();
-    if (rho >= 1.0) {
+    if (detail::spectral_radius(st.A) >= 1.0) {
       Eigen::MatrixXd shifted = Eigen::MatrixXd::Zero(p * s, n);
       shifted.topRows(p * (s - 1)) = st.gamma.bottomRows(p * (s - 1));
       st.A = ::ctrlkit::detail::lstsq(st.gamma, shifted, rtol);
@@ -233,13 +230,21 @@ void check_io(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::Matri
                   "rank_tolerance: expected in (0, 1), got ", o.rank_tolerance);
 }
 
-/// Throws unless the input rows [U_f; U_p] of the factor have full rank 2 s m.
+/// Throws unless the input rows [U_f; U_p] of the factor have full rank 2 s m, i.e. the singular values
+/// of their k x k triangular block T satisfy σ_min > rtol σ_max. Since σ_max <= ||T||_F and
+/// σ_min >= 1 / ||T⁻¹||_F, the condition holds whenever ||T||_F ||T⁻¹||_F < 1 / rtol (a triangular inverse,
+/// O(k³/3)); only when that bound is inconclusive are the singular values computed.
 template <class CompiledOnUse = void>
 void check_excitation(const HankelFactor& f, double rtol, const char* fn) {
   const Eigen::Index k = 2 * f.block_rows * f.inputs;
   const Eigen::MatrixXd lu = f.L.topLeftCorner(k, k);
-  const Eigen::BDCSVD<Eigen::MatrixXd> svd(lu);
-  const Eigen::VectorXd sv = svd.singularValues();
+  if (lu.diagonal().cwiseAbs().minCoeff() > 0.0) {
+    Eigen::MatrixXd inv = Eigen::MatrixXd::Identity(k, k);
+    lu.triangularView<Eigen::Lower>().solveInPlace(inv);
+    const double bound = lu.norm() * inv.norm();
+    if (std::isfinite(bound) && bound * rtol < 1.0) return;
+  }
+  const Eigen::VectorXd sv = ::ctrlkit::detail::svd(lu).values;
   CTRLKIT_REQUIRE(sv(0) > 0.0 && sv(k - 1) > rtol * sv(0), fn,
                   "u: not persistently exciting of order 2s = ", 2 * f.block_rows,
                   " (input Hankel rank deficient, ", "smallest/largest singular value ",
@@ -306,7 +311,7 @@ SubspaceResult finish(const HankelFactor& f, const SubspaceOptions& o, EstimateI
   res.regression_rank = bd.rank;
   res.regression_unknowns = bd.unknowns;
   res.regression_singular_values = bd.singular_values;
-  res.spectral_radius = st.A.eigenvalues().cwiseAbs().maxCoeff();
+  res.spectral_radius = detail::spectral_radius(st.A);
   if (o.estimate_noise) estimate_noise(f, st, res, o.rank_tolerance);
   return res;
 }

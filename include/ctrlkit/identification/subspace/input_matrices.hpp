@@ -11,10 +11,10 @@
 
 #include <Eigen/Core>
 #include <Eigen/QR>
-#include <Eigen/SVD>
 
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/status.hpp>
+#include <ctrlkit/identification/subspace/detail/linalg.hpp>
 
 namespace ctrlkit::identification {
 
@@ -81,16 +81,14 @@ class StreamedLeastSquares {
     const Eigen::MatrixXd rt = tri_.topLeftCorner(q_, q_);
     Eigen::VectorXd scale = rt.colwise().norm().transpose();
     for (Eigen::Index i = 0; i < q_; ++i) scale(i) = scale(i) > 0.0 ? 1.0 / scale(i) : 1.0;
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(rt * scale.asDiagonal(),
-                                                Eigen::ComputeThinU | Eigen::ComputeThinV);
-    singular_values = svd.singularValues();
-    const double cut = singular_values.size() > 0 ? rank_tolerance * singular_values(0) : 0.0;
-    rank = 0;
-    while (rank < q_ && singular_values(rank) > cut && singular_values(rank) > 0.0) ++rank;
-    const Eigen::VectorXd c = svd.matrixU().leftCols(rank).transpose() * tri_.col(q_).head(q_);
+    namespace cd = ::ctrlkit::detail;
+    const cd::Svd svd = cd::svd(rt * scale.asDiagonal(), cd::svd_u | cd::svd_v);
+    singular_values = svd.values;
+    rank = cd::numerical_rank(singular_values, rank_tolerance);
+    const Eigen::VectorXd c = svd.U.leftCols(rank).transpose() * tri_.col(q_).head(q_);
     const Eigen::VectorXd theta =
         scale.asDiagonal() *
-        (svd.matrixV().leftCols(rank) * singular_values.head(rank).cwiseInverse().cwiseProduct(c));
+        (svd.V.leftCols(rank) * singular_values.head(rank).cwiseInverse().cwiseProduct(c));
     return colscale_.head(q_).asDiagonal() * theta / colscale_(q_);
   }
 
@@ -109,37 +107,87 @@ class StreamedLeastSquares {
 /// every product costs tens to hundreds of cycles on many CPUs.
 inline constexpr double decayed_output_map = 1e-30;
 
-/// Calls `f.template operator()<Dim>()` with Dim = n for 1 <= n <= 8 and Eigen::Dynamic otherwise, so
-/// that per-sample kernels over small states run with fixed-size (unrolled) products.
-template <class F>
-void dispatch_state_dim(Eigen::Index n, F&& f) {
+/// Per-sample kernel of `InputMatrixAccumulator`, in plain loops over column-major arrays: writes the p
+/// regressor rows `[C A^k, C X_k, u_kᵀ ⊗ I_p, y_k]` of sample k at row `row` of `phi` (leading dimension
+/// `ld`), then advances `X_{k+1} = A X_k + u_kᵀ ⊗ I_n` (into `next`, swapped) and `C A^{k+1}`.
+/// `N` is the state dimension when it is known at compile time (the loops over states then unroll and
+/// vectorise, without instantiating Eigen's product machinery per size) and 0 for a run-time n.
+struct RegressorState {
+  Eigen::Index n, m, p, nx, nd;  // states, inputs, outputs; x0 and D columns (0 when not estimated)
+  const double* A;               // n x n
+  const double* C;               // p x n
+  double* xs;                    // n x n m, X_k
+  double* next;                  // n x n m, scratch
+  double* cak;                   // p x n, C A^k
+  double* cak_next;              // p x n, scratch
+};
+
+template <int N>
+void regressor_rows(RegressorState& st, const double* u, Eigen::Index u_stride, const double* y,
+                    Eigen::Index y_stride, double* phi, Eigen::Index ld, Eigen::Index row, bool advance_cak) {
+  const Eigen::Index n = N > 0 ? N : st.n, m = st.m, p = st.p, nb = n * m;
+  const double* A = st.A;
+  const double* C = st.C;
+  double* xs = st.xs;
+  double* col = phi + row;
+  for (Eigen::Index j = 0; j < st.nx; ++j, col += ld)
+    for (Eigen::Index i = 0; i < p; ++i) col[i] = st.cak[i + p * j];
+  for (Eigen::Index j = 0; j < nb; ++j, col += ld) {  // C X_k
+    const double* x = xs + n * j;
+    for (Eigen::Index i = 0; i < p; ++i) {
+      double acc = 0.0;
+      for (Eigen::Index l = 0; l < n; ++l) acc += C[i + p * l] * x[l];
+      col[i] = acc;
+    }
+  }
+  for (Eigen::Index c = 0; c < st.nd / p; ++c)  // u_kᵀ ⊗ I_p
+    for (Eigen::Index j = 0; j < p; ++j, col += ld)
+      for (Eigen::Index i = 0; i < p; ++i) col[i] = i == j ? u[c * u_stride] : 0.0;
+  for (Eigen::Index i = 0; i < p; ++i) col[i] = y[i * y_stride];
+  for (Eigen::Index j = 0; j < nb; ++j) {  // X_{k+1} = A X_k + u_kᵀ ⊗ I_n
+    const double* x = xs + n * j;
+    double* out = st.next + n * j;
+    for (Eigen::Index i = 0; i < n; ++i) out[i] = 0.0;
+    for (Eigen::Index l = 0; l < n; ++l)
+      for (Eigen::Index i = 0; i < n; ++i) out[i] += A[i + n * l] * x[l];
+  }
+  for (Eigen::Index c = 0; c < m; ++c)
+    for (Eigen::Index j = 0; j < n; ++j) st.next[j + n * (c * n + j)] += u[c * u_stride];
+  std::swap(st.xs, st.next);
+  if (advance_cak) {  // C A^{k+1} = (C A^k) A
+    for (Eigen::Index j = 0; j < n; ++j)
+      for (Eigen::Index i = 0; i < p; ++i) {
+        double acc = 0.0;
+        for (Eigen::Index l = 0; l < n; ++l) acc += st.cak[i + p * l] * A[l + n * j];
+        st.cak_next[i + p * j] = acc;
+      }
+    std::swap(st.cak, st.cak_next);
+  }
+}
+
+/// `regressor_rows<n>` for 1 <= n <= 8, `regressor_rows<0>` (run-time n) otherwise.
+using RegressorKernel = void (*)(RegressorState&, const double*, Eigen::Index, const double*, Eigen::Index,
+                                 double*, Eigen::Index, Eigen::Index, bool);
+inline RegressorKernel regressor_kernel(Eigen::Index n) {
   switch (n) {
     case 1:
-      f.template operator()<1>();
-      break;
+      return &regressor_rows<1>;
     case 2:
-      f.template operator()<2>();
-      break;
+      return &regressor_rows<2>;
     case 3:
-      f.template operator()<3>();
-      break;
+      return &regressor_rows<3>;
     case 4:
-      f.template operator()<4>();
-      break;
+      return &regressor_rows<4>;
     case 5:
-      f.template operator()<5>();
-      break;
+      return &regressor_rows<5>;
     case 6:
-      f.template operator()<6>();
-      break;
+      return &regressor_rows<6>;
     case 7:
-      f.template operator()<7>();
-      break;
+      return &regressor_rows<7>;
     case 8:
-      f.template operator()<8>();
-      break;
+      return &regressor_rows<8>;
     default:
-      f.template operator()<Eigen::Dynamic>();
+      return &regressor_rows<0>;
   }
 }
 
@@ -179,7 +227,7 @@ class InputMatrixAccumulator {
     CTRLKIT_REQUIRE(u.cols() == m_, fn, "u: expected ", m_, " columns, got ", u.cols());
     CTRLKIT_REQUIRE_SIZE(y, u.rows(), c_.rows(), fn, "y");
     CTRLKIT_REQUIRE(u.allFinite() && y.allFinite(), fn, "u, y: contain NaN or Inf");
-    detail::dispatch_state_dim(a_.rows(), [&]<int Dim>() { accumulate<Dim>(u, y); });
+    accumulate(u, y);
     samples_ += u.rows();
   }
 
@@ -215,39 +263,26 @@ class InputMatrixAccumulator {
 
  private:
   // Rows `[C A^k, C X_k, u_kᵀ ⊗ I_p, y_k]` of the regressor (X_k = ∂x_k/∂vec B), gathered in blocks of
-  // `chunk` samples and reduced into the running QR factor; Dim = n (or Eigen::Dynamic) unrolls the small
-  // products.
-  template <int Dim>
+  // `chunk` samples and reduced into the running QR factor (kernel: `detail::regressor_rows`).
+  template <class CompiledOnUse = void>
   void accumulate(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y) {
-    using StateMatrix = Eigen::Matrix<double, Dim, Dim>;
-    using Sensitivity = Eigen::Matrix<double, Dim, Eigen::Dynamic>;
-    using OutputMap = Eigen::Matrix<double, Eigen::Dynamic, Dim>;
-    const Eigen::Index n = a_.rows(), p = c_.rows(), N = u.rows(), nb = n * m_, q = unknowns();
-    const StateMatrix A = a_;
-    const OutputMap C = c_;
+    const Eigen::Index n = a_.rows(), p = c_.rows(), N = u.rows(), q = unknowns();
     constexpr Eigen::Index chunk = 512;
     Eigen::MatrixXd phi(chunk * p, q + 1);  // [φ_k y_k] rows
-    OutputMap cak = cak_, tmp2(p, n);
-    Sensitivity xs = xs_, tmp(n, nb);
+    xs_next_.resize(n, n * m_);
+    cak_next_.resize(p, n);
+    detail::RegressorState st{
+        n, m_, p, nx_, nd_, a_.data(), c_.data(), xs_.data(), xs_next_.data(), cak_.data(), cak_next_.data()};
+    const detail::RegressorKernel kernel = detail::regressor_kernel(n);
     Eigen::Index fill = 0;
     for (Eigen::Index k = 0; k < N; ++k) {
-      auto rows = phi.middleRows(fill * p, p);
-      if (nx_ > 0) rows.leftCols(nx_) = cak;
-      rows.middleCols(nx_, nb).noalias() = C * xs;
-      if (nd_ > 0) {
-        rows.middleCols(nx_ + nb, nd_).setZero();
-        for (Eigen::Index c = 0; c < m_; ++c)
-          rows.block(0, nx_ + nb + c * p, p, p).diagonal().setConstant(u(k, c));
-      }
-      rows.col(q) = y.row(k).transpose();
-      tmp.noalias() = A * xs;  // X_{k+1} = A X_k + (u_kᵀ ⊗ I_n)
-      for (Eigen::Index c = 0; c < m_; ++c) tmp.middleCols(c * n, n).diagonal().array() += u(k, c);
-      xs.swap(tmp);
-      if (nx_ > 0 && !cak_zero_) {
-        tmp2.noalias() = cak * A;
-        cak.swap(tmp2);
+      const bool advance = nx_ > 0 && !cak_zero_;
+      kernel(st, u.data() + k, u.outerStride(), y.data() + k, y.outerStride(), phi.data(), phi.rows(),
+             fill * p, advance);
+      if (advance) {
+        const Eigen::Map<const Eigen::MatrixXd> cak(st.cak, p, n);
         if (!(cak.cwiseAbs().maxCoeff() > cak_cut_)) {  // decayed (see detail::decayed_output_map)
-          cak.setZero();
+          Eigen::Map<Eigen::MatrixXd>(st.cak, p, n).setZero();
           cak_zero_ = true;
         }
       }
@@ -256,8 +291,9 @@ class InputMatrixAccumulator {
         fill = 0;
       }
     }
-    cak_ = cak;
-    xs_ = xs;
+    // The kernel swaps the buffers it writes into: keep the current X_k and C A^k in xs_ and cak_.
+    if (st.xs != xs_.data()) xs_.swap(xs_next_);
+    if (st.cak != cak_.data()) cak_.swap(cak_next_);
   }
 
   [[nodiscard]] Eigen::Index unknowns() const noexcept { return nx_ + a_.rows() * m_ + nd_; }
@@ -267,8 +303,9 @@ class InputMatrixAccumulator {
   detail::StreamedLeastSquares ls_{unknowns()};
   Eigen::MatrixXd cak_;  // C A^k at the next sample
   double cak_cut_ = 0.0;
-  bool cak_zero_ = false;  // C A^k has decayed to (set) zero
-  Eigen::MatrixXd xs_;     // ∂x_k/∂vec B at the next sample
+  bool cak_zero_ = false;               // C A^k has decayed to (set) zero
+  Eigen::MatrixXd xs_;                  // ∂x_k/∂vec B at the next sample
+  Eigen::MatrixXd xs_next_, cak_next_;  // scratch of the kernel
   Eigen::Index samples_ = 0;
 };
 

@@ -59,17 +59,16 @@ template <class CompiledOnUse = void>
       ::ctrlkit::detail::krylov_basis(model.A.transpose(), model.C.transpose(), rank_tolerance);
   Eigen::MatrixXd nb(n, n - o.cols());  // unobservable subspace = complement of the observable one
   if (nb.cols() > 0) {
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(o, Eigen::ComputeFullU);
-    nb = svd.matrixU().rightCols(nb.cols());
+    nb = ::ctrlkit::detail::svd(o, ::ctrlkit::detail::svd_full_u).U.rightCols(nb.cols());
   }
   // Principal vectors of (R, N): Rᵀ N = U Σ Vᵀ orders both bases by increasing angle.
   Eigen::MatrixXd r_sorted = r, n_sorted = nb;
   Eigen::Index common = 0;
   if (r.cols() > 0 && nb.cols() > 0) {
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(r.transpose() * nb,
-                                                Eigen::ComputeFullU | Eigen::ComputeFullV);
-    r_sorted = r * svd.matrixU();
-    n_sorted = nb * svd.matrixV();
+    const ::ctrlkit::detail::Svd svd = ::ctrlkit::detail::svd(
+        r.transpose() * nb, ::ctrlkit::detail::svd_full_u | ::ctrlkit::detail::svd_full_v);
+    r_sorted = r * svd.U;
+    n_sorted = nb * svd.V;
     const Eigen::Index k = std::min(r.cols(), nb.cols());
     while (common < k) {  // sin of the angle, accurate for small angles (unlike 1 - cos)
       const Eigen::VectorXd w = n_sorted.col(common);
@@ -89,10 +88,10 @@ template <class CompiledOnUse = void>
   out.T << n_sorted.leftCols(common), r_sorted.rightCols(r.cols() - common),
       n_sorted.rightCols(nb.cols() - common), Eigen::MatrixXd(n, out.unreachable_observable);
   if (out.unreachable_observable > 0) {
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(span, Eigen::ComputeFullU);
-    out.T.rightCols(out.unreachable_observable) = svd.matrixU().rightCols(out.unreachable_observable);
+    out.T.rightCols(out.unreachable_observable) =
+        ::ctrlkit::detail::svd(span, ::ctrlkit::detail::svd_full_u).U.rightCols(out.unreachable_observable);
   }
-  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(out.T).singularValues();
+  const Eigen::VectorXd sv = ::ctrlkit::detail::svd(out.T).values;
   out.condition = sv(n - 1) > 0.0 ? sv(0) / sv(n - 1) : std::numeric_limits<double>::infinity();
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(out.T);
   out.model.A = lu.solve(model.A * out.T);
