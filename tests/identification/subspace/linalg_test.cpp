@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The module's one SVD (Householder QR to a square factor, then Jacobi) and the right division by a
+// triangular factor, against matrices built with known singular values and against each other.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <ctrlkit/identification/subspace.hpp>
+
+namespace {
+
+namespace cd = ctrlkit::detail;
+
+// A random orthonormal r x r matrix (the Q of a Householder QR of a random matrix).
+Eigen::MatrixXd orthonormal(Eigen::Index r, int seed) {
+  std::srand(static_cast<unsigned>(seed));
+  const Eigen::MatrixXd g = Eigen::MatrixXd::Random(r, r);
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(g);
+  return qr.householderQ() * Eigen::MatrixXd::Identity(r, r);
+}
+
+// A = U0 diag(σ) V0ᵀ with σ = 10^0, 10^-1, ..., so the singular values are known exactly; the SVD must
+// return them to a few ulps of σ_1 (backward stability), reconstruct A to 1e-14 ||A|| and give
+// orthonormal factors, for tall, wide and square shapes and thin or full U and V.
+TEST(SubspaceSvd, KnownSingularValuesEveryShape) {
+  for (const auto& [r, c] : {std::pair<Eigen::Index, Eigen::Index>{7, 4}, {4, 7}, {5, 5}, {9, 1}, {1, 6}}) {
+    const Eigen::Index k = std::min(r, c);
+    Eigen::VectorXd sigma(k);
+    for (Eigen::Index i = 0; i < k; ++i) sigma(i) = std::pow(10.0, -double(i));
+    const Eigen::MatrixXd u0 = orthonormal(r, 1 + int(r)), v0 = orthonormal(c, 2 + int(c));
+    const Eigen::MatrixXd a = u0.leftCols(k) * sigma.asDiagonal() * v0.leftCols(k).transpose();
+    const cd::Svd thin = cd::svd(a, cd::svd_u | cd::svd_v);
+    ASSERT_EQ(thin.values.size(), k);
+    EXPECT_LT((thin.values - sigma).cwiseAbs().maxCoeff(), 1e-14) << r << " x " << c;
+    EXPECT_LT((thin.U * thin.values.asDiagonal() * thin.V.transpose() - a).norm(), 1e-14) << r << " x " << c;
+    EXPECT_LT((thin.U.transpose() * thin.U - Eigen::MatrixXd::Identity(k, k)).norm(), 1e-14);
+    EXPECT_LT((thin.V.transpose() * thin.V - Eigen::MatrixXd::Identity(k, k)).norm(), 1e-14);
+    const cd::Svd full = cd::svd(a, cd::svd_full_u | cd::svd_full_v);
+    ASSERT_EQ(full.U.cols(), r);
+    ASSERT_EQ(full.V.cols(), c);
+    EXPECT_LT((full.U.transpose() * full.U - Eigen::MatrixXd::Identity(r, r)).norm(), 1e-14);
+    EXPECT_LT((full.V.transpose() * full.V - Eigen::MatrixXd::Identity(c, c)).norm(), 1e-14);
+    // The complements are orthogonal to the range (left) and to the row space (right).
+    EXPECT_LT((full.U.rightCols(r - k).transpose() * a).norm(), 1e-14);
+    EXPECT_LT((a * full.V.rightCols(c - k)).norm(), 1e-14);
+    EXPECT_LT((cd::svd(a).values - sigma).cwiseAbs().maxCoeff(), 1e-14);
+  }
+}
+
+// The minimum-norm least squares of a rank-2 system: the solution is orthogonal to the null space and
+// satisfies the normal equations of the kept directions (Aᵀ(A x - b) = 0).
+TEST(SubspaceSvd, MinimumNormLeastSquaresOfARankDeficientSystem) {
+  const Eigen::MatrixXd u0 = orthonormal(6, 3), v0 = orthonormal(4, 4);
+  const Eigen::MatrixXd a =
+      u0.leftCols(2) * Eigen::Vector2d(3.0, 0.5).asDiagonal() * v0.leftCols(2).transpose();
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(6, -1.0, 2.0);
+  const Eigen::VectorXd x = cd::lstsq(a, b, 1e-10);
+  EXPECT_LT((v0.rightCols(2).transpose() * x).norm(), 1e-14);
+  EXPECT_LT((a.transpose() * (a * x - b)).norm(), 1e-13);
+}
+
+// X T = B for a lower-triangular T: substitution and the SVD route agree on a nonsingular T.
+TEST(SubspaceSvd, RightDivisionBySubstitutionEqualsLeastSquares) {
+  std::srand(7u);
+  Eigen::MatrixXd t = Eigen::MatrixXd::Random(8, 8).triangularView<Eigen::Lower>();
+  t.diagonal().array() += 3.0;
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Random(3, 8);
+  const Eigen::MatrixXd by_substitution = cd::right_divide_lower(b, t, true, 1e-10);
+  const Eigen::MatrixXd by_svd = cd::right_divide_lower(b, t, false, 1e-10);
+  EXPECT_LT((by_substitution * t - b).norm(), 1e-13);
+  EXPECT_LT((by_substitution - by_svd).norm(), 1e-13);
+}
+
+}  // namespace
