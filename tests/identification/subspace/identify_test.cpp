@@ -284,6 +284,28 @@ TEST(IdentifySubspace, BadInputGivesClearErrors) {
   expect_error(est.u, est.y, o, "block_rows: expected >= 2, got 1");
 }
 
+// NaN or Inf in the data of simulate and predict is an error, as in every other entry point (simulate
+// used to pass a NaN input through to the output silently).
+TEST(ModelUtilities, SimulateAndPredictRejectNonFiniteData) {
+  const auto sys = ctrlkit::testing::sys4();
+  Eigen::MatrixXd u = Eigen::MatrixXd::Ones(20, 2);
+  u(7, 1) = std::numeric_limits<double>::quiet_NaN();
+  try {
+    (void)id::simulate(sys, u);
+    ADD_FAILURE() << "simulate accepted a NaN input";
+  } catch (const ctrlkit::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ctrlkit::identification::simulate"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("u: contains NaN or Inf"), std::string::npos) << e.what();
+  }
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(sys.states(), std::numeric_limits<double>::infinity());
+  EXPECT_THROW((void)id::simulate(sys, Eigen::MatrixXd::Ones(20, 2), x0), ctrlkit::invalid_argument);
+  id::StateSpaceModel with_k = sys;
+  with_k.K = Eigen::MatrixXd::Zero(sys.states(), sys.outputs());
+  Eigen::MatrixXd y = Eigen::MatrixXd::Zero(20, 2);
+  y(3, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW((void)id::predict(with_k, Eigen::MatrixXd::Ones(20, 2), y), ctrlkit::invalid_argument);
+}
+
 TEST(ModelUtilities, FitPercentIsHundredForExactAndZeroForMean) {
   Eigen::MatrixXd y(4, 1);
   y << 1, 2, 3, 6;

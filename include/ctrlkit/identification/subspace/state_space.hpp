@@ -68,7 +68,7 @@ void check_realization_input(const StateSpaceModel& m, double rank_tolerance, co
 /// \param u     N x m input, samples as rows.
 /// \param x0    initial state (n); an empty vector means zero.
 /// \return N x p output, samples as rows.
-/// \throws ctrlkit::invalid_argument on inconsistent dimensions.
+/// \throws ctrlkit::invalid_argument on inconsistent dimensions or NaN/Inf in u or x0.
 template <class CompiledOnUse = void>
 [[nodiscard]] Eigen::MatrixXd simulate(const StateSpaceModel& model, Eigen::Ref<const Eigen::MatrixXd> u,
                                        Eigen::Ref<const Eigen::VectorXd> x0 = Eigen::VectorXd()) {
@@ -77,6 +77,8 @@ template <class CompiledOnUse = void>
   const Eigen::Index n = model.states(), p = model.outputs();
   CTRLKIT_REQUIRE(u.cols() == model.inputs(), fn, "u: expected ", model.inputs(), " columns, got ", u.cols());
   CTRLKIT_REQUIRE(x0.size() == 0 || x0.size() == n, fn, "x0: expected ", n, " entries, got ", x0.size());
+  CTRLKIT_REQUIRE(u.allFinite(), fn, "u: contains NaN or Inf");
+  CTRLKIT_REQUIRE(x0.allFinite(), fn, "x0: contains NaN or Inf");
   Eigen::VectorXd x = x0.size() == 0 ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd(x0);
   Eigen::MatrixXd y(u.rows(), p);
   Eigen::VectorXd xn(n);
@@ -94,7 +96,7 @@ template <class CompiledOnUse = void>
 /// \param u     N x m input, \param y N x p measured output (samples as rows).
 /// \param x0    initial estimate (empty = zero).
 /// \return N x p predictions ŷ_k.
-/// \throws ctrlkit::invalid_argument if K is missing or dimensions disagree.
+/// \throws ctrlkit::invalid_argument if K is missing, dimensions disagree or u, y, x0 contain NaN/Inf.
 template <class CompiledOnUse = void>
 [[nodiscard]] Eigen::MatrixXd predict(const StateSpaceModel& model, Eigen::Ref<const Eigen::MatrixXd> u,
                                       Eigen::Ref<const Eigen::MatrixXd> y,
@@ -106,6 +108,8 @@ template <class CompiledOnUse = void>
   CTRLKIT_REQUIRE(u.cols() == model.inputs(), fn, "u: expected ", model.inputs(), " columns, got ", u.cols());
   CTRLKIT_REQUIRE_SIZE(y, u.rows(), p, fn, "y");
   CTRLKIT_REQUIRE(x0.size() == 0 || x0.size() == n, fn, "x0: expected ", n, " entries, got ", x0.size());
+  CTRLKIT_REQUIRE(u.allFinite() && y.allFinite(), fn, "u, y: contain NaN or Inf");
+  CTRLKIT_REQUIRE(x0.allFinite(), fn, "x0: contains NaN or Inf");
   Eigen::VectorXd x = x0.size() == 0 ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd(x0);
   Eigen::MatrixXd yhat(u.rows(), p);
   Eigen::VectorXd xn(n), e(p);
