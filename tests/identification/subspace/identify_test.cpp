@@ -282,6 +282,10 @@ TEST(IdentifySubspace, BadInputGivesClearErrors) {
   o.order = 4;
   o.block_rows = 1;
   expect_error(est.u, est.y, o, "block_rows: expected >= 2, got 1");
+  // Data at 1e200: the correlation overflows; the message names the data's scale (it used to blame A and
+  // C inside an internal class).
+  o.block_rows = 10;
+  expect_error(est.u * 1e200, est.y * 1e200, o, "u, y: too large in magnitude");
 }
 
 // NaN or Inf in the data of simulate and predict is an error, as in every other entry point (simulate

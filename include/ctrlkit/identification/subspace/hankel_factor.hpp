@@ -89,7 +89,8 @@ Eigen::MatrixXd psd_triangular_factor(const Eigen::MatrixXd& r) {
 /// square root followed by QR, and `used_qr` is set.
 /// \param corr the accumulated correlation (at least 2s samples).
 /// \param cholesky_tolerance threshold on min L_ii² / R_ii in (0, 1).
-/// \throws ctrlkit::invalid_argument if too few samples were pushed or the tolerance is out of range.
+/// \throws ctrlkit::invalid_argument if too few samples were pushed, the tolerance is out of range or the
+/// correlation overflows (data too large in magnitude).
 template <class CompiledOnUse = void>
 [[nodiscard]] HankelFactor hankel_factor(const HankelCorrelation& corr, double cholesky_tolerance = 1e-8) {
   CTRLKIT_REQUIRE(cholesky_tolerance > 0.0 && cholesky_tolerance < 1.0,
@@ -97,6 +98,10 @@ template <class CompiledOnUse = void>
                   cholesky_tolerance);
   const Eigen::Index m = corr.inputs(), p = corr.outputs(), s = corr.block_rows();
   const Eigen::MatrixXd phi = corr.correlation();
+  CTRLKIT_REQUIRE(
+      phi.allFinite(), "ctrlkit::identification::hankel_factor",
+      "u, y: too large in magnitude, the sums of their products overflow (beyond 1e308); scale the "
+      "data (e.g. to unit variance) before identification");
   const std::vector<Eigen::Index> perm = detail::factor_row_order(m, p, s);
   const Eigen::Index t = static_cast<Eigen::Index>(perm.size());
   Eigen::MatrixXd r(t, t);
