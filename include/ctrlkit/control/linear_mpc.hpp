@@ -257,17 +257,17 @@ class LinearMpc {
                     "soft_penalty: expected positive and finite, got ", s.soft_penalty);
     CTRLKIT_REQUIRE(s.soft_quadratic > 0.0 && std::isfinite(s.soft_quadratic), fn,
                     "soft_quadratic: expected positive and finite, got ", s.soft_quadratic);
-    detail::require_mpc_weight(w.Q, ny_, false, fn, "Q");
-    detail::require_mpc_weight(w.R, nu_, true, fn, "R");
-    if (w.S.size() > 0) detail::require_mpc_weight(w.S, nu_, false, fn, "S");
-    if (w.P.size() > 0) detail::require_mpc_weight(w.P, nx_, false, fn, "P");
-    detail::require_mpc_bounds(c.u_min, c.u_max, nu_, fn, "u_min", "u_max");
-    detail::require_mpc_bounds(c.du_min, c.du_max, nu_, fn, "du_min", "du_max");
-    detail::require_mpc_bounds(c.x_min, c.x_max, nx_, fn, "x_min", "x_max");
-    detail::require_mpc_bounds(c.y_min, c.y_max, ny_, fn, "y_min", "y_max");
-    detail::require_mpc_polytope(c.Fu, c.fu, nu_, fn, "Fu, fu");
-    detail::require_mpc_polytope(c.Fx, c.fx, nx_, fn, "Fx, fx");
-    detail::require_mpc_polytope(c.Fy, c.fy, ny_, fn, "Fy, fy");
+    ctrlkit::detail::require_mpc_weight(w.Q, ny_, false, fn, "Q");
+    ctrlkit::detail::require_mpc_weight(w.R, nu_, true, fn, "R");
+    if (w.S.size() > 0) ctrlkit::detail::require_mpc_weight(w.S, nu_, false, fn, "S");
+    if (w.P.size() > 0) ctrlkit::detail::require_mpc_weight(w.P, nx_, false, fn, "P");
+    ctrlkit::detail::require_mpc_bounds(c.u_min, c.u_max, nu_, fn, "u_min", "u_max");
+    ctrlkit::detail::require_mpc_bounds(c.du_min, c.du_max, nu_, fn, "du_min", "du_max");
+    ctrlkit::detail::require_mpc_bounds(c.x_min, c.x_max, nx_, fn, "x_min", "x_max");
+    ctrlkit::detail::require_mpc_bounds(c.y_min, c.y_max, ny_, fn, "y_min", "y_max");
+    ctrlkit::detail::require_mpc_polytope(c.Fu, c.fu, nu_, fn, "Fu, fu");
+    ctrlkit::detail::require_mpc_polytope(c.Fx, c.fx, nx_, fn, "Fx, fx");
+    ctrlkit::detail::require_mpc_polytope(c.Fy, c.fy, ny_, fn, "Fy, fy");
 
     A_ = A;
     B_ = B;
@@ -278,13 +278,14 @@ class LinearMpc {
     if (w.P.size() > 0) {
       P_ = 0.5 * (w.P + w.P.transpose());
     } else {
-      const Eigen::MatrixXd CtQ = detail::mpc_mul(detail::mpc_t(Cm), Q);
-      Eigen::MatrixXd Qx = detail::mpc_mul(CtQ, Cm);
+      const Eigen::MatrixXd CtQ = ctrlkit::detail::mpc_mul(ctrlkit::detail::mpc_t(Cm), Q);
+      Eigen::MatrixXd Qx = ctrlkit::detail::mpc_mul(CtQ, Cm);
       Qx = (0.5 * (Qx + Qx.transpose())).eval();
-      Eigen::MatrixXd Ru = R + detail::mpc_mul(detail::mpc_mul(detail::mpc_t(Dm), Q), Dm);
+      Eigen::MatrixXd Ru =
+          R + ctrlkit::detail::mpc_mul(ctrlkit::detail::mpc_mul(ctrlkit::detail::mpc_t(Dm), Q), Dm);
       Ru = (0.5 * (Ru + Ru.transpose())).eval();
-      const Eigen::MatrixXd Nx = detail::mpc_mul(CtQ, Dm);
-      if (!detail::doubling_dare(A_, B_, Qx, Ru, Nx, P_))
+      const Eigen::MatrixXd Nx = ctrlkit::detail::mpc_mul(CtQ, Dm);
+      if (!ctrlkit::detail::doubling_dare(A_, B_, Qx, Ru, Nx, P_))
         throw numerical_error(
             std::string(fn) +
             ": no terminal weight: the DARE with CᵀQC, R + DᵀQD, CᵀQD has no stabilising "
@@ -295,7 +296,7 @@ class LinearMpc {
     // Steady-state target: [I − A, −B; C, D] [x_s; u_s] = [d; r].
     Eigen::MatrixXd M(nx_ + ny_, nx_ + nu_);
     M << Eigen::MatrixXd::Identity(nx_, nx_) - A_, -B_, Cm, Dm;
-    const Eigen::MatrixXd T = detail::gram_pseudo_inverse(M);
+    const Eigen::MatrixXd T = ctrlkit::detail::gram_pseudo_inverse(M);
     Xs_ = Eigen::MatrixXd::Zero(nx_, nth);
     Us_ = Eigen::MatrixXd::Zero(nu_, nth);
     Xs_.middleCols(id(), nx_) = T.block(0, 0, nx_, nx_);
@@ -310,9 +311,9 @@ class LinearMpc {
                     Psi = Eigen::MatrixXd::Zero((N + 1) * nx_, nth);
     Psi.block(0, ix(), nx_, nx_).setIdentity();
     for (Eigen::Index k = 0; k < N; ++k) {
-      Phi.middleRows((k + 1) * nx_, nx_) = detail::mpc_mul(A_, Phi.middleRows(k * nx_, nx_));
+      Phi.middleRows((k + 1) * nx_, nx_) = ctrlkit::detail::mpc_mul(A_, Phi.middleRows(k * nx_, nx_));
       Phi.block((k + 1) * nx_, k * nu_, nx_, nu_) += B_;
-      Psi.middleRows((k + 1) * nx_, nx_) = detail::mpc_mul(A_, Psi.middleRows(k * nx_, nx_));
+      Psi.middleRows((k + 1) * nx_, nx_) = ctrlkit::detail::mpc_mul(A_, Psi.middleRows(k * nx_, nx_));
       Psi.block((k + 1) * nx_, id(), nx_, nx_) += Eigen::MatrixXd::Identity(nx_, nx_);
     }
     auto sel = [&](Eigen::Index k) {  // u_k = Sel_k U
@@ -325,19 +326,19 @@ class LinearMpc {
     Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nU, nU), F = Eigen::MatrixXd::Zero(nU, nth),
                     Cth = Eigen::MatrixXd::Zero(nth, nth);
     auto add = [&](const Eigen::MatrixXd& G, const Eigen::MatrixXd& W, const Eigen::MatrixXd& Wt) {
-      const Eigen::MatrixXd WtG = detail::mpc_mul(Wt, G), WtW = detail::mpc_mul(Wt, W);
-      const Eigen::MatrixXd Gt = detail::mpc_t(G), Wtr = detail::mpc_t(W);
-      H += 2.0 * detail::mpc_mul(Gt, WtG);
-      F += 2.0 * detail::mpc_mul(detail::mpc_t(WtG), W);
-      Cth += detail::mpc_mul(Wtr, WtW);
+      const Eigen::MatrixXd WtG = ctrlkit::detail::mpc_mul(Wt, G), WtW = ctrlkit::detail::mpc_mul(Wt, W);
+      const Eigen::MatrixXd Gt = ctrlkit::detail::mpc_t(G), Wtr = ctrlkit::detail::mpc_t(W);
+      H += 2.0 * ctrlkit::detail::mpc_mul(Gt, WtG);
+      F += 2.0 * ctrlkit::detail::mpc_mul(ctrlkit::detail::mpc_t(WtG), W);
+      Cth += ctrlkit::detail::mpc_mul(Wtr, WtW);
     };
     Eigen::MatrixXd Rsel = Eigen::MatrixXd::Zero(ny_, nth), Psel = Eigen::MatrixXd::Zero(nu_, nth);
     Rsel.middleCols(ir(), ny_).setIdentity();
     Psel.middleCols(ip(), nu_).setIdentity();
     for (Eigen::Index k = 0; k < N; ++k) {
       const Eigen::MatrixXd Sk = sel(k);
-      add(detail::mpc_mul(Cm, Phi.middleRows(k * nx_, nx_)) + detail::mpc_mul(Dm, Sk),
-          detail::mpc_mul(Cm, Psi.middleRows(k * nx_, nx_)) - Rsel, Q);
+      add(ctrlkit::detail::mpc_mul(Cm, Phi.middleRows(k * nx_, nx_)) + ctrlkit::detail::mpc_mul(Dm, Sk),
+          ctrlkit::detail::mpc_mul(Cm, Psi.middleRows(k * nx_, nx_)) - Rsel, Q);
       add(Sk, -Us_, R);
       if (w.S.size() > 0) {
         const Eigen::MatrixXd Sw = 0.5 * (w.S + w.S.transpose());
@@ -353,7 +354,7 @@ class LinearMpc {
     // Constraint rows.
     constexpr double inf = std::numeric_limits<double>::infinity();
     auto rows_for = [&](bool soft_x, bool soft_y) {
-      std::vector<detail::MpcConstraintRow> rows;
+      std::vector<ctrlkit::detail::MpcConstraintRow> rows;
       auto push = [&](int family, int comp, Eigen::Index stage, const Eigen::RowVectorXd& g,
                       const Eigen::RowVectorXd& wv, double lo, double hi, bool soft) {
         if (lo == -inf && hi == inf) return;
@@ -372,19 +373,20 @@ class LinearMpc {
           const Eigen::RowVectorXd wv = k == 0 ? Eigen::RowVectorXd(-Psel.row(i)) : w0;
           push(1, static_cast<int>(i), k, g, wv, lo_of(c.du_min, i), hi_of(c.du_max, i), false);
         }
-        const Eigen::MatrixXd FuS = c.Fu.rows() > 0 ? detail::mpc_mul(c.Fu, Sk) : Eigen::MatrixXd();
+        const Eigen::MatrixXd FuS = c.Fu.rows() > 0 ? ctrlkit::detail::mpc_mul(c.Fu, Sk) : Eigen::MatrixXd();
         for (Eigen::Index j = 0; j < c.Fu.rows(); ++j)
           push(2, static_cast<int>(j), k, FuS.row(j), w0, -inf, c.fu(j), false);
       }
       for (Eigen::Index k = 1; k <= N; ++k) {
         const Eigen::MatrixXd Px = Phi.middleRows(k * nx_, nx_), Wx = Psi.middleRows(k * nx_, nx_);
-        const Eigen::MatrixXd Py = detail::mpc_mul(Cm, Px) + detail::mpc_mul(Dm, sel(std::min(k, N - 1))),
-                              Wy = detail::mpc_mul(Cm, Wx);
+        const Eigen::MatrixXd Py = ctrlkit::detail::mpc_mul(Cm, Px) +
+                                   ctrlkit::detail::mpc_mul(Dm, sel(std::min(k, N - 1))),
+                              Wy = ctrlkit::detail::mpc_mul(Cm, Wx);
         const bool hx = c.Fx.rows() > 0, hy = c.Fy.rows() > 0;
-        const Eigen::MatrixXd FxP = hx ? detail::mpc_mul(c.Fx, Px) : Eigen::MatrixXd(),
-                              FxW = hx ? detail::mpc_mul(c.Fx, Wx) : Eigen::MatrixXd(),
-                              FyP = hy ? detail::mpc_mul(c.Fy, Py) : Eigen::MatrixXd(),
-                              FyW = hy ? detail::mpc_mul(c.Fy, Wy) : Eigen::MatrixXd();
+        const Eigen::MatrixXd FxP = hx ? ctrlkit::detail::mpc_mul(c.Fx, Px) : Eigen::MatrixXd(),
+                              FxW = hx ? ctrlkit::detail::mpc_mul(c.Fx, Wx) : Eigen::MatrixXd(),
+                              FyP = hy ? ctrlkit::detail::mpc_mul(c.Fy, Py) : Eigen::MatrixXd(),
+                              FyW = hy ? ctrlkit::detail::mpc_mul(c.Fy, Wy) : Eigen::MatrixXd();
         for (Eigen::Index i = 0; i < nx_; ++i)
           push(3, static_cast<int>(i), k, Px.row(i), Wx.row(i), lo_of(c.x_min, i), hi_of(c.x_max, i), soft_x);
         for (Eigen::Index j = 0; j < c.Fx.rows(); ++j)
@@ -419,7 +421,7 @@ class LinearMpc {
   }
 
   // Copies a solved QP's plan into the result.
-  void take(const detail::CondensedMpcQp& qp, const optimization::QpResult& qr, MpcStatus status) {
+  void take(const ctrlkit::detail::CondensedMpcQp& qp, const optimization::QpResult& qr, MpcStatus status) {
     res_.status = status;
     res_.plan = qr.x.head(qp.nU);
     res_.u = qr.x.head(nu_);
@@ -456,7 +458,7 @@ class LinearMpc {
   int N_ = 0;
   Eigen::MatrixXd A_, B_, P_, Xs_, Us_;
   MpcSettings settings_;
-  detail::CondensedMpcQp main_, relaxed_;
+  ctrlkit::detail::CondensedMpcQp main_, relaxed_;
   bool has_relaxed_ = false;
   Eigen::VectorXd theta_, theta_tmp_, d_, pred_, x_prev_, u_prev_, zero_r_;
   bool has_previous_ = false, has_plan_ = false;
