@@ -4,7 +4,8 @@
 /// \file
 /// Data-enabled predictive control (DeePC; Coulson, Lygeros, Dörfler, ECC 2019): a receding-horizon
 /// controller whose prediction model is the Hankel matrix of one input/output experiment (Willems'
-/// fundamental lemma) instead of a state-space model. See docs/predictive-control.md ("DeePC") for the derivation.
+/// fundamental lemma) instead of a state-space model. See docs/predictive-control.md ("DeePC") for the
+/// derivation.
 ///
 /// With H_L = [U_p; Y_p; U_f; Y_f] the depth-L (L = T_ini + N) Hankel matrix of (u_d, y_d), every
 /// length-L trajectory of the (noise-free) system is H_L g for some g, and at each step
@@ -34,7 +35,8 @@ namespace ctrlkit::control {
 
 /// Norm of the regulariser λ_g ‖g‖ of `Deepc`.
 enum class DeepcRegularization {
-  l2_squared,  ///< λ_g ‖g‖₂² (ridge; exact reduction of g to the row space of H_L, see docs/predictive-control.md ("DeePC")).
+  l2_squared,  ///< λ_g ‖g‖₂² (ridge; exact reduction of g to the row space of H_L, see
+               ///< docs/predictive-control.md ("DeePC")).
   l1,          ///< λ_g ‖g‖₁ through g = g⁺ − g⁻, g± ≥ 0 (the QP has 2 × columns variables).
 };
 
@@ -51,8 +53,10 @@ struct DeepcSettings {
   Eigen::Index horizon = 20;  ///< N >= 1: prediction horizon.
   Eigen::MatrixXd Q;          ///< p x p symmetric positive semidefinite weight on y_k − r_k (empty: I).
   Eigen::MatrixXd R;          ///< m x m symmetric positive semidefinite weight on u_k (empty: I).
-  Eigen::VectorXd u_min, u_max;  ///< m input bounds per sample, ±∞ allowed (empty: unbounded).
-  Eigen::VectorXd y_min, y_max;  ///< p output bounds per sample, ±∞ allowed (empty: unbounded).
+  Eigen::VectorXd u_min;      ///< m lower input bounds per sample, −∞ allowed (empty: unbounded).
+  Eigen::VectorXd u_max;      ///< m upper input bounds per sample, +∞ allowed (empty: unbounded).
+  Eigen::VectorXd y_min;      ///< p lower output bounds per sample, −∞ allowed (empty: unbounded).
+  Eigen::VectorXd y_max;      ///< p upper output bounds per sample, +∞ allowed (empty: unbounded).
   /// Soft output bounds: y_min − s ≤ y_k ≤ y_max + s with s ≥ 0 costing `y_soft_linear` 1ᵀs +
   /// ½ `y_soft_quadratic` ‖s‖² (an exact penalty when `y_soft_linear` exceeds the multipliers of the
   /// hard problem). false: hard output bounds (the QP may then be infeasible).
@@ -175,10 +179,13 @@ class Deepc {
   [[nodiscard]] const DeepcResult& result() const noexcept { return res_; }
   /// The settings (with Q, R filled in).
   [[nodiscard]] const DeepcSettings& settings() const noexcept { return set_; }
-  /// Number of inputs m, outputs p, T_ini and N.
+  /// Number of inputs m.
   [[nodiscard]] Eigen::Index input_dim() const noexcept { return m_; }
+  /// Number of outputs p.
   [[nodiscard]] Eigen::Index output_dim() const noexcept { return p_; }
+  /// T_ini, the samples that fix the initial state.
   [[nodiscard]] Eigen::Index t_ini() const noexcept { return tini_; }
+  /// The prediction horizon N.
   [[nodiscard]] Eigen::Index horizon() const noexcept { return N_; }
   /// The QP solver (its settings, last result).
   [[nodiscard]] const optimization::QpSolver& solver() const noexcept { return solver_; }

@@ -30,18 +30,22 @@ struct MpcWeights {
 /// x_1..x_N and y_1..y_N (y_k = C x_k + D u_k, with u_N := u_{N−1}); they are hard unless `soft_state`
 /// / `soft_output` make them soft (exact ℓ1 penalty, `MpcSettings::soft_penalty`).
 struct MpcConstraints {
-  Eigen::VectorXd u_min, u_max;  ///< nu each: u_min ≤ u_k ≤ u_max.
-  Eigen::VectorXd du_min, du_max;  ///< nu each: du_min ≤ u_k − u_{k−1} ≤ du_max (k = 0 uses the last input).
-  Eigen::VectorXd x_min, x_max;  ///< nx each: x_min ≤ x_k ≤ x_max.
-  Eigen::VectorXd y_min, y_max;  ///< ny each: y_min ≤ y_k ≤ y_max.
-  Eigen::MatrixXd Fu;            ///< pu x nu with `fu`: the polytope Fu u_k ≤ fu.
-  Eigen::VectorXd fu;            ///< pu.
-  Eigen::MatrixXd Fx;            ///< px x nx with `fx`: Fx x_k ≤ fx.
-  Eigen::VectorXd fx;            ///< px.
-  Eigen::MatrixXd Fy;            ///< py x ny with `fy`: Fy y_k ≤ fy.
-  Eigen::VectorXd fy;            ///< py.
-  bool soft_state = false;       ///< The state box and Fx rows are soft.
-  bool soft_output = false;      ///< The output box and Fy rows are soft.
+  Eigen::VectorXd u_min;     ///< nu: u_min ≤ u_k.
+  Eigen::VectorXd u_max;     ///< nu: u_k ≤ u_max.
+  Eigen::VectorXd du_min;    ///< nu: du_min ≤ u_k − u_{k−1} (k = 0 uses the last input).
+  Eigen::VectorXd du_max;    ///< nu: u_k − u_{k−1} ≤ du_max.
+  Eigen::VectorXd x_min;     ///< nx: x_min ≤ x_k.
+  Eigen::VectorXd x_max;     ///< nx: x_k ≤ x_max.
+  Eigen::VectorXd y_min;     ///< ny: y_min ≤ y_k.
+  Eigen::VectorXd y_max;     ///< ny: y_k ≤ y_max.
+  Eigen::MatrixXd Fu;        ///< pu x nu with `fu`: the polytope Fu u_k ≤ fu.
+  Eigen::VectorXd fu;        ///< pu.
+  Eigen::MatrixXd Fx;        ///< px x nx with `fx`: Fx x_k ≤ fx.
+  Eigen::VectorXd fx;        ///< px.
+  Eigen::MatrixXd Fy;        ///< py x ny with `fy`: Fy y_k ≤ fy.
+  Eigen::VectorXd fy;        ///< py.
+  bool soft_state = false;   ///< The state box and Fx rows are soft.
+  bool soft_output = false;  ///< The output box and Fy rows are soft.
 };
 
 /// What `LinearMpc::step` does when the QP has no solution (infeasible, or the solver failed).

@@ -166,6 +166,7 @@ template <RecedingHorizonController Ctrl, class R, class W = NoDisturbance>
 
 /// The measurement "the whole state" for the continuous loop.
 struct StateMeasurement {
+  /// The measurement of state x: x itself.
   template <class V>
   Eigen::VectorXd operator()(const V& x) const {
     return x;
