@@ -940,7 +940,9 @@ class QpSolver {
   Eigen::VectorXd q_, l_, u_, row_norm_;
 
   // Active set.
-  Eigen::LLT<Eigen::MatrixXd> llt_P_;
+  // Constructed factorised (of a 0x0 matrix): a default LLT leaves its info() uninitialised, and copying
+  // a solver whose factorisation never ran would read it (UBSan: invalid enum load).
+  Eigen::LLT<Eigen::MatrixXd> llt_P_{Eigen::MatrixXd()};
   bool p_definite_ = false;
   Eigen::MatrixXd M_, G_, R_;
   std::vector<char> m_ready_, w_eq_, in_w_;
@@ -953,7 +955,7 @@ class QpSolver {
   double rho_ = 0.1, c_ = 1.0;
   Eigen::VectorXd D_, E_, rho_vec_, rho_now_, qs_, ls_, us_;
   Eigen::MatrixXd Ps_, As_, As_rho_, K_;
-  Eigen::LLT<Eigen::MatrixXd> llt_K_;
+  Eigen::LLT<Eigen::MatrixXd> llt_K_{Eigen::MatrixXd()};  // as llt_P_
   Eigen::VectorXd xs_, zs_, ys_, x_prev_, y_prev_, xt_, zt_, rhs_, tmp_m_, tmp_n_;
   Eigen::MatrixXd polish_K_, polish_K0_;
   Eigen::VectorXd polish_rhs_, polish_sol_, polish_res_, polish_y_;
