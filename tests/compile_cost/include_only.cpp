@@ -4,6 +4,8 @@
 
 #include <ctrlkit/ctrlkit.hpp>
 
+#include "expect.hpp"
+
 static_assert(ctrlkit::dynamic == Eigen::Dynamic);
 static_assert(ctrlkit::models::Biped5::dof == 5);
 static_assert(ctrlkit::control::max_reference_order >= 2);
@@ -14,4 +16,8 @@ static_assert(std::is_class_v<ctrlkit::lti::ZohDiscretization>);
 static_assert(std::is_class_v<ctrlkit::control::LinearMpc>);
 static_assert(std::is_class_v<ctrlkit::identification::sindy::ControlAffineSindy<2, 1, 1>>);
 
-int main() { return ctrlkit::identification::SubspaceOptions{}.block_rows > 0 ? 0 : 1; }
+int main() {
+  // The static_asserts above are the compile-time checks; at run time, one default of the umbrella.
+  const double rows = double(ctrlkit::identification::SubspaceOptions{}.block_rows);
+  return rows > 0 ? 0 : compile_cost::failed("include_only", "SubspaceOptions::block_rows is not positive");
+}

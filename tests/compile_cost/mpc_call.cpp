@@ -1,8 +1,9 @@
 // Compile cost: one LinearMpc built and stepped, checked against the scalar LQR gain.
 #include <cmath>
-#include <cstdio>
 
 #include <ctrlkit/control/linear_mpc.hpp>
+
+#include "expect.hpp"
 
 int main() {
   namespace ctl = ctrlkit::control;
@@ -13,10 +14,10 @@ int main() {
   w.R = Eigen::MatrixXd::Ones(1, 1);
   ctl::MpcSettings s;
   s.horizon = 5;
-  ctl::LinearMpc mpc(Eigen::MatrixXd::Constant(1, 1, 2.0), Eigen::MatrixXd::Ones(1, 1), Eigen::MatrixXd::Ones(1, 1),
-                     Eigen::MatrixXd::Zero(1, 1), w, {}, s);
+  ctl::LinearMpc mpc(Eigen::MatrixXd::Constant(1, 1, 2.0), Eigen::MatrixXd::Ones(1, 1),
+                     Eigen::MatrixXd::Ones(1, 1), Eigen::MatrixXd::Zero(1, 1), w, {}, s);
   const double p = 2.0 + std::sqrt(5.0), K = 2.0 * p / (1.0 + p);
   const double error = std::abs(mpc.step(Eigen::VectorXd::Ones(1)).u(0) + K);
-  std::printf("MPC step: |u + K x| = %.1e\n", error);
-  return error < 1e-12 ? 0 : 1;
+  return compile_cost::expect_within("LinearMpc::step, |u + K x|", error,
+                                     1e-12);  // rounding of a 5-step solve
 }

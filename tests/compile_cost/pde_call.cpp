@@ -1,10 +1,11 @@
 // Compile cost: one PDE-FIND identification, checked against the heat equation that made the data.
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 
 #include <ctrlkit/identification/pde/linear_system.hpp>
 #include <ctrlkit/identification/pde/model.hpp>
+
+#include "expect.hpp"
 
 int main() {
   namespace pde = ctrlkit::identification::pde;
@@ -18,13 +19,15 @@ int main() {
   for (int j = 0; j < nt; ++j) t(j) = dt * j;
   Eigen::MatrixXd u(nx, nt);
   for (int i = 0; i < nx; ++i)
-    for (int j = 0; j < nt; ++j) u(i, j) = std::exp(-c * t(j)) * std::sin(x(i)) + std::exp(-4 * c * t(j)) * std::sin(2 * x(i));
+    for (int j = 0; j < nt; ++j)
+      u(i, j) = std::exp(-c * t(j)) * std::sin(x(i)) + std::exp(-4 * c * t(j)) * std::sin(2 * x(i));
   pde::SystemOptions options;
   options.space.method = pde::DerivativeMethod::spectral;
   options.time.interior_only = true;
-  const pde::LinearSystem s = pde::build_linear_system(pde::FieldData(x, t, {u}), pde::LibrarySpec{}, options);
+  const pde::LinearSystem s =
+      pde::build_linear_system(pde::FieldData(x, t, {u}), pde::LibrarySpec{}, options);
   const pde::PdeModel m = pde::identify(s, ctrlkit::identification::sindy::Stlsq{});
   const double error = std::abs(m.coefficient("u_xx") - c);
-  std::printf("PDE-FIND: %s, |c - 0.5| = %.1e\n", m.equation().c_str(), error);
-  return m.active_terms() == 1 && error < 1e-4 ? 0 : 1;
+  if (m.active_terms() != 1) return compile_cost::failed("pde_identify", m.equation().c_str());
+  return compile_cost::expect_within("pde_identify, |c - 0.5|", error, 1e-4);
 }

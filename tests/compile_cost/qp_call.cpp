@@ -1,9 +1,10 @@
 // Compile cost: one QP solve, checked against the closed form of a box QP with diagonal P.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include <ctrlkit/optimization/qp_solver.hpp>
+
+#include "expect.hpp"
 
 int main() {
   namespace opt = ctrlkit::optimization;
@@ -16,10 +17,11 @@ int main() {
   }
   const Eigen::MatrixXd P = p.asDiagonal();
   const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n);
-  const opt::QpResult r = opt::solve_qp(P, q, A, Eigen::VectorXd::Constant(n, -1.0), Eigen::VectorXd::Ones(n));
-  if (r.status != opt::QpStatus::solved) return 1;
+  const opt::QpResult r =
+      opt::solve_qp(P, q, A, Eigen::VectorXd::Constant(n, -1.0), Eigen::VectorXd::Ones(n));
+  if (r.status != opt::QpStatus::solved) return compile_cost::failed("solve_qp", "status is not solved");
   double error = 0.0;
   for (int i = 0; i < n; ++i) error = std::max(error, std::abs(r.x(i) - std::clamp(-q(i) / p(i), -1.0, 1.0)));
-  std::printf("QP solve: max |z - closed form| = %.1e\n", error);
-  return error < 1e-12 ? 0 : 1;  // an exact active-set solve: only rounding of a 6x6 diagonal system
+  // An exact active-set solve: only rounding of a 6x6 diagonal system.
+  return compile_cost::expect_within("solve_qp, max |z - closed form|", error, 1e-12);
 }

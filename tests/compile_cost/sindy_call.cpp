@@ -1,9 +1,10 @@
 // Compile cost: one SINDy fit with a polynomial library, checked against the exact model.
 #include <cmath>
-#include <cstdio>
 
 #include <ctrlkit/identification/sindy/fit.hpp>
 #include <ctrlkit/identification/sindy/polynomial_library.hpp>
+
+#include "expect.hpp"
 
 int main() {
   namespace sindy = ctrlkit::identification::sindy;
@@ -15,9 +16,10 @@ int main() {
     dx(k, 0) = -2.0 * z(k, 0);
   }
   const sindy::SindyFit r = sindy::fit(sindy::polynomial_library(1), z, dx);
-  if (r.optimizer.status != ctrlkit::Status::success) return 1;
+  if (r.optimizer.status != ctrlkit::Status::success)
+    return compile_cost::failed("sindy::fit", "status is not success");
   const Eigen::Vector3d expected(0.0, -2.0, 0.0);
   const double error = (r.optimizer.coefficients.col(0) - expected).cwiseAbs().maxCoeff();
-  std::printf("SINDy fit: max |Xi - exact| = %.1e\n", error);
-  return error < 1e-9 ? 0 : 1;  // noise-free data: only rounding in a 3x3 normal system
+  // Noise-free data: only rounding in a 3x3 normal system.
+  return compile_cost::expect_within("sindy::fit, max |Xi - exact|", error, 1e-9);
 }

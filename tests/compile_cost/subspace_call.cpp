@@ -1,8 +1,9 @@
 // Compile cost: one call of identify_subspace, checked against the system that made the data.
 #include <cmath>
-#include <cstdio>
 
 #include <ctrlkit/identification/subspace/identify.hpp>
+
+#include "expect.hpp"
 
 int main() {
   // y_k = x_k, x_{k+1} = 0.9 x_k + u_k, noise-free, with a random (persistently exciting) input: the
@@ -14,8 +15,8 @@ int main() {
     x = 0.9 * x + u(k, 0);
   }
   const auto r = ctrlkit::identification::identify_subspace(u, y);
-  if (r.model.states() != 1) return 1;
+  if (r.model.states() != 1) return compile_cost::failed("identify_subspace", "order is not 1");
   const double pole = r.model.A(0, 0);
-  std::printf("identify_subspace: n = 1, pole %.12f (exact 0.9)\n", pole);
-  return std::abs(pole - 0.9) < 1e-8 ? 0 : 1;  // exact data: rounding in the SVDs only
+  // Exact data: rounding in the SVDs only.
+  return compile_cost::expect_within("identify_subspace, |pole - 0.9|", std::abs(pole - 0.9), 1e-8);
 }

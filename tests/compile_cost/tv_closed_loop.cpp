@@ -2,7 +2,6 @@
 // LagrangianSystem), in a feedback-linearized closed loop integrated by CVODE with the AD Jacobian.
 // Checked against the closed-loop error dynamics the controller imposes.
 #include <cmath>
-#include <cstdio>
 
 #include <ctrlkit/control/feedback_linearization.hpp>
 #include <ctrlkit/control/reference.hpp>
@@ -10,6 +9,8 @@
 #include <ctrlkit/models/first_order.hpp>
 #include <ctrlkit/models/two_link_arm.hpp>
 #include <ctrlkit/simulation/closed_loop.hpp>
+
+#include "expect.hpp"
 
 int main() {
   using namespace ctrlkit;
@@ -24,7 +25,7 @@ int main() {
   const Vector<double, 2> q0(0.3, -0.2);
   const auto run = simulation::simulate_closed_loop(Arm{}, fl, Vector<double, 4>(q0(0), q0(1), 0.0, 0.0),
                                                     simulation::time_grid(0.0, 0.5, 6), options);
-  if (!run.ok()) return 1;
+  if (!run.ok()) return compile_cost::failed("simulate_closed_loop", run.message.c_str());
   // Exact linearization: each q_i obeys q'' + 20 q' + 100 q = 0 (a double pole at -10), so from rest
   // q_i(t) = q_i(0) (1 + 10 t) exp(-10 t).
   double error = 0.0;
@@ -33,6 +34,6 @@ int main() {
     for (int i = 0; i < 2; ++i)
       error = std::fmax(error, std::abs(run.x[k](i) - q0(i) * (1 + 10 * t) * std::exp(-10 * t)));
   }
-  std::printf("T/V arm closed loop: max |q - analytic| = %.1e\n", error);
-  return error < 1e-7 ? 0 : 1;  // CVODE at rtol 1e-10 on an O(1) decaying trajectory
+  // CVODE at rtol 1e-10 on an O(1) decaying trajectory.
+  return compile_cost::expect_within("T/V arm closed loop, max |q - analytic|", error, 1e-7);
 }
