@@ -3,15 +3,17 @@
 set(CTRLKIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 option(CTRLKIT_UNITY_TESTS "Compile each test suite as one translation unit (faster cold builds)" ON)
 option(CTRLKIT_EXAMPLE_COMPILE_COST
-       "Compile the examples at -O2, as a user would, and record each one's compile CPU time and memory" OFF)
+       "Compile the examples and the one-call programs of tests/compile_cost at -O2, as a user would, and record each one's compile CPU time and memory" OFF)
 set(CTRLKIT_SANITIZE "" CACHE STRING
     "Sanitizers for the unit-test executables (-fsanitize=<list>, e.g. address,undefined; the dev preset sets it)")
 
-# ctrlkit_add_test_suite(<module> SOURCES <files...> [SIMULATION])
+# ctrlkit_add_test_suite(<module> SOURCES <files...> [SECOND_UNIT <files...>] [SIMULATION])
 # One GoogleTest executable per module, ctrlkit_<module>_tests. SIMULATION links ctrlkit::simulation;
-# such a suite is skipped (with a message) when SUNDIALS was not found.
+# such a suite is skipped (with a message) when SUNDIALS was not found. SECOND_UNIT names sources
+# (also listed in SOURCES) that the unity build compiles as a second translation unit: for a suite
+# whose single unit would be the tail of a parallel build.
 function(ctrlkit_add_test_suite module)
-  cmake_parse_arguments(ARG "SIMULATION" "" "SOURCES" ${ARGN})
+  cmake_parse_arguments(ARG "SIMULATION" "" "SOURCES;SECOND_UNIT" ${ARGN})
   set(lib ctrlkit::ctrlkit)
   if(ARG_SIMULATION)
     if(NOT TARGET ctrlkit::simulation)
@@ -26,6 +28,11 @@ function(ctrlkit_add_test_suite module)
   # (identify_subspace, CVODE loops over AD types), and a unity build compiles each of them once
   # instead of once per file (docs/contributing.md, "Build cost").
   set_target_properties(${exe} PROPERTIES UNITY_BUILD ${CTRLKIT_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 0)
+  if(ARG_SECOND_UNIT)
+    set_target_properties(${exe} PROPERTIES UNITY_BUILD_MODE GROUP)
+    set_source_files_properties(${ARG_SOURCES} PROPERTIES UNITY_GROUP first)
+    set_source_files_properties(${ARG_SECOND_UNIT} PROPERTIES UNITY_GROUP second)
+  endif()
   if(CTRLKIT_UNITY_TESTS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # The unity source includes the test files, so GCC takes them for headers and warns about their
     # fixtures in anonymous namespaces; that warning is about headers shared between files.
@@ -47,6 +54,15 @@ function(ctrlkit_add_test_suite module)
   gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
 endfunction()
 
+# ctrlkit_measure_compile_cost(<target>): compiles <target> at -O2, as a user would, through a launcher
+# that records each compile's CPU time and peak memory; tests/compile_cost/check.sh --from reads these
+# figures instead of compiling the program a second time (docs/contributing.md, "Build cost").
+function(ctrlkit_measure_compile_cost target)
+  target_compile_options(${target} PRIVATE -O2)
+  set_target_properties(${target} PROPERTIES CXX_COMPILER_LAUNCHER
+                                             ${PROJECT_SOURCE_DIR}/tests/compile_cost/measure_compile.sh)
+endfunction()
+
 # ctrlkit_add_example(<name> SOURCES <files...> [SIMULATION] [DEMO] [ARGS <args...>])
 # An example program, registered as the test example.<name> run with ARGS (it returns non-zero when
 # its own sanity check fails). SIMULATION examples are built only when ctrlkit::simulation exists.
@@ -65,11 +81,7 @@ function(ctrlkit_add_example name)
   target_link_libraries(${name} PRIVATE ${lib})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
   if(CTRLKIT_EXAMPLE_COMPILE_COST)
-    # The compile-cost check reads these figures instead of compiling every example a second time
-    # (tests/compile_cost/check.sh --examples-from; docs/contributing.md, "Build cost").
-    target_compile_options(${name} PRIVATE -O2)
-    set_target_properties(${name} PROPERTIES CXX_COMPILER_LAUNCHER
-                                             ${PROJECT_SOURCE_DIR}/tests/compile_cost/measure_compile.sh)
+    ctrlkit_measure_compile_cost(${name})
   endif()
   target_compile_options(${name} PRIVATE ${CTRLKIT_WARNINGS})
   target_compile_definitions(${name} PRIVATE CTRLKIT_DATA_DIR="${CTRLKIT_DATA_DIR}"

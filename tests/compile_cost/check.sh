@@ -4,20 +4,20 @@
 # (docs/performance.md, "Compile cost"). Fails when a figure exceeds its budget by more than 50 %.
 # Each user program is also linked and run: it checks its one call against an independent reference
 # (a closed form, the system that made the data), and a wrong result always fails the check.
-# Usage: tests/compile_cost/check.sh [--report-only] [--examples-from BUILD] [CXX]
+# Usage: tests/compile_cost/check.sh [--report-only] [--from BUILD] [CXX]
 #   (needs GNU time: Debian package `time`)
 # --report-only prints the same table but does not fail on a budget (for rows still known to be over).
-# --examples-from BUILD takes the examples' figures from a build configured with
-#   CTRLKIT_EXAMPLE_COMPILE_COST=ON (the dev preset), which compiled them at -O2 through
-#   measure_compile.sh, instead of compiling every example a second time.
+# --from BUILD takes every figure from a build configured with CTRLKIT_EXAMPLE_COMPILE_COST=ON (the dev
+#   preset), which compiled the programs and the examples at -O2 through measure_compile.sh, and whose
+#   tests compile_cost.<program> ran the programs' checks, instead of compiling everything a second time.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 report_only=0
-examples_from=
+from=
 while [ $# -gt 0 ]; do
   case "$1" in
     --report-only) report_only=1; shift ;;
-    --examples-from) examples_from=$(cd "$2" && pwd); shift 2 ;;
+    --from) from=$(cd "$2" && pwd); shift 2 ;;
     *) break ;;
   esac
 done
@@ -43,19 +43,19 @@ for src in "$root"/examples/*/*.cpp; do
   examples+=("example_$(basename "$src" .cpp)|${src#"$root"/}|60|2000")
 done
 rows=("${programs[@]}" "${examples[@]}")
-to_compile=("${programs[@]}")
-if [ -n "$examples_from" ]; then
-  for row in "${examples[@]}"; do
+to_compile=()
+if [ -n "$from" ]; then
+  for row in "${rows[@]}"; do
     IFS='|' read -r name src _ <<<"$row"
-    # The object of examples/<m>/<f>.cpp is examples/<m>/CMakeFiles/<target>.dir/<f>.cpp.o (a
-    # target may have several sources).
-    pattern="$examples_from/$(dirname "$src")/CMakeFiles/*.dir/$(basename "$src").o.cost"
+    # The object of <dir>/<f>.cpp is <dir>/CMakeFiles/<target>.dir/<f>.cpp.o (a target may have
+    # several sources).
+    pattern="$from/$(dirname "$src")/CMakeFiles/*.dir/$(basename "$src").o.cost"
     cost=$(compgen -G "$pattern" | head -n 1 || true)
-    [ -n "$cost" ] || { echo "compile_cost: no $pattern: build $examples_from with CTRLKIT_EXAMPLE_COMPILE_COST=ON" >&2; exit 1; }
+    [ -n "$cost" ] || { echo "compile_cost: no $pattern: build $from with CTRLKIT_EXAMPLE_COMPILE_COST=ON" >&2; exit 1; }
     tail -n 1 "$cost" >"$out/$name.time"
   done
 else
-  to_compile+=("${examples[@]}")
+  to_compile=("${rows[@]}")
 fi
 
 measure() {  # name source: compiles source to $out/name.o, CPU and memory in $out/name.time
@@ -65,7 +65,7 @@ measure() {  # name source: compiles source to $out/name.o, CPU and memory in $o
 }
 export -f measure
 export cxx root out
-printf '%s\n' "${to_compile[@]}" | cut -d'|' -f1,2 | tr '|' '\n' | xargs -d '\n' -n 2 -P "$(nproc)" bash -c 'measure "$0" "$1"'
+[ ${#to_compile[@]} -eq 0 ] || printf '%s\n' "${to_compile[@]}" | cut -d'|' -f1,2 | tr '|' '\n' | xargs -d '\n' -n 2 -P "$(nproc)" bash -c 'measure "$0" "$1"'
 
 status=0
 echo "| program | CPU [s] | budget [s] | peak memory [MB] | budget [MB] | |"
@@ -81,7 +81,8 @@ for row in "${rows[@]}"; do
   case "$verdict" in *FAILS*) [ "$report_only" -eq 1 ] || status=1 ;; esac
 done
 
-# The user programs' own checks (the simulation one links SUNDIALS CVODE).
+# The user programs' own checks (the simulation one links SUNDIALS CVODE); with --from, ctest ran them.
+[ -n "$from" ] && exit $status
 for row in "${programs[@]}"; do
   name=${row%%|*}
   "$cxx" "$out/$name.o" -o "$out/$name" -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \

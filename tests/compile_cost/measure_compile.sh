@@ -1,7 +1,7 @@
 #!/bin/sh
 # Compiler launcher for the example programs (CTRLKIT_EXAMPLE_COMPILE_COST): runs the compile command
 # it is given and records its CPU time and peak memory in "<object>.cost" ("user sys maxrss-KB"), which
-# tests/compile_cost/check.sh --examples-from reads. Without GNU time it only compiles.
+# tests/compile_cost/check.sh --from reads. Without GNU time it only compiles.
 obj=
 prev=
 for arg in "$@"; do
