@@ -7,6 +7,7 @@
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/concepts.hpp>
 #include <ctrlkit/core/math.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/status.hpp>
 #include <ctrlkit/core/types.hpp>
 #include <ctrlkit/version.hpp>

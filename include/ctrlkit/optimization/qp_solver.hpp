@@ -16,6 +16,7 @@
 #include <Eigen/SparseCore>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/optimization/detail/dense_ldlt.hpp>
 #include <ctrlkit/optimization/qp_result.hpp>
 
@@ -36,9 +37,16 @@ namespace ctrlkit::optimization {
 ///   factor of P + σI + Aᵀdiag(ρ)A cached, ρ adaptation, primal and dual infeasibility certificates, and
 ///   a polishing KKT solve on the guessed active set with primal-dual active-set corrections.
 /// `automatic` uses the active set when P is positive definite and ADMM otherwise or as a fallback.
-class QpSolver {
+/// `QpSolver` is `BasicQpSolver<>`; the parameter only defers compiling the solver to the programs that
+/// use it (`ctrlkit::on_use_t`).
+template <class CompiledOnUse = void>
+class BasicQpSolver {
+  using Matrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+  using Vector = on_use_t<Eigen::VectorXd, CompiledOnUse>;
+  using SparseMatrix = on_use_t<Eigen::SparseMatrix<double>, CompiledOnUse>;
+
  public:
-  QpSolver() = default;
+  BasicQpSolver() = default;
 
   /// Stores and checks the problem, factorises P (and lazily the ADMM matrix).
   /// \param P n x n symmetric positive semidefinite (symmetrised as ½(P + Pᵀ)).
@@ -48,10 +56,9 @@ class QpSolver {
   /// \param u m upper bounds, u_i > −∞.
   /// \throws ctrlkit::invalid_argument on size mismatch, non-finite P, q or A, NaN bounds, l > u,
   /// an asymmetric P, invalid settings, or `QpMethod::active_set` with P not positive definite.
-  template <class CompiledOnUse = void>
-  void setup(Eigen::Ref<const Eigen::MatrixXd> P, Eigen::Ref<const Eigen::VectorXd> q,
-             Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::VectorXd> l,
-             Eigen::Ref<const Eigen::VectorXd> u, const QpSettings& settings = {}) {
+  void setup(Eigen::Ref<const Matrix> P, Eigen::Ref<const Vector> q,
+             Eigen::Ref<const Matrix> A, Eigen::Ref<const Vector> l,
+             Eigen::Ref<const Vector> u, const QpSettings& settings = {}) {
     constexpr const char* fn = "ctrlkit::optimization::QpSolver::setup";
     const Eigen::Index n = P.rows(), m = A.rows();
     CTRLKIT_REQUIRE(n >= 1, fn, "P: expected at least 1x1, got ", P.rows(), "x", P.cols());
@@ -124,27 +131,25 @@ class QpSolver {
     tmp_m_.resize(m);
     tmp_n_.resize(n);
 
-    res_.x = Eigen::VectorXd::Zero(n);
-    res_.y = Eigen::VectorXd::Zero(m);
-    warm_x_ = Eigen::VectorXd::Zero(n);
-    warm_y_ = Eigen::VectorXd::Zero(m);
+    res_.x = Vector::Zero(n);
+    res_.y = Vector::Zero(m);
+    warm_x_ = Vector::Zero(n);
+    warm_y_ = Vector::Zero(m);
     has_warm_ = false;
     setup_done_ = true;
   }
 
   /// Sparse input: the matrices are stored densely (the algorithms are dense).
-  template <class CompiledOnUse = void>
-  void setup(const Eigen::SparseMatrix<double>& P, Eigen::Ref<const Eigen::VectorXd> q,
-             const Eigen::SparseMatrix<double>& A, Eigen::Ref<const Eigen::VectorXd> l,
-             Eigen::Ref<const Eigen::VectorXd> u, const QpSettings& settings = {}) {
-    const Eigen::MatrixXd Pd = Eigen::MatrixXd(P), Ad = Eigen::MatrixXd(A);
+  void setup(const SparseMatrix& P, Eigen::Ref<const Vector> q,
+             const SparseMatrix& A, Eigen::Ref<const Vector> l,
+             Eigen::Ref<const Vector> u, const QpSettings& settings = {}) {
+    const Matrix Pd = Matrix(P), Ad = Matrix(A);
     setup(Pd, q, Ad, l, u, settings);
   }
 
   /// Replaces q (n). Keeps every factorisation. \throws ctrlkit::invalid_argument on a size mismatch or
   /// non-finite q.
-  template <class CompiledOnUse = void>
-  void update_q(Eigen::Ref<const Eigen::VectorXd> q) {
+  void update_q(Eigen::Ref<const Vector> q) {
     constexpr const char* fn = "ctrlkit::optimization::QpSolver::update_q";
     require_setup(fn);
     CTRLKIT_REQUIRE_SIZE(q, n_, 1, fn, "q");
@@ -153,8 +158,7 @@ class QpSolver {
 
   /// Replaces l and u (m each). Keeps the factorisations unless a row changes between equality and
   /// inequality. \throws ctrlkit::invalid_argument on a size mismatch, NaN, or l > u.
-  template <class CompiledOnUse = void>
-  void update_bounds(Eigen::Ref<const Eigen::VectorXd> l, Eigen::Ref<const Eigen::VectorXd> u) {
+  void update_bounds(Eigen::Ref<const Vector> l, Eigen::Ref<const Vector> u) {
     constexpr const char* fn = "ctrlkit::optimization::QpSolver::update_bounds";
     require_setup(fn);
     CTRLKIT_REQUIRE_SIZE(l, m_, 1, fn, "l");
@@ -164,7 +168,6 @@ class QpSolver {
 
   /// Replaces the settings (tolerances, method, ρ, ...). ADMM refactorises on its next use.
   /// \throws ctrlkit::invalid_argument on invalid settings or `active_set` with P not positive definite.
-  template <class CompiledOnUse = void>
   void update_settings(const QpSettings& settings) {
     constexpr const char* fn = "ctrlkit::optimization::QpSolver::update_settings";
     require_setup(fn);
@@ -177,8 +180,7 @@ class QpSolver {
 
   /// Starts the next solve from (x, y): y's signs give the active set (y_i > 0: upper bound, y_i < 0:
   /// lower bound), ADMM starts from x, Ax and y. \param x n, \param y m (sign convention of `QpResult`).
-  template <class CompiledOnUse = void>
-  void warm_start(Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<const Eigen::VectorXd> y) {
+  void warm_start(Eigen::Ref<const Vector> x, Eigen::Ref<const Vector> y) {
     constexpr const char* fn = "ctrlkit::optimization::QpSolver::warm_start";
     require_setup(fn);
     CTRLKIT_REQUIRE_SIZE(x, n_, 1, fn, "x");
@@ -194,7 +196,6 @@ class QpSolver {
 
   /// Solves the current problem. The reference stays valid until the next `solve` or `setup`.
   /// \throws ctrlkit::invalid_argument if `setup` was not called.
-  template <class CompiledOnUse = void>
   const QpResult& solve() {
     require_setup("ctrlkit::optimization::QpSolver::solve");
     if (!settings_.warm_start) has_warm_ = false;
@@ -240,7 +241,6 @@ class QpSolver {
 
   void require_setup(const char* fn) const { CTRLKIT_REQUIRE(setup_done_, fn, "expected setup() first"); }
 
-  template <class CompiledOnUse = void>
   static void check_settings(const QpSettings& s, const char* fn) {
     CTRLKIT_REQUIRE(s.eps_abs >= 0.0 && s.eps_rel >= 0.0 && s.eps_abs + s.eps_rel > 0.0, fn,
                     "eps_abs, eps_rel: expected >= 0 and not both 0, got ", s.eps_abs, ", ", s.eps_rel);
@@ -256,14 +256,12 @@ class QpSolver {
                     s.active_set_tolerance);
   }
 
-  template <class CompiledOnUse = void>
-  void set_q(Eigen::Ref<const Eigen::VectorXd> q, const char* fn) {
+  void set_q(Eigen::Ref<const Vector> q, const char* fn) {
     CTRLKIT_REQUIRE(q.allFinite(), fn, "q: contains NaN or Inf");
     q_ = q;
   }
 
-  template <class CompiledOnUse = void>
-  void set_bounds(Eigen::Ref<const Eigen::VectorXd> l, Eigen::Ref<const Eigen::VectorXd> u, const char* fn) {
+  void set_bounds(Eigen::Ref<const Vector> l, Eigen::Ref<const Vector> u, const char* fn) {
     for (Eigen::Index i = 0; i < l.size(); ++i) {
       CTRLKIT_REQUIRE(!std::isnan(l(i)) && !std::isnan(u(i)), fn, "l, u: NaN in row ", i);
       CTRLKIT_REQUIRE(l(i) <= u(i), fn, "l <= u: expected, got l = ", l(i), " > u = ", u(i), " in row ", i);
@@ -279,7 +277,6 @@ class QpSolver {
   // ---- dual active set -------------------------------------------------------------------------
 
   // Column i of M = L⁻¹Aᵀ, computed on first use.
-  template <class CompiledOnUse = void>
   void ensure_m(Eigen::Index i) {
     if (m_ready_[static_cast<std::size_t>(i)]) return;
     auto col = M_.col(i);
@@ -291,7 +288,6 @@ class QpSolver {
   [[nodiscard]] double oriented_bound(Eigen::Index i, int sign) const { return sign > 0 ? l_(i) : -u_(i); }
 
   // g_j = n_jᵀ P⁻¹ n_p for the working set, into gv_.head(k_).
-  template <class CompiledOnUse = void>
   void gram_row(Eigen::Index p, int sign) {
     for (Eigen::Index j = 0; j < k_; ++j) {
       const auto sj = static_cast<std::size_t>(j);
@@ -300,7 +296,6 @@ class QpSolver {
   }
 
   // Appends (p, sign) given gv_ (Gram row) and hv_ = R⁻¹gv_, with pivot² d2 > 0.
-  template <class CompiledOnUse = void>
   void append(Eigen::Index p, int sign, double d2, double lam) {
     const Eigen::Index k = k_;
     const auto sk = static_cast<std::size_t>(k);
@@ -318,13 +313,12 @@ class QpSolver {
   }
 
   // Tries to add (p, sign) to the working set; false if n_p is (nearly) in the span of the set.
-  template <class CompiledOnUse = void>
   bool try_append(Eigen::Index p, int sign) {
     if (k_ >= n_) return false;  // n independent rows already span every normal
     ensure_m(p);
     gram_row(p, sign);
     hv_.head(k_) = gv_.head(k_);
-    R_.topLeftCorner(k_, k_).triangularView<Eigen::Lower>().solveInPlace(hv_.head(k_));
+    R_.topLeftCorner(k_, k_).template triangularView<Eigen::Lower>().solveInPlace(hv_.head(k_));
     const double mm = M_.col(p).squaredNorm();
     const double d2 = mm - hv_.head(k_).squaredNorm();
     if (!(d2 > dependence_tol_ * mm)) return false;
@@ -333,7 +327,6 @@ class QpSolver {
   }
 
   // Removes working-set entry j and refactorises the Gram matrix from row j.
-  template <class CompiledOnUse = void>
   bool drop(Eigen::Index j) {
     const Eigen::Index k = k_;
     in_w_[static_cast<std::size_t>(w_row_[static_cast<std::size_t>(j)])] = 0;
@@ -352,7 +345,6 @@ class QpSolver {
 
   // x = argmin ½xᵀPx + qᵀx s.t. n_jᵀx = b_j (working set), λ its multipliers: Gλ = b + (L⁻¹N)ᵀL⁻¹q,
   // x = L⁻ᵀ(L⁻¹Nλ − L⁻¹q).
-  template <class CompiledOnUse = void>
   void solve_eqp() {
     for (Eigen::Index j = 0; j < k_; ++j) {
       const auto sj = static_cast<std::size_t>(j);
@@ -360,8 +352,8 @@ class QpSolver {
       lambda_(j) = oriented_bound(i, w_sign_[sj]) + double(w_sign_[sj]) * M_.col(i).dot(cv_);
     }
     const auto R = R_.topLeftCorner(k_, k_);
-    R.triangularView<Eigen::Lower>().solveInPlace(lambda_.head(k_));
-    R.triangularView<Eigen::Lower>().transpose().solveInPlace(lambda_.head(k_));
+    R.template triangularView<Eigen::Lower>().solveInPlace(lambda_.head(k_));
+    R.template triangularView<Eigen::Lower>().transpose().solveInPlace(lambda_.head(k_));
     xa_ = -cv_;
     for (Eigen::Index j = 0; j < k_; ++j) {
       const auto sj = static_cast<std::size_t>(j);
@@ -371,7 +363,6 @@ class QpSolver {
   }
 
   // Most violated constraint outside the working set (normalised by the row norm); -1 if none.
-  template <class CompiledOnUse = void>
   Eigen::Index most_violated(int& sign) const {
     Eigen::Index p = -1;
     double best = 0.0;
@@ -394,7 +385,6 @@ class QpSolver {
   }
 
   // Goldfarb–Idnani. Returns true when res_ holds a final answer (solved or primal infeasible).
-  template <class CompiledOnUse = void>
   bool solve_active_set() {
     res_.method = QpMethod::active_set;
     res_.polished = false;
@@ -468,9 +458,9 @@ class QpSolver {
         gram_row(p, sign);
         hv_.head(k_) = gv_.head(k_);
         const auto R = R_.topLeftCorner(k_, k_);
-        R.triangularView<Eigen::Lower>().solveInPlace(hv_.head(k_));
+        R.template triangularView<Eigen::Lower>().solveInPlace(hv_.head(k_));
         rv_.head(k_) = hv_.head(k_);
-        R.triangularView<Eigen::Lower>().transpose().solveInPlace(rv_.head(k_));
+        R.template triangularView<Eigen::Lower>().transpose().solveInPlace(rv_.head(k_));
         wv_ = double(sign) * M_.col(p);
         for (Eigen::Index j = 0; j < k_; ++j) {
           const auto sj = static_cast<std::size_t>(j);
@@ -520,7 +510,6 @@ class QpSolver {
   }
 
   // n_p = Σ r_j n_j with r_j ≤ 0 on inequalities: μ = (1 at p, −r on W) is a Farkas certificate.
-  template <class CompiledOnUse = void>
   bool primal_certificate(Eigen::Index p, int sign, int iterations) {
     res_.y.setZero();
     res_.y(p) = -double(sign);
@@ -537,8 +526,7 @@ class QpSolver {
   }
 
   // ‖Aᵀy‖∞ ≤ ε ‖A‖ and uᵀy₊ + lᵀy₋ < 0 (with ‖y‖∞ = 1).
-  template <class CompiledOnUse = void>
-  bool certificate_holds(const Eigen::VectorXd& y) {
+  bool certificate_holds(const Vector& y) {
     tmp_n_.noalias() = A_.transpose() * y;
     double support = 0.0;
     for (Eigen::Index i = 0; i < m_; ++i) {
@@ -552,8 +540,7 @@ class QpSolver {
 
   // ---- ADMM --------------------------------------------------------------------------------------
 
-  template <class CompiledOnUse = void>
-  void admm_rho_vector(Eigen::VectorXd& rho_vec, double rho) const {
+  void admm_rho_vector(Vector& rho_vec, double rho) const {
     rho_vec.resize(m_);
     for (Eigen::Index i = 0; i < m_; ++i) {
       if (l_(i) == -inf_ && u_(i) == inf_)
@@ -566,14 +553,13 @@ class QpSolver {
   }
 
   // Ruiz equilibration of [P Aᵀ; A 0] (D, E) and cost scaling c (OSQP, §5.1).
-  template <class CompiledOnUse = void>
   void admm_scale() {
-    D_ = Eigen::VectorXd::Ones(n_);
-    E_ = Eigen::VectorXd::Ones(m_);
+    D_ = Vector::Ones(n_);
+    E_ = Vector::Ones(m_);
     Ps_ = P_;
     As_ = A_;
     auto clampd = [](double v) { return v < 1e-4 ? 1.0 : std::clamp(1.0 / std::sqrt(v), 1e-4, 1e4); };
-    Eigen::VectorXd d(n_), e(m_);
+    Vector d(n_), e(m_);
     for (int it = 0; it < settings_.scaling_iterations; ++it) {
       for (Eigen::Index j = 0; j < n_; ++j) {
         double v = Ps_.col(j).cwiseAbs().maxCoeff();
@@ -595,7 +581,6 @@ class QpSolver {
     Ps_ *= c_;
   }
 
-  template <class CompiledOnUse = void>
   bool admm_factor() {
     K_ = Ps_;
     K_.diagonal().array() += settings_.sigma;
@@ -606,11 +591,10 @@ class QpSolver {
     return llt_K_.info() == Eigen::Success;
   }
 
-  template <class CompiledOnUse = void>
   void solve_admm() {
     res_.method = QpMethod::admm;
     res_.polished = false;
-    Eigen::VectorXd& rho_now = rho_now_;
+    Vector& rho_now = rho_now_;
     admm_rho_vector(rho_now, rho_);
     if (!admm_ready_) {
       admm_scale();
@@ -631,7 +615,7 @@ class QpSolver {
         return;
       }
     }
-    Eigen::VectorXd &qs = qs_, &ls = ls_, &us = us_;
+    Vector &qs = qs_, &ls = ls_, &us = us_;
     qs = c_ * D_.cwiseProduct(q_);
     ls = E_.cwiseProduct(l_);
     us = E_.cwiseProduct(u_);
@@ -688,9 +672,8 @@ class QpSolver {
 
   // ADMM iterations from the current state until the tolerances (times eps_factor) hold, an
   // infeasibility test succeeds, or the limit; `it` is the running iteration count.
-  template <class CompiledOnUse = void>
   QpStatus admm_iterate(int& it, double eps_factor) {
-    const Eigen::VectorXd &qs = qs_, &ls = ls_, &us = us_;
+    const Vector &qs = qs_, &ls = ls_, &us = us_;
     const double alpha = settings_.alpha, sigma = settings_.sigma;
     QpStatus status = QpStatus::no_convergence;
     for (; it <= settings_.max_iterations; ++it) {
@@ -755,7 +738,7 @@ class QpSolver {
   }
 
   // Zero the components of a primal-infeasibility certificate that infinite bounds forbid.
-  void project_certificate(Eigen::VectorXd& y) const {
+  void project_certificate(Vector& y) const {
     for (Eigen::Index i = 0; i < m_; ++i) {
       if (u_(i) == inf_) y(i) = std::min(y(i), 0.0);
       if (l_(i) == -inf_) y(i) = std::max(y(i), 0.0);
@@ -763,8 +746,7 @@ class QpSolver {
   }
 
   // OSQP (§3.4): δy with ‖Aᵀδy‖∞ ≤ ε‖δy‖∞ and uᵀδy₊ + lᵀδy₋ ≤ −ε‖δy‖∞ (unscaled).
-  template <class CompiledOnUse = void>
-  bool admm_primal_infeasible(const Eigen::VectorXd& ls, const Eigen::VectorXd& us) {
+  bool admm_primal_infeasible(const Vector& ls, const Vector& us) {
     if (m_ == 0) return false;
     tmp_m_ = ys_ - y_prev_;  // scaled δȳ; unscaled δy = E δȳ / c
     for (Eigen::Index i = 0; i < m_; ++i) {
@@ -786,8 +768,7 @@ class QpSolver {
   }
 
   // OSQP (§3.4): δx with ‖Pδx‖∞ ≤ ε‖δx‖∞, qᵀδx ≤ −ε‖δx‖∞, Aδx in the recession cone of [l, u].
-  template <class CompiledOnUse = void>
-  bool admm_dual_infeasible(const Eigen::VectorXd& qs, const Eigen::VectorXd& ls, const Eigen::VectorXd& us) {
+  bool admm_dual_infeasible(const Vector& qs, const Vector& ls, const Vector& us) {
     rhs_ = xs_ - x_prev_;  // scaled δx̄; unscaled δx = D δx̄
     const double dx_n = norm_inf(rhs_.cwiseProduct(D_));
     if (!(dx_n > 1e-30)) return false;
@@ -807,7 +788,6 @@ class QpSolver {
   // Polishing (OSQP §4.2) with primal-dual active-set corrections: solve the KKT system of the guessed
   // active set, regularised by δ and refined against the exact one; if a constraint is violated or a
   // multiplier has the wrong sign, correct the set and repeat. tmp_m_ holds z (unscaled).
-  template <class CompiledOnUse = void>
   void polish() {
     constexpr double delta = 1e-7;
     constexpr int max_passes = 8;
@@ -898,7 +878,6 @@ class QpSolver {
   }
 
   // Residuals, objective, active count; remember the solution for the next warm start.
-  template <class CompiledOnUse = void>
   void finish() {
     QpResult& r = res_;
     if (!r.x.allFinite()) r.x.setZero();
@@ -936,36 +915,39 @@ class QpSolver {
   QpSettings settings_{};
   Eigen::Index n_ = 0, m_ = 0;
   bool setup_done_ = false;
-  Eigen::MatrixXd P_, A_;
-  Eigen::VectorXd q_, l_, u_, row_norm_;
+  Matrix P_, A_;
+  Vector q_, l_, u_, row_norm_;
 
   // Active set.
   // Constructed factorised (of a 0x0 matrix): a default LLT leaves its info() uninitialised, and copying
   // a solver whose factorisation never ran would read it (UBSan: invalid enum load).
-  Eigen::LLT<Eigen::MatrixXd> llt_P_{Eigen::MatrixXd()};
+  Eigen::LLT<Matrix> llt_P_{Matrix()};
   bool p_definite_ = false;
-  Eigen::MatrixXd M_, G_, R_;
+  Matrix M_, G_, R_;
   std::vector<char> m_ready_, w_eq_, in_w_;
   std::vector<int> w_row_, w_sign_;
   Eigen::Index k_ = 0;
-  Eigen::VectorXd lambda_, gv_, hv_, rv_, cv_, wv_, zv_, xa_, sv_;
+  Vector lambda_, gv_, hv_, rv_, cv_, wv_, zv_, xa_, sv_;
 
   // ADMM.
   bool admm_ready_ = false;
   double rho_ = 0.1, c_ = 1.0;
-  Eigen::VectorXd D_, E_, rho_vec_, rho_now_, qs_, ls_, us_;
-  Eigen::MatrixXd Ps_, As_, As_rho_, K_;
-  Eigen::LLT<Eigen::MatrixXd> llt_K_{Eigen::MatrixXd()};  // as llt_P_
-  Eigen::VectorXd xs_, zs_, ys_, x_prev_, y_prev_, xt_, zt_, rhs_, tmp_m_, tmp_n_;
-  Eigen::MatrixXd polish_K_, polish_K0_;
-  Eigen::VectorXd polish_rhs_, polish_sol_, polish_res_, polish_y_;
+  Vector D_, E_, rho_vec_, rho_now_, qs_, ls_, us_;
+  Matrix Ps_, As_, As_rho_, K_;
+  Eigen::LLT<Matrix> llt_K_{Matrix()};  // as llt_P_
+  Vector xs_, zs_, ys_, x_prev_, y_prev_, xt_, zt_, rhs_, tmp_m_, tmp_n_;
+  Matrix polish_K_, polish_K0_;
+  Vector polish_rhs_, polish_sol_, polish_res_, polish_y_;
   std::vector<int> polish_rows_, polish_side_;
 
   // Warm start (unscaled) and result.
-  Eigen::VectorXd warm_x_, warm_y_;
+  Vector warm_x_, warm_y_;
   bool has_warm_ = false;
   QpResult res_;
 };
+
+/// The QP solver (see `BasicQpSolver`).
+using QpSolver = BasicQpSolver<>;
 
 /// One-shot convenience: sets up a `QpSolver` and solves. Arguments as in `QpSolver::setup`.
 /// \throws ctrlkit::invalid_argument as `QpSolver::setup`.
@@ -973,7 +955,7 @@ template <class CompiledOnUse = void>
 [[nodiscard]] QpResult solve_qp(Eigen::Ref<const Eigen::MatrixXd> P, Eigen::Ref<const Eigen::VectorXd> q,
                                 Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::VectorXd> l,
                                 Eigen::Ref<const Eigen::VectorXd> u, const QpSettings& settings = {}) {
-  QpSolver solver;
+  BasicQpSolver<CompiledOnUse> solver;
   solver.setup(P, q, A, l, u, settings);
   return solver.solve();
 }
