@@ -56,9 +56,8 @@ class BasicQpSolver {
   /// \param u m upper bounds, u_i > −∞.
   /// \throws ctrlkit::invalid_argument on size mismatch, non-finite P, q or A, NaN bounds, l > u,
   /// an asymmetric P, invalid settings, or `QpMethod::active_set` with P not positive definite.
-  void setup(Eigen::Ref<const Matrix> P, Eigen::Ref<const Vector> q,
-             Eigen::Ref<const Matrix> A, Eigen::Ref<const Vector> l,
-             Eigen::Ref<const Vector> u, const QpSettings& settings = {}) {
+  void setup(Eigen::Ref<const Matrix> P, Eigen::Ref<const Vector> q, Eigen::Ref<const Matrix> A,
+             Eigen::Ref<const Vector> l, Eigen::Ref<const Vector> u, const QpSettings& settings = {}) {
     constexpr const char* fn = "ctrlkit::optimization::QpSolver::setup";
     const Eigen::Index n = P.rows(), m = A.rows();
     CTRLKIT_REQUIRE(n >= 1, fn, "P: expected at least 1x1, got ", P.rows(), "x", P.cols());
@@ -140,9 +139,8 @@ class BasicQpSolver {
   }
 
   /// Sparse input: the matrices are stored densely (the algorithms are dense).
-  void setup(const SparseMatrix& P, Eigen::Ref<const Vector> q,
-             const SparseMatrix& A, Eigen::Ref<const Vector> l,
-             Eigen::Ref<const Vector> u, const QpSettings& settings = {}) {
+  void setup(const SparseMatrix& P, Eigen::Ref<const Vector> q, const SparseMatrix& A,
+             Eigen::Ref<const Vector> l, Eigen::Ref<const Vector> u, const QpSettings& settings = {}) {
     const Matrix Pd = Matrix(P), Ad = Matrix(A);
     setup(Pd, q, Ad, l, u, settings);
   }
