@@ -155,6 +155,7 @@ class LinearMpc {
     const optimization::QpResult& qr = main_.solve(theta_, shifted, cold);
     res_.qp_status = qr.status;
     res_.iterations += qr.iterations;
+    res_.setup_time = main_.last_setup_time;
     if (qr.status == optimization::QpStatus::solved) {
       take(main_, qr, MpcStatus::solved);
     } else {
@@ -162,6 +163,7 @@ class LinearMpc {
       if (settings_.fallback == MpcFallback::soften && has_relaxed_) {
         const optimization::QpResult& fr = relaxed_.solve(theta_, shifted, cold);
         res_.iterations += fr.iterations;
+        res_.setup_time += relaxed_.last_setup_time;
         if (fr.status == optimization::QpStatus::solved) {
           take(relaxed_, fr, MpcStatus::relaxed);
           done = true;
@@ -183,6 +185,49 @@ class LinearMpc {
   template <class CompiledOnUse = void>
   const MpcResult& step(Eigen::Ref<const Eigen::VectorXd> x) {
     return step(x, zero_r_);
+  }
+
+  /// Replaces the polytopic input constraint of one stage k of the horizon by lo ≤ Fu u_k ≤ hi
+  /// (`MpcConstraints::Fu` gave the number of rows pu at construction). Takes effect at the next `step`.
+  /// Changing only the bounds costs nothing extra; changing Fu makes the next step set the QP solver up
+  /// again (`MpcResult::setup_time`), which re-factorises the Hessian. Allocates nothing.
+  /// A row left out at construction (both bounds infinite) must stay infinite.
+  /// \param stage k in [0, N).  \param Fu pu x nu, finite.  \param lo, hi pu, not NaN, lo ≤ hi (±∞ allowed).
+  /// \throws ctrlkit::invalid_argument on a size mismatch, a stage out of range, NaN/∞ in Fu, NaN or lo >
+  /// hi in the bounds, or finite bounds for a row that is not in the QP.
+  template <class CompiledOnUse = void>
+  void set_input_polytope(int stage, Eigen::Ref<const Eigen::MatrixXd> Fu,
+                          Eigen::Ref<const Eigen::VectorXd> lo, Eigen::Ref<const Eigen::VectorXd> hi) {
+    constexpr const char* fn = "ctrlkit::control::LinearMpc::set_input_polytope";
+    CTRLKIT_REQUIRE(stage >= 0 && stage < N_, fn, "stage: expected in [0, ", N_, "), got ", stage);
+    CTRLKIT_REQUIRE(pu_ > 0, fn, "no polytopic input constraint: construct with MpcConstraints::Fu, fu");
+    CTRLKIT_REQUIRE_SIZE(Fu, pu_, nu_, fn, "Fu");
+    CTRLKIT_REQUIRE_SIZE(lo, pu_, 1, fn, "lo");
+    CTRLKIT_REQUIRE_SIZE(hi, pu_, 1, fn, "hi");
+    CTRLKIT_REQUIRE(Fu.allFinite(), fn, "Fu: contains NaN or Inf");
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < pu_; ++j) {
+      CTRLKIT_REQUIRE(!std::isnan(lo(j)) && !std::isnan(hi(j)) && lo(j) <= hi(j), fn,
+                      "lo <= hi: expected, got lo = ", lo(j), ", hi = ", hi(j), " in row ", j);
+      CTRLKIT_REQUIRE(
+          main_.find_row(2, static_cast<int>(j), 0, stage) >= 0 || (lo(j) == -inf && hi(j) == inf), fn,
+          "row ", j, ": not in the QP (both bounds were infinite at construction)");
+    }
+    for (ctrlkit::detail::CondensedMpcQp* qp : {&main_, &relaxed_}) {
+      if (qp == &relaxed_ && !has_relaxed_) continue;
+      for (Eigen::Index j = 0; j < pu_; ++j) {
+        const Eigen::Index row = qp->find_row(2, static_cast<int>(j), 0, stage);
+        if (row >= 0) qp->set_row(row, stage * nu_, Fu, j, lo(j), hi(j));
+      }
+    }
+  }
+
+  /// `set_input_polytope(k, Fu, lo, hi)` for every stage k = 0..N−1 (the constraint frozen over the
+  /// horizon). \throws as `set_input_polytope`.
+  template <class CompiledOnUse = void>
+  void set_input_polytope(Eigen::Ref<const Eigen::MatrixXd> Fu, Eigen::Ref<const Eigen::VectorXd> lo,
+                          Eigen::Ref<const Eigen::VectorXd> hi) {
+    for (int k = 0; k < N_; ++k) set_input_polytope(k, Fu, lo, hi);
   }
 
   /// Forgets the plan, the warm starts, the disturbance estimate, and sets the previous input to 0.
@@ -266,11 +311,16 @@ class LinearMpc {
     ctrlkit::detail::require_mpc_bounds(c.x_min, c.x_max, nx_, fn, "x_min", "x_max");
     ctrlkit::detail::require_mpc_bounds(c.y_min, c.y_max, ny_, fn, "y_min", "y_max");
     ctrlkit::detail::require_mpc_polytope(c.Fu, c.fu, nu_, fn, "Fu, fu");
+    if (c.fu_min.size() > 0) {
+      CTRLKIT_REQUIRE_SIZE(c.fu_min, c.fu.size(), 1, fn, "fu_min");
+      ctrlkit::detail::require_mpc_bounds(c.fu_min, c.fu, c.fu.size(), fn, "fu_min", "fu");
+    }
     ctrlkit::detail::require_mpc_polytope(c.Fx, c.fx, nx_, fn, "Fx, fx");
     ctrlkit::detail::require_mpc_polytope(c.Fy, c.fy, ny_, fn, "Fy, fy");
 
     A_ = A;
     B_ = B;
+    pu_ = c.Fu.rows();
     settings_ = s;
     N_ = s.horizon;
     const Eigen::MatrixXd Cm = C, Dm = D;
@@ -375,7 +425,7 @@ class LinearMpc {
         }
         const Eigen::MatrixXd FuS = c.Fu.rows() > 0 ? ctrlkit::detail::mpc_mul(c.Fu, Sk) : Eigen::MatrixXd();
         for (Eigen::Index j = 0; j < c.Fu.rows(); ++j)
-          push(2, static_cast<int>(j), k, FuS.row(j), w0, -inf, c.fu(j), false);
+          push(2, static_cast<int>(j), k, FuS.row(j), w0, lo_of(c.fu_min, j), c.fu(j), false);
       }
       for (Eigen::Index k = 1; k <= N; ++k) {
         const Eigen::MatrixXd Px = Phi.middleRows(k * nx_, nx_), Wx = Psi.middleRows(k * nx_, nx_);
@@ -454,7 +504,7 @@ class LinearMpc {
     res_.objective = std::numeric_limits<double>::infinity();
   }
 
-  Eigen::Index nx_ = 0, nu_ = 0, ny_ = 0;
+  Eigen::Index nx_ = 0, nu_ = 0, ny_ = 0, pu_ = 0;
   int N_ = 0;
   Eigen::MatrixXd A_, B_, P_, Xs_, Us_;
   MpcSettings settings_;

@@ -30,16 +30,19 @@ struct MpcWeights {
 /// x_1..x_N and y_1..y_N (y_k = C x_k + D u_k, with u_N := u_{N−1}); they are hard unless `soft_state`
 /// / `soft_output` make them soft (exact ℓ1 penalty, `MpcSettings::soft_penalty`).
 struct MpcConstraints {
-  Eigen::VectorXd u_min;     ///< nu: u_min ≤ u_k.
-  Eigen::VectorXd u_max;     ///< nu: u_k ≤ u_max.
-  Eigen::VectorXd du_min;    ///< nu: du_min ≤ u_k − u_{k−1} (k = 0 uses the last input).
-  Eigen::VectorXd du_max;    ///< nu: u_k − u_{k−1} ≤ du_max.
-  Eigen::VectorXd x_min;     ///< nx: x_min ≤ x_k.
-  Eigen::VectorXd x_max;     ///< nx: x_k ≤ x_max.
-  Eigen::VectorXd y_min;     ///< ny: y_min ≤ y_k.
-  Eigen::VectorXd y_max;     ///< ny: y_k ≤ y_max.
-  Eigen::MatrixXd Fu;        ///< pu x nu with `fu`: the polytope Fu u_k ≤ fu.
-  Eigen::VectorXd fu;        ///< pu.
+  Eigen::VectorXd u_min;   ///< nu: u_min ≤ u_k.
+  Eigen::VectorXd u_max;   ///< nu: u_k ≤ u_max.
+  Eigen::VectorXd du_min;  ///< nu: du_min ≤ u_k − u_{k−1} (k = 0 uses the last input).
+  Eigen::VectorXd du_max;  ///< nu: u_k − u_{k−1} ≤ du_max.
+  Eigen::VectorXd x_min;   ///< nx: x_min ≤ x_k.
+  Eigen::VectorXd x_max;   ///< nx: x_k ≤ x_max.
+  Eigen::VectorXd y_min;   ///< ny: y_min ≤ y_k.
+  Eigen::VectorXd y_max;   ///< ny: y_k ≤ y_max.
+  Eigen::MatrixXd Fu;      ///< pu x nu with `fu`: the polytope Fu u_k ≤ fu.
+  Eigen::VectorXd fu;      ///< pu.
+  /// pu, or empty (−∞): a lower side, fu_min ≤ Fu u_k ≤ fu (one row per side pair). Fu and the bounds
+  /// can be replaced per stage after construction (`LinearMpc::set_input_polytope`).
+  Eigen::VectorXd fu_min;
   Eigen::MatrixXd Fx;        ///< px x nx with `fx`: Fx x_k ≤ fx.
   Eigen::VectorXd fx;        ///< px.
   Eigen::MatrixXd Fy;        ///< py x ny with `fy`: Fy y_k ≤ fy.

@@ -41,8 +41,11 @@ struct MpcResult {
   Eigen::VectorXd plan;                      ///< N nu: the planned inputs u_0..u_{N−1}.
   MpcStatus status = MpcStatus::held_input;  ///< See MpcStatus.
   optimization::QpStatus qp_status = optimization::QpStatus::no_convergence;  ///< Of the MPC QP.
-  int iterations = 0;           ///< QP iterations (active-set changes), of every QP solved in this step.
-  double solve_time = 0.0;      ///< Wall time of the step [s] (estimate, QP data, solves).
+  int iterations = 0;       ///< QP iterations (active-set changes), of every QP solved in this step.
+  double solve_time = 0.0;  ///< Wall time of the step [s] (estimate, QP data, solves).
+  /// Part of `solve_time` spent setting the QP solver up again (its Hessian re-factorised) because
+  /// `LinearMpc::set_input_polytope` changed a constraint matrix; 0 when only bounds changed.
+  double setup_time = 0.0;
   int active_constraints = 0;   ///< Constraint rows active at the solution (slack bounds excluded).
   double max_slack = 0.0;       ///< Largest slack: the largest violation of a soft constraint in the plan.
   double total_slack = 0.0;     ///< Sum of the slacks (the ℓ1 violation).

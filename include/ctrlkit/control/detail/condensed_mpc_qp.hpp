@@ -6,6 +6,7 @@
 /// every parametric quantity affine in θ = (x₀, d, r, u₋₁), so that one step is three matrix-vector
 /// products and a warm-started solve.
 
+#include <chrono>
 #include <cstddef>
 #include <limits>
 #include <map>
@@ -38,14 +39,19 @@ struct CondensedMpcQp {
   std::vector<char> slack_bound;         // rows ε_s ≥ 0
   int hard_state_rows = 0;               // hard rows on x or y (an infeasible QP is possible)
   optimization::QpSolver solver;
+  optimization::QpSettings settings;
   Eigen::VectorXd q, l, u, tmp, wx, wy;
   bool has_plan = false;  // the last solve of this QP succeeded (shifted warm start available)
+  // A changed since the solver was set up: the next solve sets it up again. QpSolver has no update of
+  // its constraint matrix alone, so that re-factorises H too (measured in docs/predictive-control.md).
+  bool matrix_changed = false;
+  double last_setup_time = 0.0;  // wall time [s] of the set-up in the last solve (0 if none)
 
   /// Assembles the QP from the cost (H, F, C_θ on U) and the rows, and sets the solver up.
   template <class CompiledOnUse = void>
   void assemble(const Eigen::MatrixXd& H_U, const Eigen::MatrixXd& F_U, const Eigen::MatrixXd& C_th,
                 const std::vector<MpcConstraintRow>& rows, double rho1, double rho2,
-                const optimization::QpSettings& settings) {
+                const optimization::QpSettings& qp_settings) {
     constexpr double inf = std::numeric_limits<double>::infinity();
     nU = H_U.rows();
     const Eigen::Index nth = F_U.cols();
@@ -88,8 +94,9 @@ struct CondensedMpcQp {
     lo.resize(m);
     hi.resize(m);
     slack_bound.assign(static_cast<std::size_t>(m), 0);
-    using Key = std::tuple<int, int, int, int>;  // family, component, side, stage
-    std::map<Key, Eigen::Index> row_at, slack_at;
+    std::map<Key, Eigen::Index>& row_at = row_at_;
+    std::map<Key, Eigen::Index> slack_at;
+    row_at.clear();
     std::vector<Key> row_key(static_cast<std::size_t>(m)), slack_key(static_cast<std::size_t>(ns));
     for (Eigen::Index j = 0; j < m; ++j) {
       const Built& b = built[static_cast<std::size_t>(j)];
@@ -136,11 +143,36 @@ struct CondensedMpcQp {
     tmp.resize(m);
     wx.resize(nz);
     wy.resize(m);
-    solver.setup(H, q, A, l, u, settings);
+    this->settings = qp_settings;
+    solver.setup(H, q, A, l, u, qp_settings);
     has_plan = false;
+    matrix_changed = false;
   }
 
-  /// Updates q and the bounds for θ, warm-starts as asked, solves. \return the solver's result.
+  /// The QP row of constraint (family, component, side, stage), or −1 if it was left out (both
+  /// bounds infinite) or does not exist. Side 0: a hard two-sided row.
+  [[nodiscard]] Eigen::Index find_row(int family, int component, int side, int stage) const {
+    const auto it = row_at_.find(Key{family, component, side, stage});
+    return it == row_at_.end() ? -1 : it->second;
+  }
+
+  /// Replaces the U-part of hard row j by row i of `G` in the columns [col, col + G.cols()) (zero
+  /// elsewhere, as assembled) and its bounds by lo ≤ · ≤ hi (the row must have no θ-part: E.row(j) = 0).
+  /// Marks the matrix as changed only if an entry differs. Allocates nothing.
+  template <class CompiledOnUse = void>
+  void set_row(Eigen::Index j, Eigen::Index col, const Eigen::Ref<const Eigen::MatrixXd>& G, Eigen::Index i,
+               double lo_j, double hi_j) {
+    for (Eigen::Index c = 0; c < G.cols(); ++c)
+      if (A(j, col + c) != G(i, c)) {
+        A(j, col + c) = G(i, c);
+        matrix_changed = true;
+      }
+    lo(j) = lo_j;
+    hi(j) = hi_j;
+  }
+
+  /// Updates q and the bounds for θ (and the solver's matrix if `set_row` changed it), warm-starts as
+  /// asked, solves. \return the solver's result.
   template <class CompiledOnUse = void>
   const optimization::QpResult& solve(const Eigen::VectorXd& theta, bool shifted, bool cold) {
     q = q0;
@@ -148,8 +180,8 @@ struct CondensedMpcQp {
     tmp.noalias() = E * theta;
     l = lo - tmp;
     u = hi - tmp;
-    solver.update_q(q);
-    solver.update_bounds(l, u);
+    // The warm start is taken from the previous result before a set-up would clear it.
+    bool warm = false;
     if (shifted && has_plan) {
       const optimization::QpResult& prev = solver.result();
       const Eigen::Index nu_shift = nU - (nU > 0 ? last_block_ : 0);
@@ -157,17 +189,33 @@ struct CondensedMpcQp {
       wx.segment(nu_shift, last_block_) = prev.x.segment(nu_shift, last_block_);
       for (Eigen::Index s = 0; s < ns; ++s) wx(nU + s) = prev.x(nU + next_slack[static_cast<std::size_t>(s)]);
       for (Eigen::Index j = 0; j < m; ++j) wy(j) = prev.y(next_row[static_cast<std::size_t>(j)]);
-      solver.warm_start(wx, wy);
+      warm = true;
     } else if (ns > 0 && (cold || !has_plan)) {
       // No plan to start from: start with every slack at its bound ε = 0 (working set of the ε ≥ 0
       // rows). A cold start would begin at the unconstrained minimiser, where ε = −ρ₁/(2ρ₂) violates
       // every soft row, and take hundreds of active-set changes (measured: 593 on mpc_tracking).
       wx.setZero();
       for (Eigen::Index j = 0; j < m; ++j) wy(j) = slack_bound[static_cast<std::size_t>(j)] ? -1.0 : 0.0;
-      solver.warm_start(wx, wy);
-    } else if (cold) {
-      solver.cold_start();
+      warm = true;
+    } else if (!cold && has_plan && matrix_changed) {  // MpcWarmStart::previous across a set-up
+      wx = solver.result().x;
+      wy = solver.result().y;
+      warm = true;
     }
+    last_setup_time = 0.0;
+    if (matrix_changed) {
+      const auto t0 = std::chrono::steady_clock::now();
+      solver.setup(H, q, A, l, u, settings);
+      matrix_changed = false;
+      last_setup_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } else {
+      solver.update_q(q);
+      solver.update_bounds(l, u);
+    }
+    if (warm)
+      solver.warm_start(wx, wy);
+    else if (cold)
+      solver.cold_start();
     const optimization::QpResult& r = solver.solve();
     has_plan = r.status == optimization::QpStatus::solved;
     return r;
@@ -177,7 +225,9 @@ struct CondensedMpcQp {
   void set_block(Eigen::Index nu) { last_block_ = nu; }
 
  private:
+  using Key = std::tuple<int, int, int, int>;  // family, component, side, stage
   Eigen::Index last_block_ = 0;
+  std::map<Key, Eigen::Index> row_at_;
 };
 
 }  // namespace ctrlkit::detail
