@@ -21,3 +21,7 @@ ctrlkit_add_example(mpc_tracking SOURCES mpc_tracking.cpp SIMULATION ARGS --no-p
 ctrlkit_example_contract_test(mpc_tracking FILES mpc_tracking.csv PNGS mpc_tracking.png
                               BAD --horizon 0 | --umax nan | --tf -1 | --no-such-option)
 ctrlkit_add_example(deepc_vs_mpc SOURCES deepc_vs_mpc.cpp ARGS --no-plot)
+ctrlkit_add_example(biped_mpc SOURCES biped_mpc.cpp SIMULATION ARGS --no-plot)
+ctrlkit_example_contract_test(biped_mpc ARGS --repeats 2 FILES biped_mpc.csv PNGS biped_mpc.png
+                              BAD --horizon 0 | --sample-time 0 | --later-stages both | --theta0 0 | --tf nan
+                                  | --no-such-option)
