@@ -80,7 +80,10 @@ namespace ctrlkit::control {
 /// Hessian is built and factorised once at construction; per step only q = q₀ + Fθ and the bounds
 /// lo − Eθ, hi − Eθ change, θ = (x, d, r, u_{−1}). P defaults to the DARE solution (`MpcWeights::P`),
 /// (x_s, u_s) solve x_s = A x_s + B u_s + d, C x_s + D u_s = r (least squares / minimum norm when that
-/// system is not square, via its pseudo-inverse). `step` allocates nothing.
+/// system is not square, via its pseudo-inverse). `step` allocates nothing. A polytopic input
+/// constraint can be replaced per stage between steps (`set_input_polytope`, e.g. a state-dependent
+/// torque limit mapped to the input of a feedback-linearized system); a changed matrix makes the next
+/// step set the solver up again, which re-factorises the Hessian (`MpcResult::setup_time`).
 ///
 /// Infeasibility: the QP's status is reported (`MpcResult::qp_status`) and `MpcSettings::fallback`
 /// gives the input (`MpcStatus`). See docs/predictive-control.md for the derivation.
