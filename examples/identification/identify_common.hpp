@@ -13,12 +13,14 @@
 #include <string>
 
 #include <ctrlkit/identification/subspace.hpp>
+#include <ctrlkit/lti.hpp>
 
 #include "common/example_support.hpp"
 
 namespace example {
 
 namespace id = ctrlkit::identification;
+namespace lti = ctrlkit::lti;
 
 struct Settings {
   std::string name;        // output file prefix
@@ -196,8 +198,8 @@ inline int run(int argc, char** argv, Settings s) {
     const Eigen::MatrixXd uv = val.leftCols(s.inputs), yv = val.rightCols(p);
     const Eigen::VectorXd x0 = s.validation_x0 ? id::estimate_initial_state(r.model, uv, yv)
                                                : Eigen::VectorXd::Zero(r.model.states());
-    const Eigen::MatrixXd yhat = id::simulate(r.model, uv, x0);
-    const Eigen::VectorXd fit = id::fit_percent(yv, yhat);
+    const Eigen::MatrixXd yhat = lti::simulate(r.model, uv, x0);
+    const Eigen::VectorXd fit = lti::fit_percent(yv, yhat);
     const auto t2 = std::chrono::steady_clock::now();
     const double ms_id = std::chrono::duration<double, std::milli>(t1 - t0).count();
     const double ms_val = std::chrono::duration<double, std::milli>(t2 - t1).count();

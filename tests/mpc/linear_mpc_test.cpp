@@ -18,6 +18,7 @@
 #include <ctrlkit/analysis/riccati.hpp>
 #include <ctrlkit/control/linear_mpc.hpp>
 #include <ctrlkit/lti/discretize.hpp>
+#include <ctrlkit/lti/state_space.hpp>
 #include <ctrlkit/optimization/qp_solver.hpp>
 #include <optimization/qp_problems.hpp>
 
@@ -433,7 +434,7 @@ TEST(LinearMpc, FromContinuousAndFromModelAgreeWithTheDiscreteModel) {
                  Bd = (MatrixXd(2, 1) << h * h / 2, h).finished();
   EXPECT_LT(max_abs(mc.A() - Ad), 1e-15);
   EXPECT_LT(max_abs(mc.B() - Bd), 1e-15);
-  ctrlkit::identification::StateSpaceModel model;
+  ctrlkit::lti::StateSpaceModel model;
   model.A = Ad;
   model.B = Bd;
   model.C = C;

@@ -22,8 +22,8 @@
 #include <ctrlkit/control/mpc_problem.hpp>
 #include <ctrlkit/control/mpc_result.hpp>
 #include <ctrlkit/core/assert.hpp>
-#include <ctrlkit/identification/subspace/state_space.hpp>
 #include <ctrlkit/lti/discretize.hpp>
+#include <ctrlkit/lti/state_space.hpp>
 #include <ctrlkit/optimization/qp_solver.hpp>
 
 namespace ctrlkit::detail {
@@ -105,8 +105,8 @@ class LinearMpc {
   /// From an identified (or any) discrete `StateSpaceModel` (A, B, C, D; the noise model is unused).
   /// \throws as the constructor.
   template <class CompiledOnUse = void>
-  [[nodiscard]] static LinearMpc from_model(const identification::StateSpaceModel& model,
-                                            const MpcWeights& weights, const MpcConstraints& constraints = {},
+  [[nodiscard]] static LinearMpc from_model(const lti::StateSpaceModel& model, const MpcWeights& weights,
+                                            const MpcConstraints& constraints = {},
                                             const MpcSettings& settings = {}) {
     return LinearMpc(model.A, model.B, model.C, model.D, weights, constraints, settings);
   }

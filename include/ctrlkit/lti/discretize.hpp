@@ -46,7 +46,7 @@ struct FohDiscretization {
 
 }  // namespace ctrlkit::lti
 
-namespace ctrlkit::detail {
+namespace ctrlkit::lti::detail {
 
 /// e^{M h} for the block matrix M = [[A, B, 0], [0, 0, I/h], [0, 0, 0]] (the last block only when
 /// `foh`): its first block row is [Φ, Γ₀, Γ₁] (Van Loan's integrals of e^{A s}).
@@ -76,12 +76,12 @@ template <class Result>
 [[nodiscard]] Result overflowed(const Eigen::Ref<const Eigen::MatrixXd>& A, double h) {
   Result out;
   out.status = Status::ill_conditioned;
-  out.message = concat(
+  out.message = ::ctrlkit::detail::concat(
       "e^{A h} overflows the double range (h ||A||_1 = ", h * A.cwiseAbs().colwise().sum().maxCoeff(), ")");
   return out;
 }
 
-}  // namespace ctrlkit::detail
+}  // namespace ctrlkit::lti::detail
 
 namespace ctrlkit::lti {
 

@@ -6,12 +6,14 @@
 
 #include <ctrlkit/identification/behavioral.hpp>
 #include <ctrlkit/identification/subspace.hpp>
+#include <ctrlkit/lti/state_space.hpp>
 #include <data/subspace/sys4.hpp>
 #include <support/test_support.hpp>
 
 namespace {
 
 namespace id = ctrlkit::identification;
+namespace lti = ctrlkit::lti;
 
 Eigen::MatrixXd white(Eigen::Index n, Eigen::Index m, std::uint64_t seed) {
   auto gen = ctrlkit::testing::rng(seed);
@@ -31,7 +33,7 @@ Experiment experiment(Eigen::Index tini, Eigen::Index tau) {
   const Eigen::MatrixXd u = white(tini + tau, 2, 99);
   Eigen::VectorXd x0(4);
   x0 << 0.3, -1.0, 0.5, 2.0;
-  const Eigen::MatrixXd y = id::simulate(sys, u, x0);
+  const Eigen::MatrixXd y = lti::simulate(sys, u, x0);
   return {u.topRows(tini), y.topRows(tini), u.bottomRows(tau), y.bottomRows(tau)};
 }
 
@@ -40,7 +42,7 @@ Experiment experiment(Eigen::Index tini, Eigen::Index tau) {
 TEST(SimulateDataDriven, ReproducesExactTrajectory) {
   const auto sys = ctrlkit::testing::sys4();
   const Eigen::MatrixXd ud = white(400, 2, 1);
-  const Eigen::MatrixXd yd = id::simulate(sys, ud);
+  const Eigen::MatrixXd yd = lti::simulate(sys, ud);
   const auto e = experiment(4, 20);
   const auto r = id::simulate_data_driven(ud, yd, e.u_ini, e.y_ini, e.u);
   EXPECT_EQ(r.status, ctrlkit::Status::success);
@@ -56,7 +58,7 @@ TEST(SimulateDataDriven, ReproducesExactTrajectory) {
 TEST(SimulateDataDriven, FlagsInitialTrajectoryShorterThanLag) {
   const auto sys = ctrlkit::testing::sys4();
   const Eigen::MatrixXd ud = white(400, 2, 1);
-  const Eigen::MatrixXd yd = id::simulate(sys, ud);
+  const Eigen::MatrixXd yd = lti::simulate(sys, ud);
   const auto e = experiment(1, 10);
   const auto r = id::simulate_data_driven(ud, yd, e.u_ini, e.y_ini, e.u);
   EXPECT_TRUE(r.tini_below_lag);
@@ -68,7 +70,7 @@ TEST(SimulateDataDriven, FlagsInitialTrajectoryShorterThanLag) {
 TEST(SimulateDataDriven, FlagsInsufficientExcitation) {
   const auto sys = ctrlkit::testing::sys4();
   const Eigen::MatrixXd ud = white(60, 2, 1);
-  const Eigen::MatrixXd yd = id::simulate(sys, ud);
+  const Eigen::MatrixXd yd = lti::simulate(sys, ud);
   const auto e = experiment(4, 20);
   id::DataDrivenOptions o;
   o.order = 4;
@@ -84,7 +86,7 @@ TEST(SimulateDataDriven, FlagsInsufficientExcitation) {
 TEST(SimulateDataDriven, RegularisationHelpsOnNoisyData) {
   const auto sys = ctrlkit::testing::sys4();
   const Eigen::MatrixXd ud = white(200, 2, 1);
-  Eigen::MatrixXd yd = id::simulate(sys, ud);
+  Eigen::MatrixXd yd = lti::simulate(sys, ud);
   const Eigen::MatrixXd noise = white(200, 2, 2);
   for (int c = 0; c < 2; ++c) {
     const double sd = std::sqrt((yd.col(c).array() - yd.col(c).mean()).square().mean());
@@ -100,9 +102,9 @@ TEST(SimulateDataDriven, RegularisationHelpsOnNoisyData) {
   o.order = 4;
   o.low_rank = true;
   const auto lowrank = id::simulate_data_driven(ud, yd, e.u_ini, e.y_ini, e.u, o);
-  const double fit_plain = id::fit_percent(e.y, plain.y).minCoeff();
-  const double fit_ridge = id::fit_percent(e.y, ridge.y).minCoeff();
-  const double fit_low = id::fit_percent(e.y, lowrank.y).minCoeff();
+  const double fit_plain = lti::fit_percent(e.y, plain.y).minCoeff();
+  const double fit_ridge = lti::fit_percent(e.y, ridge.y).minCoeff();
+  const double fit_low = lti::fit_percent(e.y, lowrank.y).minCoeff();
   EXPECT_GT(fit_ridge, fit_plain);
   EXPECT_GT(fit_low, 85.0);
 }

@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <ctrlkit/identification/subspace.hpp>
+#include <ctrlkit/lti.hpp>
 #include <support/test_support.hpp>
 
 namespace {
 
 namespace id = ctrlkit::identification;
+namespace lti = ctrlkit::lti;
 using id::SubspaceMethod;
 
 struct Split {
@@ -31,7 +33,7 @@ Eigen::VectorXd validation_fit(const Split& d, SubspaceMethod method, Eigen::Ind
   o.block_rows = s;
   const auto r = id::identify_subspace(d.ue, d.ye, o);
   const Eigen::VectorXd x0 = id::estimate_initial_state(r.model, d.uv, d.yv);
-  return id::fit_percent(d.yv, id::simulate(r.model, d.uv, x0));
+  return lti::fit_percent(d.yv, lti::simulate(r.model, d.uv, x0));
 }
 
 // Hair dryer (DaISy), n = 4, s = 10: SLICOT reaches 85.9 % simulation fit with estimated x0; measured here

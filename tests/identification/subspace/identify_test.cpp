@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <ctrlkit/identification/subspace.hpp>
+#include <ctrlkit/lti.hpp>
 #include <data/subspace/sys4.hpp>
 #include <identification/subspace/subspace_data.hpp>
 #include <support/test_support.hpp>
@@ -21,6 +22,7 @@ using ctrlkit::identification::SubspaceOptions;
 using ctrlkit::testing::near;
 using ctrlkit::testing::near_rel;
 namespace id = ctrlkit::identification;
+namespace lti = ctrlkit::lti;
 
 // Max over true eigenvalues of the distance to the nearest estimated eigenvalue.
 double eigenvalue_error(const Eigen::MatrixXd& a) {
@@ -57,7 +59,7 @@ TEST_P(Sys4Identification, MatchesOrBeatsSlicot) {
   const auto r = id::identify_subspace(est.u, est.y, o);
   EXPECT_EQ(r.status, ctrlkit::Status::success);
   const double err = eigenvalue_error(r.model.A);
-  const Eigen::VectorXd fit = id::fit_percent(val.y_clean, id::simulate(r.model, val.u));
+  const Eigen::VectorXd fit = lti::fit_percent(val.y_clean, lti::simulate(r.model, val.u));
   RecordProperty("eig_error", std::to_string(err));
   EXPECT_FALSE(r.used_qr);  // noisy data: the streamed Cholesky path is accurate enough
   EXPECT_LT(err, 1.05 * c.eig_error);
@@ -80,7 +82,7 @@ CleanData clean_sys4(Eigen::Index n, std::uint64_t seed = 7) {
   std::normal_distribution<double> nd(0.0, 1.0);
   Eigen::MatrixXd u(n, 2);
   for (Eigen::Index k = 0; k < n; ++k) u.row(k) << nd(gen), nd(gen);
-  return {u, id::simulate(ctrlkit::testing::sys4(), u)};
+  return {u, lti::simulate(ctrlkit::testing::sys4(), u)};
 }
 
 Eigen::VectorXd sorted_eigenvalues(const Eigen::MatrixXd& a) {
@@ -98,7 +100,7 @@ Eigen::VectorXd sorted_eigenvalues(const Eigen::MatrixXd& a) {
 // rounding in a QR of a 1961 x 80 matrix with condition ~1e4, well below 1e-8), and with one another.
 TEST(IdentifySubspace, RecoversNoiseFreeSystemUpToSimilarity) {
   const auto d = clean_sys4(2000);
-  const Eigen::MatrixXd h_true = id::markov_parameters(ctrlkit::testing::sys4(), 30);
+  const Eigen::MatrixXd h_true = lti::markov_parameters(ctrlkit::testing::sys4(), 30);
   std::vector<Eigen::VectorXd> eigs;
   for (auto method : {SubspaceMethod::n4sid, SubspaceMethod::moesp, SubspaceMethod::cva}) {
     SubspaceOptions o;
@@ -106,7 +108,7 @@ TEST(IdentifySubspace, RecoversNoiseFreeSystemUpToSimilarity) {
     o.order = 4;
     const auto r = id::identify_subspace(d.u, d.y, o);
     EXPECT_TRUE(r.used_qr) << "exact data make the correlation singular: Cholesky must hand over to QR";
-    EXPECT_TRUE(ctrlkit::testing::near(id::markov_parameters(r.model, 30), h_true, 1e-8));
+    EXPECT_TRUE(ctrlkit::testing::near(lti::markov_parameters(r.model, 30), h_true, 1e-8));
     EXPECT_TRUE(ctrlkit::testing::near(r.model.x0, Eigen::VectorXd::Zero(4), 1e-8));
     eigs.push_back(sorted_eigenvalues(r.model.A));
   }
@@ -142,7 +144,7 @@ TEST(IdentifySubspace, EveryAdmissibleOrderAndHorizonWorks) {
                     r.model.D.allFinite())
             << "n=" << n << " s=" << s;
         // B, D, x0 minimise the simulation error and θ = 0 is feasible, so the error is at most ||y||.
-        const double err = (est.y - id::simulate(r.model, est.u, r.model.x0)).norm();
+        const double err = (est.y - lti::simulate(r.model, est.u, r.model.x0)).norm();
         EXPECT_LE(err, est.y.norm() * (1 + 1e-12)) << "n=" << n << " s=" << s << " method=" << int(method);
       }
 }
@@ -195,8 +197,8 @@ TEST(IdentifySubspace, KalmanGainSolvesRiccatiAndImprovesPrediction) {
   const Eigen::MatrixXd ak = r.model.A - r.model.K * r.model.C;
   EXPECT_LT(ak.eigenvalues().cwiseAbs().maxCoeff(), 1.0);
   EXPECT_TRUE(ctrlkit::testing::near(r.model.R, r.model.R.transpose(), 1e-14));
-  const Eigen::VectorXd fit_sim = id::fit_percent(est.y, id::simulate(r.model, est.u, r.model.x0));
-  const Eigen::VectorXd fit_pred = id::fit_percent(est.y, id::predict(r.model, est.u, est.y, r.model.x0));
+  const Eigen::VectorXd fit_sim = lti::fit_percent(est.y, lti::simulate(r.model, est.u, r.model.x0));
+  const Eigen::VectorXd fit_pred = lti::fit_percent(est.y, lti::predict(r.model, est.u, est.y, r.model.x0));
   EXPECT_GE(fit_pred.minCoeff(), fit_sim.minCoeff() - 0.05);
   // Output noise only: the innovation covariance approaches the measurement noise 0.05² var(y_clean).
   const Eigen::VectorXd var =
@@ -222,20 +224,20 @@ TEST(IdentifySubspace, ForcedZeroFeedthrough) {
   std::normal_distribution<double> nd(0.0, 1.0);
   Eigen::MatrixXd u(1500, 2);
   for (Eigen::Index k = 0; k < u.rows(); ++k) u.row(k) << nd(gen), nd(gen);
-  const Eigen::MatrixXd y = id::simulate(sys, u);
+  const Eigen::MatrixXd y = lti::simulate(sys, u);
   SubspaceOptions o;
   o.order = 4;
   o.estimate_d = false;
   const auto r = id::identify_subspace(u, y, o);
   EXPECT_TRUE(r.model.D.isZero());
   EXPECT_TRUE(
-      ctrlkit::testing::near(id::markov_parameters(r.model, 20), id::markov_parameters(sys, 20), 1e-8));
+      ctrlkit::testing::near(lti::markov_parameters(r.model, 20), lti::markov_parameters(sys, 20), 1e-8));
 }
 
 // Stability enforcement: an unstable fit (order 1 on data from an integrator-like system) is replaced by a
 // Schur-stable A and reported.
 TEST(IdentifySubspace, StabilityEnforcementIsReported) {
-  ctrlkit::identification::StateSpaceModel sys;
+  ctrlkit::lti::StateSpaceModel sys;
   sys.A = Eigen::MatrixXd::Constant(1, 1, 1.02);
   sys.B = Eigen::MatrixXd::Ones(1, 1);
   sys.C = Eigen::MatrixXd::Ones(1, 1);
@@ -244,7 +246,7 @@ TEST(IdentifySubspace, StabilityEnforcementIsReported) {
   std::normal_distribution<double> nd(0.0, 1.0);
   Eigen::MatrixXd u(300, 1);
   for (Eigen::Index k = 0; k < u.rows(); ++k) u(k, 0) = nd(gen);
-  const Eigen::MatrixXd y = id::simulate(sys, u);
+  const Eigen::MatrixXd y = lti::simulate(sys, u);
   SubspaceOptions o;
   o.order = 1;
   o.block_rows = 4;
@@ -295,37 +297,37 @@ TEST(ModelUtilities, SimulateAndPredictRejectNonFiniteData) {
   Eigen::MatrixXd u = Eigen::MatrixXd::Ones(20, 2);
   u(7, 1) = std::numeric_limits<double>::quiet_NaN();
   try {
-    (void)id::simulate(sys, u);
+    (void)lti::simulate(sys, u);
     ADD_FAILURE() << "simulate accepted a NaN input";
   } catch (const ctrlkit::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("ctrlkit::identification::simulate"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("ctrlkit::lti::simulate"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("u: contains NaN or Inf"), std::string::npos) << e.what();
   }
   const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(sys.states(), std::numeric_limits<double>::infinity());
-  EXPECT_THROW((void)id::simulate(sys, Eigen::MatrixXd::Ones(20, 2), x0), ctrlkit::invalid_argument);
-  id::StateSpaceModel with_k = sys;
+  EXPECT_THROW((void)lti::simulate(sys, Eigen::MatrixXd::Ones(20, 2), x0), ctrlkit::invalid_argument);
+  lti::StateSpaceModel with_k = sys;
   with_k.K = Eigen::MatrixXd::Zero(sys.states(), sys.outputs());
   Eigen::MatrixXd y = Eigen::MatrixXd::Zero(20, 2);
   y(3, 0) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW((void)id::predict(with_k, Eigen::MatrixXd::Ones(20, 2), y), ctrlkit::invalid_argument);
+  EXPECT_THROW((void)lti::predict(with_k, Eigen::MatrixXd::Ones(20, 2), y), ctrlkit::invalid_argument);
 }
 
 TEST(ModelUtilities, FitPercentIsHundredForExactAndZeroForMean) {
   Eigen::MatrixXd y(4, 1);
   y << 1, 2, 3, 6;
-  EXPECT_NEAR(id::fit_percent(y, y)(0), 100.0, 1e-12);
-  EXPECT_NEAR(id::fit_percent(y, Eigen::MatrixXd::Constant(4, 1, 3.0))(0), 0.0, 1e-12);
-  EXPECT_THROW((void)id::fit_percent(y, Eigen::MatrixXd::Zero(3, 1)), ctrlkit::invalid_argument);
+  EXPECT_NEAR(lti::fit_percent(y, y)(0), 100.0, 1e-12);
+  EXPECT_NEAR(lti::fit_percent(y, Eigen::MatrixXd::Constant(4, 1, 3.0))(0), 0.0, 1e-12);
+  EXPECT_THROW((void)lti::fit_percent(y, Eigen::MatrixXd::Zero(3, 1)), ctrlkit::invalid_argument);
 }
 
 // Frequency response against the Markov-parameter series G(z) = Σ h_k z^{-k} (truncated at 400 terms;
 // |λ|max = 0.92, so the tail is below 1e-13).
 TEST(ModelUtilities, FrequencyResponseMatchesMarkovSeries) {
   const auto sys = ctrlkit::testing::sys4();
-  const Eigen::MatrixXd h = id::markov_parameters(sys, 400);
+  const Eigen::MatrixXd h = lti::markov_parameters(sys, 400);
   Eigen::VectorXd w(3);
   w << 0.0, 0.7, 3.0;
-  const auto g = id::frequency_response(sys, w);
+  const auto g = lti::frequency_response(sys, w);
   for (Eigen::Index i = 0; i < w.size(); ++i) {
     Eigen::MatrixXcd sum = Eigen::MatrixXcd::Zero(2, 2);
     for (Eigen::Index k = 0; k < 400; ++k)
@@ -358,7 +360,7 @@ TEST(IdentifySubspaceStreamed, EqualsTheBatchIdentification) {
   // Markov parameters and K are similarity invariants up to the basis, which is the same here (same
   // SVD of nearly the same matrix): compare the model directly, relative to its O(1) entries.
   EXPECT_TRUE(
-      near_rel(id::markov_parameters(streamed.model, 20), id::markov_parameters(batch.model, 20), 1e-9));
+      near_rel(lti::markov_parameters(streamed.model, 20), lti::markov_parameters(batch.model, 20), 1e-9));
   EXPECT_TRUE(near_rel(streamed.singular_values, batch.singular_values, 1e-9));
   EXPECT_TRUE(near_rel(streamed.model.K, batch.model.K, 1e-7));
   EXPECT_TRUE(near_rel(streamed.model.x0, batch.model.x0, 1e-7));

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <ctrlkit/identification/subspace.hpp>
+#include <ctrlkit/lti.hpp>
 #include <data/subspace/sys4.hpp>
 #include <identification/subspace/subspace_data.hpp>
 #include <support/test_support.hpp>
@@ -14,6 +15,7 @@
 namespace {
 
 namespace id = ctrlkit::identification;
+namespace lti = ctrlkit::lti;
 
 // Two lightly coupled resonances at almost the same frequency (0.95 e^{±0.1i} and 0.95 e^{±(0.1+1e-6)i}),
 // SISO, driven by low-pass noise (pole 0.99, a poorly exciting input): the column-scaled B/D/x0 regressor
@@ -21,7 +23,7 @@ namespace id = ctrlkit::identification;
 // test), so its normal equations have condition 1.5e12. Solving those with the 1e-10 rank tolerance kept
 // rank 5 of 9 and missed θ by 90 %; an orthogonal factorisation loses only cond * eps ~ 3e-10 relative.
 struct IllConditioned {
-  id::StateSpaceModel sys;
+  lti::StateSpaceModel sys;
   Eigen::MatrixXd u, y;
 };
 IllConditioned ill_conditioned_case(Eigen::Index samples, std::uint64_t seed, double input_pole) {
@@ -45,7 +47,7 @@ IllConditioned ill_conditioned_case(Eigen::Index samples, std::uint64_t seed, do
     f = input_pole * f + nd(gen);
     c.u(k, 0) = f;
   }
-  c.y = id::simulate(c.sys, c.u, c.sys.x0);
+  c.y = lti::simulate(c.sys, c.u, c.sys.x0);
   return c;
 }
 
@@ -68,10 +70,10 @@ TEST(InputMatrices, IllConditionedRegressionIsSolvedOrthogonally) {
   EXPECT_TRUE(ctrlkit::testing::near_rel(bd.x0, c.sys.x0, 1e-6));
   // The estimated model predicts a differently excited (white) validation input as the true one does.
   const auto val = ill_conditioned_case(2000, 11, 0.0);
-  id::StateSpaceModel est = c.sys;
+  lti::StateSpaceModel est = c.sys;
   est.B = bd.B;
   est.D = bd.D;
-  const Eigen::VectorXd fit = id::fit_percent(val.y, id::simulate(est, val.u, val.sys.x0));
+  const Eigen::VectorXd fit = lti::fit_percent(val.y, lti::simulate(est, val.u, val.sys.x0));
   EXPECT_GT(fit(0), 99.999);
   // The initial state alone (B, D known) by the same route.
   EXPECT_TRUE(ctrlkit::testing::near_rel(id::estimate_initial_state(c.sys, c.u, c.y), c.sys.x0, 1e-6));
@@ -81,7 +83,7 @@ TEST(InputMatrices, IllConditionedRegressionIsSolvedOrthogonally) {
 // x0 columns and the two B columns equal (q = 5, rank 3). The rank is reported, the status says so, and the
 // minimum-norm solution splits the identifiable sums evenly: x0 = (x01 + x02)/2 (1, 1), B likewise.
 TEST(InputMatrices, RankDeficiencyIsReportedWithTheMinimumNormSolution) {
-  id::StateSpaceModel sys;
+  lti::StateSpaceModel sys;
   sys.A = 0.9 * Eigen::MatrixXd::Identity(2, 2);
   sys.B = Eigen::MatrixXd(2, 1);
   sys.B << 1.0, 0.5;
@@ -92,7 +94,7 @@ TEST(InputMatrices, RankDeficiencyIsReportedWithTheMinimumNormSolution) {
   std::normal_distribution<double> nd(0.0, 1.0);
   Eigen::MatrixXd u(500, 1);
   for (Eigen::Index k = 0; k < u.rows(); ++k) u(k, 0) = nd(gen);
-  const Eigen::MatrixXd y = id::simulate(sys, u, sys.x0);
+  const Eigen::MatrixXd y = lti::simulate(sys, u, sys.x0);
   const auto bd = id::estimate_bd_x0(sys.A, sys.C, u, y);
   EXPECT_EQ(bd.status, ctrlkit::Status::rank_deficient);
   EXPECT_EQ(bd.unknowns, 5);

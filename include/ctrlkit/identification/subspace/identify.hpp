@@ -22,7 +22,7 @@
 #include <ctrlkit/identification/subspace/hankel_correlation.hpp>
 #include <ctrlkit/identification/subspace/hankel_factor.hpp>
 #include <ctrlkit/identification/subspace/input_matrices.hpp>
-#include <ctrlkit/identification/subspace/state_space.hpp>
+#include <ctrlkit/lti/state_space.hpp>
 
 namespace ctrlkit::identification {
 
@@ -49,7 +49,7 @@ struct SubspaceOptions {
 
 /// Result of `identify_subspace`.
 struct SubspaceResult {
-  StateSpaceModel model;             ///< identified model (K, Q, S, Rv, R when estimated)
+  lti::StateSpaceModel model;        ///< identified model (K, Q, S, Rv, R when estimated)
   Eigen::VectorXd singular_values;   ///< singular values of W1 O W2 (p s of them), descending
   Eigen::Index order = 0;            ///< n used
   bool order_automatic = false;      ///< true when n was chosen from the singular values
@@ -178,16 +178,16 @@ template <class CompiledOnUse = void>
 /// \param model A, B, C, D; \param u N x m, \param y N x p (samples as rows).
 /// \throws ctrlkit::invalid_argument on inconsistent sizes or non-finite data.
 template <class CompiledOnUse = void>
-[[nodiscard]] Eigen::VectorXd estimate_initial_state(const StateSpaceModel& model,
+[[nodiscard]] Eigen::VectorXd estimate_initial_state(const lti::StateSpaceModel& model,
                                                      Eigen::Ref<const Eigen::MatrixXd> u,
                                                      Eigen::Ref<const Eigen::MatrixXd> y,
                                                      double rank_tolerance = 1e-10) {
   constexpr const char* fn = "ctrlkit::identification::estimate_initial_state";
-  detail::check_model(model, fn);
+  lti::detail::check_model(model, fn);
   CTRLKIT_REQUIRE(u.cols() == model.inputs(), fn, "u: expected ", model.inputs(), " columns, got ", u.cols());
   CTRLKIT_REQUIRE_SIZE(y, u.rows(), model.outputs(), fn, "y");
   CTRLKIT_REQUIRE(u.allFinite() && y.allFinite(), fn, "u, y: contain NaN or Inf");
-  const Eigen::MatrixXd e = y - simulate(model, u);
+  const Eigen::MatrixXd e = y - lti::simulate(model, u);
   const Eigen::Index n = model.states(), p = model.outputs();
   // Rows [C A^k, e_k] reduced by an incremental QR (no normal equations), C A^k set to zero once decayed.
   detail::StreamedLeastSquares ls(n);
@@ -256,7 +256,7 @@ void check_excitation(const HankelFactor& f, double rtol, const char* fn) {
 template <class CompiledOnUse = void>
 void estimate_noise(const HankelFactor& f, const SubspaceStep& st, SubspaceResult& res, double rtol) {
   const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows, n = st.order;
-  StateSpaceModel& mod = res.model;
+  lti::StateSpaceModel& mod = res.model;
   const Eigen::MatrixXd xs = state_coefficients(f, st.gamma, s, rtol);
   const Eigen::MatrixXd xs1 = state_coefficients(f, st.gamma, s + 1, rtol);
   const FactorRows idx{m, p, s};

@@ -2,15 +2,15 @@
 #pragma once
 
 /// \file
-/// The controllability (reachability) and observability matrices of a discrete-time LTI model,
+/// The controllability (reachability) and observability matrices of an LTI model (continuous or discrete),
 /// and their numerical ranks.
 
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
-#include <ctrlkit/identification/subspace/detail/linalg.hpp>
+#include <ctrlkit/lti/detail/linalg.hpp>
 
-namespace ctrlkit::identification {
+namespace ctrlkit::lti {
 
 namespace detail {
 template <class CompiledOnUse = void>
@@ -33,7 +33,7 @@ template <class CompiledOnUse = void>
 [[nodiscard]] Eigen::MatrixXd controllability_matrix(Eigen::Ref<const Eigen::MatrixXd> A,
                                                      Eigen::Ref<const Eigen::MatrixXd> B,
                                                      Eigen::Index blocks = 0) {
-  constexpr const char* fn = "ctrlkit::identification::controllability_matrix";
+  constexpr const char* fn = "ctrlkit::lti::controllability_matrix";
   detail::check_pair(A, B, true, fn);
   CTRLKIT_REQUIRE(blocks >= 0, fn, "blocks: expected >= 0, got ", blocks);
   const Eigen::Index n = A.rows(), m = B.cols(), k = blocks == 0 ? n : blocks;
@@ -51,7 +51,7 @@ template <class CompiledOnUse = void>
 [[nodiscard]] Eigen::MatrixXd observability_matrix(Eigen::Ref<const Eigen::MatrixXd> A,
                                                    Eigen::Ref<const Eigen::MatrixXd> C,
                                                    Eigen::Index blocks = 0) {
-  constexpr const char* fn = "ctrlkit::identification::observability_matrix";
+  constexpr const char* fn = "ctrlkit::lti::observability_matrix";
   detail::check_pair(A, C, false, fn);
   CTRLKIT_REQUIRE(blocks >= 0, fn, "blocks: expected >= 0, got ", blocks);
   const Eigen::Index n = A.rows(), p = C.rows(), k = blocks == 0 ? n : blocks;
@@ -68,8 +68,8 @@ template <class CompiledOnUse = void>
 template <class CompiledOnUse = void>
 [[nodiscard]] Eigen::Index controllable_dimension(Eigen::Ref<const Eigen::MatrixXd> A,
                                                   Eigen::Ref<const Eigen::MatrixXd> B, double rtol = 1.5e-8) {
-  detail::check_pair(A, B, true, "ctrlkit::identification::controllable_dimension");
-  return ::ctrlkit::detail::krylov_basis(A, B, rtol).cols();
+  detail::check_pair(A, B, true, "ctrlkit::lti::controllable_dimension");
+  return detail::krylov_basis(A, B, rtol).cols();
 }
 
 /// Dimension of the observable subspace of (A, C) (the dual of `controllable_dimension`).
@@ -77,8 +77,8 @@ template <class CompiledOnUse = void>
 template <class CompiledOnUse = void>
 [[nodiscard]] Eigen::Index observable_dimension(Eigen::Ref<const Eigen::MatrixXd> A,
                                                 Eigen::Ref<const Eigen::MatrixXd> C, double rtol = 1.5e-8) {
-  detail::check_pair(A, C, false, "ctrlkit::identification::observable_dimension");
-  return ::ctrlkit::detail::krylov_basis(A.transpose(), C.transpose(), rtol).cols();
+  detail::check_pair(A, C, false, "ctrlkit::lti::observable_dimension");
+  return detail::krylov_basis(A.transpose(), C.transpose(), rtol).cols();
 }
 
-}  // namespace ctrlkit::identification
+}  // namespace ctrlkit::lti

@@ -13,13 +13,13 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include <ctrlkit/identification/subspace.hpp>
+#include <ctrlkit/lti.hpp>
 #include <data/subspace/sys4.hpp>
 #include <support/test_support.hpp>
 
 namespace {
 
-namespace id = ctrlkit::identification;
+namespace lti = ctrlkit::lti;
 using ctrlkit::testing::near;
 using ctrlkit::testing::near_rel;
 
@@ -43,8 +43,8 @@ double spectrum_distance(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 // A 5-state system with Kalman blocks (r ō, r o, r̄ ō, r̄ o) of sizes (1, 2, 1, 1), built in Kalman
 // coordinates z (the structure of `KalmanDecomposition`) and hidden by a general similarity S.
 struct KnownStructure {
-  id::StateSpaceModel kalman;  // in z coordinates
-  id::StateSpaceModel model;   // x = S z
+  lti::StateSpaceModel kalman;  // in z coordinates
+  lti::StateSpaceModel model;   // x = S z
 };
 
 KnownStructure known_structure() {
@@ -82,26 +82,26 @@ TEST(ControllabilityMatrix, MatchesHandComputedKrylovBlocks) {
   Eigen::MatrixXd ctrb(2, 2), obsv(3, 2);
   ctrb << 0, 1, 1, -3;         // [B, AB]
   obsv << 1, 0, 0, 1, -2, -3;  // [C; CA; CA²]
-  EXPECT_TRUE(near(id::controllability_matrix(a, b), ctrb, 0.0));
-  EXPECT_TRUE(near(id::observability_matrix(a, c, 3), obsv, 0.0));
+  EXPECT_TRUE(near(lti::controllability_matrix(a, b), ctrb, 0.0));
+  EXPECT_TRUE(near(lti::observability_matrix(a, c, 3), obsv, 0.0));
 }
 
 TEST(ControllableDimension, CountsReachableAndObservableModes) {
   const Eigen::MatrixXd a = Eigen::Vector3d(0.5, 0.7, 0.9).asDiagonal();
-  EXPECT_EQ(id::controllable_dimension(a, Eigen::Vector3d(1, 1, 0)), 2);
-  EXPECT_EQ(id::observable_dimension(a, Eigen::RowVector3d(0, 1, 1)), 2);
-  EXPECT_EQ(id::controllable_dimension(a, Eigen::Vector3d(1, 1, 1)), 3);
-  EXPECT_EQ(id::controllable_dimension(a, Eigen::Vector3d::Zero()), 0);
+  EXPECT_EQ(lti::controllable_dimension(a, Eigen::Vector3d(1, 1, 0)), 2);
+  EXPECT_EQ(lti::observable_dimension(a, Eigen::RowVector3d(0, 1, 1)), 2);
+  EXPECT_EQ(lti::controllable_dimension(a, Eigen::Vector3d(1, 1, 1)), 3);
+  EXPECT_EQ(lti::controllable_dimension(a, Eigen::Vector3d::Zero()), 0);
   // A Jordan chain is reached from its last state only.
   Eigen::Matrix3d j;
   j << 0.5, 1, 0, 0, 0.5, 1, 0, 0, 0.5;
-  EXPECT_EQ(id::controllable_dimension(j, Eigen::Vector3d(0, 0, 1)), 3);
-  EXPECT_EQ(id::controllable_dimension(j, Eigen::Vector3d(1, 0, 0)), 1);
+  EXPECT_EQ(lti::controllable_dimension(j, Eigen::Vector3d(0, 0, 1)), 3);
+  EXPECT_EQ(lti::controllable_dimension(j, Eigen::Vector3d(1, 0, 0)), 1);
 }
 
 TEST(KalmanDecomposition, RecoversTheBlockSizesAndStructure) {
   const KnownStructure k = known_structure();
-  const id::KalmanDecomposition kd = id::kalman_decomposition(k.model);
+  const lti::KalmanDecomposition kd = lti::kalman_decomposition(k.model);
   EXPECT_EQ(kd.reachable_unobservable, 1);
   EXPECT_EQ(kd.reachable_observable, 2);
   EXPECT_EQ(kd.unreachable_unobservable, 1);
@@ -126,26 +126,26 @@ TEST(KalmanDecomposition, RecoversTheBlockSizesAndStructure) {
 
 TEST(MinimalRealization, KeepsTheMarkovParametersAndTheMinimalSpectrum) {
   const KnownStructure k = known_structure();
-  const id::StateSpaceModel mr = id::minimal_realization(k.model);
+  const lti::StateSpaceModel mr = lti::minimal_realization(k.model);
   ASSERT_EQ(mr.states(), 2);
   EXPECT_LT(spectrum_distance(mr.A, k.kalman.A.block(1, 1, 2, 2)), 1e-12);
   // Same input-output map: Markov parameters h_0..h_29 (all O(1) and decaying, absolute 1e-12).
-  EXPECT_TRUE(near(id::markov_parameters(mr, 30), id::markov_parameters(k.model, 30), 1e-12));
+  EXPECT_TRUE(near(lti::markov_parameters(mr, 30), lti::markov_parameters(k.model, 30), 1e-12));
   // A minimal model stays as it is (up to an orthogonal change of basis).
-  const id::StateSpaceModel s4 = ctrlkit::testing::sys4();
-  const id::StateSpaceModel m4 = id::minimal_realization(s4);
+  const lti::StateSpaceModel s4 = ctrlkit::testing::sys4();
+  const lti::StateSpaceModel m4 = lti::minimal_realization(s4);
   EXPECT_EQ(m4.states(), 4);
-  EXPECT_TRUE(near_rel(id::markov_parameters(m4, 30), id::markov_parameters(s4, 30), 1e-12));
+  EXPECT_TRUE(near_rel(lti::markov_parameters(m4, 30), lti::markov_parameters(s4, 30), 1e-12));
 }
 
 TEST(Era, RealizesExactMarkovParametersOfSys4) {
-  const id::StateSpaceModel s4 = ctrlkit::testing::sys4();
-  const Eigen::MatrixXd h = id::markov_parameters(s4, 41);  // h_0..h_40: a 20 x 20 block Hankel matrix
-  const id::EraResult r = id::era(h, 2);
+  const lti::StateSpaceModel s4 = ctrlkit::testing::sys4();
+  const Eigen::MatrixXd h = lti::markov_parameters(s4, 41);  // h_0..h_40: a 20 x 20 block Hankel matrix
+  const lti::EraResult r = lti::era(h, 2);
   EXPECT_TRUE(r.order_automatic);
   ASSERT_EQ(r.order, 4);
   // The realization reproduces the parameters it was built from and predicts later ones.
-  EXPECT_TRUE(near_rel(id::markov_parameters(r.model, 80), id::markov_parameters(s4, 80), 1e-10));
+  EXPECT_TRUE(near_rel(lti::markov_parameters(r.model, 80), lti::markov_parameters(s4, 80), 1e-10));
   EXPECT_LT(spectrum_distance(r.model.A, s4.A), 1e-10);
   // Beyond the order, the singular values of H_0 are round-off.
   EXPECT_LT(r.singular_values(4), 1e-12 * r.singular_values(0));
@@ -153,10 +153,10 @@ TEST(Era, RealizesExactMarkovParametersOfSys4) {
 
 TEST(Era, FindsTheMinimalOrderOfANonMinimalSystem) {
   const KnownStructure k = known_structure();
-  const id::EraResult r = id::era(id::markov_parameters(k.model, 21), 2);
+  const lti::EraResult r = lti::era(lti::markov_parameters(k.model, 21), 2);
   ASSERT_EQ(r.order, 2);
   EXPECT_LT(spectrum_distance(r.model.A, k.kalman.A.block(1, 1, 2, 2)), 1e-10);
-  EXPECT_TRUE(near(id::markov_parameters(r.model, 40), id::markov_parameters(k.model, 40), 1e-11));
+  EXPECT_TRUE(near(lti::markov_parameters(r.model, 40), lti::markov_parameters(k.model, 40), 1e-11));
 }
 
 void expect_error(const std::function<void()>& call, const std::string& what) {
@@ -169,24 +169,24 @@ void expect_error(const std::function<void()>& call, const std::string& what) {
 }
 
 TEST(Realization, BadInputGivesClearErrors) {
-  const id::StateSpaceModel s4 = ctrlkit::testing::sys4();
-  expect_error([&] { (void)id::controllability_matrix(s4.A, s4.C); },
-               "ctrlkit::identification::controllability_matrix: B: expected 4 rows, got 2");
-  expect_error([&] { (void)id::observability_matrix(s4.A, s4.B); },
-               "ctrlkit::identification::observability_matrix: C: expected 4 columns, got 2");
-  id::StateSpaceModel bad = s4;
+  const lti::StateSpaceModel s4 = ctrlkit::testing::sys4();
+  expect_error([&] { (void)lti::controllability_matrix(s4.A, s4.C); },
+               "ctrlkit::lti::controllability_matrix: B: expected 4 rows, got 2");
+  expect_error([&] { (void)lti::observability_matrix(s4.A, s4.B); },
+               "ctrlkit::lti::observability_matrix: C: expected 4 columns, got 2");
+  lti::StateSpaceModel bad = s4;
   bad.A(1, 2) = std::numeric_limits<double>::quiet_NaN();
-  expect_error([&] { (void)id::kalman_decomposition(bad); }, "contain NaN or Inf");
-  expect_error([&] { (void)id::minimal_realization(bad); }, "contain NaN or Inf");
-  const Eigen::MatrixXd h = id::markov_parameters(s4, 11);
-  expect_error([&] { (void)id::era(h.topRows(21), 2); },
+  expect_error([&] { (void)lti::kalman_decomposition(bad); }, "contain NaN or Inf");
+  expect_error([&] { (void)lti::minimal_realization(bad); }, "contain NaN or Inf");
+  const Eigen::MatrixXd h = lti::markov_parameters(s4, 11);
+  expect_error([&] { (void)lti::era(h.topRows(21), 2); },
                "markov: expected a multiple of outputs = 2 rows, got 21");
-  id::EraOptions big;
+  lti::EraOptions big;
   big.block_rows = big.block_cols = 8;
-  expect_error([&] { (void)id::era(h, 2, big); }, "markov: expected at least r + c + 1 = 17 parameters");
-  id::EraOptions too_high;
+  expect_error([&] { (void)lti::era(h, 2, big); }, "markov: expected at least r + c + 1 = 17 parameters");
+  lti::EraOptions too_high;
   too_high.order = 11;
-  expect_error([&] { (void)id::era(h, 2, too_high); },
+  expect_error([&] { (void)lti::era(h, 2, too_high); },
                "order: expected 0 (automatic) or 1..min(r p, c m) = 10");
 }
 

@@ -2,7 +2,7 @@
 #pragma once
 
 /// \file
-/// Kalman decomposition of a discrete-time LTI model into its reachable/unreachable and
+/// Kalman decomposition of an LTI model (continuous or discrete) into its reachable/unreachable and
 /// observable/unobservable parts.
 
 #include <algorithm>
@@ -13,10 +13,10 @@
 #include <Eigen/SVD>
 
 #include <ctrlkit/core/assert.hpp>
-#include <ctrlkit/identification/subspace/detail/linalg.hpp>
-#include <ctrlkit/identification/subspace/state_space.hpp>
+#include <ctrlkit/lti/detail/linalg.hpp>
+#include <ctrlkit/lti/state_space.hpp>
 
-namespace ctrlkit::identification {
+namespace ctrlkit::lti {
 
 /// The model in Kalman-decomposition coordinates `x = T z`, blocks ordered (r ō, r o, r̄ ō, r̄ o)
 /// (r: reachable, o: observable; bars negate):
@@ -28,8 +28,8 @@ namespace ctrlkit::identification {
 /// (A22, B2, C2, D) is a minimal realization with the model's transfer function. Within each pair
 /// the columns of T are orthonormal; across blocks T is only invertible (`condition` tells how well).
 struct KalmanDecomposition {
-  StateSpaceModel model;                      ///< (T⁻¹AT, T⁻¹B, CT, D, T⁻¹x0); noise terms empty
-  Eigen::MatrixXd T;                          ///< n x n, x = T z
+  StateSpaceModel model;  ///< (T⁻¹AT, T⁻¹B, CT, D, T⁻¹x0), the model's sample_time; noise terms empty
+  Eigen::MatrixXd T;      ///< n x n, x = T z
   Eigen::Index reachable_unobservable = 0;    ///< size of block 1 (r ō)
   Eigen::Index reachable_observable = 0;      ///< size of block 2 (r o), the minimal order
   Eigen::Index unreachable_unobservable = 0;  ///< size of block 3 (r̄ ō)
@@ -50,23 +50,21 @@ struct KalmanDecomposition {
 template <class CompiledOnUse = void>
 [[nodiscard]] KalmanDecomposition kalman_decomposition(const StateSpaceModel& model,
                                                        double rank_tolerance = 1.5e-8) {
-  constexpr const char* fn = "ctrlkit::identification::kalman_decomposition";
+  constexpr const char* fn = "ctrlkit::lti::kalman_decomposition";
   detail::check_realization_input(model, rank_tolerance, fn);
   const Eigen::Index n = model.states();
   CTRLKIT_REQUIRE(n >= 1, fn, "A: expected at least one state, got ", n);
-  const Eigen::MatrixXd r = ::ctrlkit::detail::krylov_basis(model.A, model.B, rank_tolerance);
-  const Eigen::MatrixXd o =
-      ::ctrlkit::detail::krylov_basis(model.A.transpose(), model.C.transpose(), rank_tolerance);
+  const Eigen::MatrixXd r = detail::krylov_basis(model.A, model.B, rank_tolerance);
+  const Eigen::MatrixXd o = detail::krylov_basis(model.A.transpose(), model.C.transpose(), rank_tolerance);
   Eigen::MatrixXd nb(n, n - o.cols());  // unobservable subspace = complement of the observable one
   if (nb.cols() > 0) {
-    nb = ::ctrlkit::detail::svd(o, ::ctrlkit::detail::svd_full_u).U.rightCols(nb.cols());
+    nb = detail::svd(o, detail::svd_full_u).U.rightCols(nb.cols());
   }
   // Principal vectors of (R, N): Rᵀ N = U Σ Vᵀ orders both bases by increasing angle.
   Eigen::MatrixXd r_sorted = r, n_sorted = nb;
   Eigen::Index common = 0;
   if (r.cols() > 0 && nb.cols() > 0) {
-    const ::ctrlkit::detail::Svd svd = ::ctrlkit::detail::svd(
-        r.transpose() * nb, ::ctrlkit::detail::svd_full_u | ::ctrlkit::detail::svd_full_v);
+    const detail::Svd svd = detail::svd(r.transpose() * nb, detail::svd_full_u | detail::svd_full_v);
     r_sorted = r * svd.U;
     n_sorted = nb * svd.V;
     const Eigen::Index k = std::min(r.cols(), nb.cols());
@@ -89,17 +87,18 @@ template <class CompiledOnUse = void>
       n_sorted.rightCols(nb.cols() - common), Eigen::MatrixXd(n, out.unreachable_observable);
   if (out.unreachable_observable > 0) {
     out.T.rightCols(out.unreachable_observable) =
-        ::ctrlkit::detail::svd(span, ::ctrlkit::detail::svd_full_u).U.rightCols(out.unreachable_observable);
+        detail::svd(span, detail::svd_full_u).U.rightCols(out.unreachable_observable);
   }
-  const Eigen::VectorXd sv = ::ctrlkit::detail::svd(out.T).values;
+  const Eigen::VectorXd sv = detail::svd(out.T).values;
   out.condition = sv(n - 1) > 0.0 ? sv(0) / sv(n - 1) : std::numeric_limits<double>::infinity();
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(out.T);
   out.model.A = lu.solve(model.A * out.T);
   out.model.B = lu.solve(model.B);
   out.model.C = model.C * out.T;
   out.model.D = model.D;
+  out.model.sample_time = model.sample_time;
   if (model.x0.size() == n) out.model.x0 = lu.solve(model.x0);
   return out;
 }
 
-}  // namespace ctrlkit::identification
+}  // namespace ctrlkit::lti

@@ -6,15 +6,16 @@
 /// Markov parameters.
 
 #include <algorithm>
+#include <cmath>
 
 #include <Eigen/Core>
 #include <Eigen/SVD>
 
 #include <ctrlkit/core/assert.hpp>
-#include <ctrlkit/identification/subspace/detail/linalg.hpp>
-#include <ctrlkit/identification/subspace/state_space.hpp>
+#include <ctrlkit/lti/detail/linalg.hpp>
+#include <ctrlkit/lti/state_space.hpp>
 
-namespace ctrlkit::identification {
+namespace ctrlkit::lti {
 
 /// Options of `era`.
 struct EraOptions {
@@ -22,11 +23,12 @@ struct EraOptions {
   Eigen::Index block_rows = 0;    ///< r: block rows of the Hankel matrix; 0 = (count - 1) / 2
   Eigen::Index block_cols = 0;    ///< c: block columns; 0 = count - 1 - r
   double rank_tolerance = 1e-10;  ///< relative threshold of the automatic order
+  double sample_time = 1.0;       ///< the sampling period of the Markov parameters, given to the model
 };
 
 /// Result of `era`.
 struct EraResult {
-  StateSpaceModel model;            ///< A, B, C, D (noise terms empty, x0 zero)
+  StateSpaceModel model;            ///< A, B, C, D, sample_time (noise terms empty, x0 zero)
   Eigen::VectorXd singular_values;  ///< of the block Hankel matrix H_0
   Eigen::Index order = 0;           ///< n
   bool order_automatic = false;     ///< n chosen from the singular values
@@ -47,7 +49,7 @@ struct EraResult {
 template <class CompiledOnUse = void>
 [[nodiscard]] EraResult era(Eigen::Ref<const Eigen::MatrixXd> markov, Eigen::Index outputs,
                             const EraOptions& options = {}) {
-  constexpr const char* fn = "ctrlkit::identification::era";
+  constexpr const char* fn = "ctrlkit::lti::era";
   const Eigen::Index p = outputs, m = markov.cols();
   CTRLKIT_REQUIRE(p >= 1, fn, "outputs: expected >= 1, got ", p);
   CTRLKIT_REQUIRE(m >= 1, fn, "markov: expected at least one input column, got ", m);
@@ -63,20 +65,21 @@ template <class CompiledOnUse = void>
   CTRLKIT_REQUIRE(options.order >= 0 && options.order <= std::min(r * p, c * m), fn,
                   "order: expected 0 (automatic) or 1..min(r p, c m) = ", std::min(r * p, c * m), ", got ",
                   options.order);
+  CTRLKIT_REQUIRE(std::isfinite(options.sample_time) && options.sample_time > 0.0, fn,
+                  "sample_time: expected a finite period > 0, got ", options.sample_time);
   Eigen::MatrixXd h0(r * p, c * m), h1(r * p, c * m);
   for (Eigen::Index i = 0; i < r; ++i)
     for (Eigen::Index j = 0; j < c; ++j) {
       h0.block(i * p, j * m, p, m) = markov.middleRows((i + j + 1) * p, p);
       h1.block(i * p, j * m, p, m) = markov.middleRows((i + j + 2) * p, p);
     }
-  const ::ctrlkit::detail::Svd svd =
-      ::ctrlkit::detail::svd(h0, ::ctrlkit::detail::svd_u | ::ctrlkit::detail::svd_v);
+  const detail::Svd svd = detail::svd(h0, detail::svd_u | detail::svd_v);
   EraResult out;
   out.singular_values = svd.values;
   out.order_automatic = options.order == 0;
-  out.order = out.order_automatic ? ::ctrlkit::detail::choose_order(
-                                        out.singular_values, std::min(r * p, c * m), options.rank_tolerance)
-                                  : options.order;
+  out.order = out.order_automatic
+                  ? detail::choose_order(out.singular_values, std::min(r * p, c * m), options.rank_tolerance)
+                  : options.order;
   const Eigen::Index n = out.order;
   const Eigen::VectorXd root = out.singular_values.head(n).cwiseSqrt();
   Eigen::VectorXd inv_root(n);
@@ -87,7 +90,8 @@ template <class CompiledOnUse = void>
   out.model.C = (un * root.asDiagonal()).topRows(p);
   out.model.D = markov.topRows(p);
   out.model.x0 = Eigen::VectorXd::Zero(n);
+  out.model.sample_time = options.sample_time;
   return out;
 }
 
-}  // namespace ctrlkit::identification
+}  // namespace ctrlkit::lti
