@@ -3,10 +3,11 @@
 
 /// \file
 /// Umbrella of the lti module: the linear time-invariant state-space model (continuous or discrete),
-/// its simulation and frequency response, the realization tools (controllability/observability,
-/// Kalman decomposition, minimal realization, ERA) and discretisation.
+/// its simulation, frequency response and comparison with data, the realization tools
+/// (controllability/observability, Kalman decomposition, minimal realization, ERA) and discretisation.
 
 #include <ctrlkit/core.hpp>
+#include <ctrlkit/lti/compare.hpp>
 #include <ctrlkit/lti/controllability.hpp>
 #include <ctrlkit/lti/discretize.hpp>
 #include <ctrlkit/lti/era.hpp>
