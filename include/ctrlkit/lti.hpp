@@ -13,4 +13,5 @@
 #include <ctrlkit/lti/era.hpp>
 #include <ctrlkit/lti/kalman_decomposition.hpp>
 #include <ctrlkit/lti/minimal_realization.hpp>
+#include <ctrlkit/lti/model_io.hpp>
 #include <ctrlkit/lti/state_space.hpp>
