@@ -24,7 +24,9 @@ target_compile_options(ctrlkit_example_toolkit PRIVATE ${CTRLKIT_WARNINGS})
 #   example.<name>.unwritable  --out where no folder can be made: exit 2 and no file anywhere
 #   example.<name>.bad_value   each BAD argument list (lists separated by a "|" item): exit 2
 #   example.<name>.json        --json: stdout is one JSON object (with --no-plot)
-# ARGS are passed to every run (e.g. to keep it short).
+# ARGS are passed to every run (e.g. to keep it short). An example that exits with 77 (example::
+# exit_skipped: third-party data it needs is absent) makes each of these tests SKIPPED; give the
+# example's own test (ctrlkit_add_example) SKIP_RETURN_CODE 77 for the same.
 function(ctrlkit_example_contract_test name)
   if(NOT TARGET ${name})
     return()
@@ -44,7 +46,8 @@ function(ctrlkit_example_contract_test name)
     add_test(NAME example.${name}.${mode}
              COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DEXE=$<TARGET_FILE:${name}> -DWORK=${work}/${mode}
                      "-DARGS=${args}" "-DBAD=${bad}" "-DPNGS=${pngs}" "-DFILES=${files}" -P ${script})
-    set_tests_properties(example.${name}.${mode} PROPERTIES LABELS example)
+    set_tests_properties(example.${name}.${mode} PROPERTIES LABELS example
+                         SKIP_REGULAR_EXPRESSION "ctrlkit example skipped")
   endforeach()
 endfunction()
 

@@ -7,6 +7,16 @@ endforeach()
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 
+# An example that exits with 77 (example::exit_skipped) cannot run here (third-party data is absent):
+# the test is reported SKIPPED (SKIP_REGULAR_EXPRESSION of ctrlkit_example_contract_test). A macro, so
+# that its return() ends the script.
+macro(stop_if_skipped rc stdout stderr)
+  if(${rc} EQUAL 77)
+    message(STATUS "ctrlkit example skipped (exit status 77): ${${stdout}}${${stderr}}")
+    return()
+  endif()
+endmacro()
+
 # Lists the files below `dir` (relative paths).
 function(files_below dir out)
   file(GLOB_RECURSE found LIST_DIRECTORIES false RELATIVE "${dir}" "${dir}/*")
@@ -50,6 +60,7 @@ if(MODE STREQUAL "plots")
   set(out "${WORK}/new/nested folder")  # does not exist yet: the example must create it
   execute_process(COMMAND "${EXE}" ${ARGS} --out "${out}" WORKING_DIRECTORY "${WORK}" RESULT_VARIABLE rc
                   OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+  stop_if_skipped(rc stdout stderr)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "${EXE} --out '${out}' exited with ${rc}:\n${stdout}\n${stderr}")
   endif()
@@ -73,6 +84,7 @@ elseif(MODE STREQUAL "unwritable")
   foreach(out "${WORK}/blocker/out" "${WORK}/blocker")
     execute_process(COMMAND "${EXE}" ${ARGS} --out "${out}" WORKING_DIRECTORY "${WORK}" RESULT_VARIABLE rc
                     OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+    stop_if_skipped(rc stdout stderr)
     if(NOT rc EQUAL 2)
       message(FATAL_ERROR "${EXE} --out '${out}' exited with ${rc}, expected 2:\n${stdout}\n${stderr}")
     endif()
@@ -103,6 +115,7 @@ elseif(MODE STREQUAL "bad_value")
     if(item STREQUAL "|")
       execute_process(COMMAND "${EXE}" ${current} --no-plot --out "${WORK}" RESULT_VARIABLE rc
                       OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+      stop_if_skipped(rc stdout stderr)
       if(NOT rc EQUAL 2)
         message(FATAL_ERROR "'${current}' exited with ${rc}, expected 2:\n${stdout}\n${stderr}")
       endif()
@@ -122,6 +135,7 @@ elseif(MODE STREQUAL "bad_value")
 elseif(MODE STREQUAL "json")
   execute_process(COMMAND "${EXE}" ${ARGS} --json --no-plot --out "${WORK}" RESULT_VARIABLE rc
                   OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+  stop_if_skipped(rc stdout stderr)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "--json exited with ${rc}:\n${stdout}\n${stderr}")
   endif()

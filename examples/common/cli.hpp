@@ -40,6 +40,10 @@ namespace example {
 /// Exit statuses shared by every example: success, a failed sanity check or computation, and a bad
 /// option, value, input file or output folder.
 inline constexpr int exit_ok = 0, exit_check_failed = 1, exit_usage = 2;
+/// Exit status of an example that cannot run here because third-party data it needs is absent (the
+/// DaISy records under CTRLKIT_DATA_DIR): it prints "skipped: ..." and writes nothing. 77 is the
+/// "skipped" status of Automake's test driver; CTest is told with SKIP_RETURN_CODE.
+inline constexpr int exit_skipped = 77;
 
 /// A closed interval [min, max] for an option's value (either end may be infinite).
 struct Range {
@@ -55,7 +59,7 @@ struct Range {
   [[nodiscard]] bool contains(double x) const { return (min_open ? x > min : x >= min) && x <= max; }
   [[nodiscard]] std::string describe() const {
     const bool lo = std::isfinite(min), hi = std::isfinite(max);
-    if (lo && hi) return fmt::format("in [{}, {}]", min, max);
+    if (lo && hi) return fmt::format("in {}{}, {}]", min_open ? "(" : "[", min, max);
     if (lo) return fmt::format("{} {}", min_open ? ">" : ">=", min);
     if (hi) return fmt::format("<= {}", max);
     return "finite";
@@ -121,6 +125,21 @@ class App {
     return *this;
   }
 
+  /// A real-valued option without a fixed default (`target` empty: the example picks the value, e.g.
+  /// per model); --help shows no default, so `help` should say what an unset option means.
+  App& number(const std::string& name, std::optional<double>& target, const std::string& help,
+              Range range = {}) {
+    add(name, "X", help, target ? fmt::format("{}", *target) : std::string(),
+        [&target, range](std::string_view text) {
+          const auto x = detail::parse_double(text);
+          if (!x) return std::string("expected a finite number");
+          if (!range.contains(*x)) return "expected a number " + range.describe();
+          target = *x;
+          return std::string();
+        });
+    return *this;
+  }
+
   /// An integer option inside [lo, hi]; a value out of the type's range or with a fraction is refused.
   template <std::integral I>
   App& integer(const std::string& name, I& target, const std::string& help,
@@ -131,6 +150,20 @@ class App {
       target = *x;
       return std::string();
     });
+    return *this;
+  }
+
+  /// An integer option inside [lo, hi] without a fixed default (see the optional number()).
+  template <std::integral I>
+  App& integer(const std::string& name, std::optional<I>& target, const std::string& help,
+               I lo = std::numeric_limits<I>::min(), I hi = std::numeric_limits<I>::max()) {
+    add(name, "N", help, target ? fmt::format("{}", *target) : std::string(),
+        [&target, lo, hi](std::string_view text) {
+          const auto x = detail::parse_integer<I>(text);
+          if (!x || *x < lo || *x > hi) return fmt::format("expected an integer in [{}, {}]", lo, hi);
+          target = *x;
+          return std::string();
+        });
     return *this;
   }
 
