@@ -27,18 +27,25 @@
 // --model atan: the paper's design has a finite escape at t = 4.013 s (atan(x2) reaches pi/2,
 // examples/control/atan_tracking), reported as such; the bounds hold up to it.
 //
+// Wording: a certificate is "computed" when every A_L^i is Hurwitz (its Status is success; otherwise
+// nothing in it is meaningful); whether it certifies anything is a separate line: the hypothesis of
+// Theorem 2 (P > 0 and S*S2 > 1) "holds" or "is not met", and the verdict says what follows.
+//
+// Options, output and exit statuses follow docs/examples.md: --help, --json, --out DIR, --no-plot.
+// Writes design_report_<model>.csv (t, error_norm, direct_bound, direct_ultimate, young_bound,
+// young_ultimate) and design_report_<model>.png.
+//
 // The program is split in two halves (design_report.hpp): this file never instantiates a model;
 // design_report_<model>.cpp hold the models, their AD and the CVODE loop.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -48,7 +55,9 @@
 #include <ctrlkit/analysis/stability.hpp>
 
 #include "analysis/design_report.hpp"
-#include "common/example_support.hpp"
+#include "common/cli.hpp"
+#include "common/output.hpp"
+#include "common/plot.hpp"
 
 namespace {
 
@@ -92,89 +101,147 @@ std::string matrix_text(const Eigen::MatrixXd& M) {
   return s + "]";
 }
 
-std::vector<double> flat(const Eigen::MatrixXd& M) {
-  std::vector<double> v;
+example::JsonValue flat(const Eigen::MatrixXd& M) {
+  example::JsonValue v = example::JsonValue::array();
   for (Eigen::Index r = 0; r < M.rows(); ++r)
     for (Eigen::Index c = 0; c < M.cols(); ++c) v.push_back(M(r, c));
   return v;
 }
 
-example::Json finite_or_inf(double v) { return std::isfinite(v) ? example::Json(v) : example::Json("inf"); }
-
-example::Json certificate_json(const analysis::ConvergenceCertificate& c, double young) {
-  auto j = example::Json::object();
-  j.set("reading", std::string(analysis::to_string(c.reading))).set("young_weight", young);
-  j.set("lambda_max_star", c.lambda_max_star).set("lambda_min_star", c.lambda_min_star);
-  j.set("P", c.P).set("alpha_s", c.alpha_s).set("S", c.S);
-  j.set("S1", c.S1).set("S2", c.S2).set("Q_min", c.Q_min).set("Q_max", c.Q_max);
-  j.set("S_times_S2", c.S_times_S2).set("rate", c.rate).set("output_rate", c.output_rate);
-  j.set("radius", finite_or_inf(c.radius)).set("ultimate_bound", finite_or_inf(c.ultimate_bound));
-  j.set("P_positive", c.P_positive).set("condition_holds", c.condition_holds);
-  return j;
+/// What a certificate establishes, in one phrase.
+std::string verdict(const analysis::ConvergenceCertificate& c) {
+  if (c.status != Status::success) return "NOT CERTIFIED: some A_L^i is not Hurwitz";
+  if (c.condition_holds) return "CERTIFIED: the rate and the ultimate bound below hold";
+  if (c.S > 0)
+    return "hypothesis not met (S*S2 <= 1), but S > 0: the rate and the bound of (A121) still hold";
+  return "NOT CERTIFIED: nothing follows from this reading (S <= 0)";
 }
 
-// CVODE's failure flags in words (cvode.h: CV_TOO_MUCH_WORK = -1, CV_TOO_MUCH_ACC = -2,
-// CV_ERR_FAILURE = -3, CV_CONV_FAILURE = -4).
-std::string failure_words(int flag) {
-  switch (flag) {
-    case -1:
-      return "too many internal steps before the next output time";
-    case -2:
-      return "the tolerances could not be met in double precision";
-    case -3:
-      return "the local error test failed repeatedly with the step size at its minimum";
-    case -4:
-      return "the Newton iteration failed to converge with the step size at its minimum";
-    default:
-      return "CVODE flag " + std::to_string(flag);
+// A certificate (fields of ConvergenceCertificate, equation numbers of the paper) in words that do not
+// contradict each other: "computed" for a certificate whose every A_L^i is Hurwitz, and then whether
+// the hypothesis of Theorem 2 holds.
+std::string certificate_text(const analysis::ConvergenceCertificate& c) {
+  std::string s = fmt::format("  theorem {}, reading {}, eps = {}, k = {:.6g}\n", c.theorem,
+                              analysis::to_string(c.reading), c.eps, c.k);
+  if (c.status != Status::success) {
+    s += fmt::format("  not computed: {} (some A_L^i is not Hurwitz)\n", ctrlkit::to_string(c.status));
+    return s;
   }
-}
-
-// The model's own design for every setting the user left unset; an error message when a setting does
-// not apply to the model.
-std::string apply_defaults(Settings& s) {
-  const bool ref_given = !std::isnan(s.reference);
-  auto set = [](double& v, double d) {
-    if (std::isnan(v)) v = d;
-  };
-  if (s.model == "biped") {
-    set(s.eps, 0.1);
-    if (s.alpha.empty()) s.alpha = {1000, 1000};
-    set(s.theta0, 0.2);
-    set(s.box, 0.3);
-    set(s.reference, 0);
-    if (s.amplitude < 0) s.amplitude = 1;
-    if (s.omega < 0) s.omega = 1;
-  } else if (s.model == "atan") {
-    // (177)-(180): u = (x2^2 + 1)[cos t - 256 (x1 + cos t) - 16 (atan x2 - sin t)], i.e. eps = 1,
-    // alpha = (256, 16), y_d = -cos t; d = 0.8 sin 2t (178); x0 = (-1, 0) (Figure 8 starts on y_d).
-    if (ref_given)
-      return "--reference: --model atan tracks the paper's y_d = -cos t of (180); a constant reference "
-             "applies to --model biped and flexible only";
-    set(s.eps, 1);
-    if (s.alpha.empty()) s.alpha = {256, 16};
-    set(s.theta0, -1);
-    set(s.box, 1);
-    if (s.amplitude < 0) s.amplitude = 0.8;
-    if (s.omega < 0) s.omega = 2;
-  } else if (s.model == "flexible") {
-    set(s.eps, 0.1);
-    if (s.alpha.empty()) s.alpha = {1, 4, 6, 4};  // (s + 1)^4: poles at -1/eps
-    set(s.theta0, 0.2);
-    set(s.box, 5);  // link and motor velocities reach a few rad/s
-    set(s.reference, 0);
-    if (s.amplitude < 0) s.amplitude = 1;
-    if (s.omega < 0) s.omega = 1;
+  s += "  computed: every A_L^i is Hurwitz\n";
+  for (std::size_t i = 0; i < c.E_L.size(); ++i) {
+    s += fmt::format("  output {}: E_L = {}, lambda in [{:.6g}, {:.6g}]", i + 1, matrix_text(c.E_L[i]),
+                     c.lambda_min[i], c.lambda_max[i]);
+    if (i < c.phi_norm.size())
+      s += fmt::format(", |phi| = {:.6g}, d = {:.6g}", c.phi_norm[i], c.disturbance_penalty[i]);
+    s += "\n";
+  }
+  s += fmt::format("  lambda*_max = {:.6g} (116), lambda*_min = {:.6g} (117)\n", c.lambda_max_star,
+                   c.lambda_min_star);
+  if (c.theorem == 1) s += fmt::format("  P11 = {:.6g} (156), P12 = {:.6g} (157)\n", c.P11, c.P12);
+  s += fmt::format("  P = {:.6g} {}, alpha_s = {:.6g}, S = {:.6g}\n", c.P,
+                   c.theorem == 1 ? "(P22, 158)" : "(168)", c.alpha_s, c.S);
+  s += fmt::format("  S1 = {:.6g}, S2 = {:.6g}, Q_min = {:.6g}, Q_max = {:.6g}\n", c.S1, c.S2, c.Q_min,
+                   c.Q_max);
+  s += fmt::format("  hypothesis of Theorem {} (P > 0 and S*S2 > 1): P {}, S*S2 = {:.6g} {}: {}\n", c.theorem,
+                   c.P_positive ? "> 0" : "<= 0", c.S_times_S2, c.S_times_S2 > 1 ? "> 1" : "<= 1",
+                   c.condition_holds ? "holds" : "not met");
+  if (c.S > 0) {
+    s += fmt::format("  rate S*S2/Q_max = {:.6g}, output-error rate S*S2/(2 Q_max) = {:.6g}\n", c.rate,
+                     c.output_rate);
+    s += fmt::format("  radius sqrt(S1/(S*S2)) = {:.6g}, ultimate bound radius*sqrt(Q_max/Q_min) = {:.6g}\n",
+                     c.radius, c.ultimate_bound);
   } else {
-    return "unknown --model '" + s.model + "' (biped | atan | flexible)";
+    s += "  rate, radius and ultimate bound: none (S <= 0)\n";
   }
-  if (!(s.eps > 0) || !(s.tf > 0) || !(s.box > 0)) return "expected positive --eps, --tf and --box";
-  return {};
+  return s + "  -> " + verdict(c) + "\n";
 }
 
-int report(const Settings& s, const ModelRun& run) {
+example::JsonValue certificate_json(const analysis::ConvergenceCertificate& c, double young) {
+  // nlohmann/json writes a non-finite number (the radius when S <= 0) as null.
+  return {{"reading", std::string(analysis::to_string(c.reading))},
+          {"young_weight", young},
+          {"status", std::string(ctrlkit::to_string(c.status))},
+          {"lambda_max_star", c.lambda_max_star},
+          {"lambda_min_star", c.lambda_min_star},
+          {"P", c.P},
+          {"alpha_s", c.alpha_s},
+          {"S", c.S},
+          {"S1", c.S1},
+          {"S2", c.S2},
+          {"Q_min", c.Q_min},
+          {"Q_max", c.Q_max},
+          {"S_times_S2", c.S_times_S2},
+          {"rate", c.rate},
+          {"output_rate", c.output_rate},
+          {"radius", c.radius},
+          {"ultimate_bound", c.ultimate_bound},
+          {"P_positive", c.P_positive},
+          {"condition_holds", c.condition_holds},
+          {"verdict", verdict(c)}};
+}
+
+// ||e_bar(t)|| against the direct Lyapunov bound and its ultimate bound (the paper's Figures 5-7).
+// Variables: datafile, plottitle, tstop (where the simulation stopped).
+constexpr std::string_view plot_script = R"gp(
+tstop = tstop + 0
+set terminal pngcairo size 900,560 font ",11" noenhanced
+set output outfile
+set datafile separator ","
+set title plottitle
+set xlabel "t [s]"
+set ylabel "||e_bar(t)||"
+set logscale y
+set format y "%.0e"
+set grid
+set key top right
+set xrange [0:tstop]
+plot datafile using 1:2 skip 1 with lines lw 2 title "simulated ||e_bar||", \
+     datafile using 1:3 skip 1 with lines lw 2 dt 2 title "direct Lyapunov bound", \
+     datafile using 1:4 skip 1 with lines lw 2 dt 4 lc rgb "#d62728" title "its ultimate bound"
+)gp";
+
+// What the user chose; an empty value takes the model's own design.
+struct Choices {
+  std::string model = "biped", reading = "corrected";
+  std::optional<double> eps, reference, amplitude, omega, theta0, box;
+  std::vector<double> alpha;
+  double tf = 10;
+};
+
+// The model's own design for every setting the user left unset (the paper's for biped and atan).
+// \throws example::UsageError when a setting does not apply to the model.
+Settings apply_defaults(const Choices& c) {
+  struct Design {
+    double eps, theta0, box, reference, amplitude, omega;
+    std::vector<double> alpha;
+  };
+  // (177)-(180): u = (x2^2 + 1)[cos t - 256 (x1 + cos t) - 16 (atan x2 - sin t)], i.e. eps = 1,
+  // alpha = (256, 16), y_d = -cos t; d = 0.8 sin 2t (178); x0 = (-1, 0) (Figure 8 starts on y_d).
+  // Flexible joint: (s + 1)^4, poles at -1/eps; link and motor velocities reach a few rad/s (box 5).
+  const Design d = c.model == "atan"       ? Design{1, -1, 1, 0, 0.8, 2, {256, 16}}
+                   : c.model == "flexible" ? Design{0.1, 0.2, 5, 0, 1, 1, {1, 4, 6, 4}}
+                                           : Design{0.1, 0.2, 0.3, 0, 1, 1, {1000, 1000}};
+  if (c.model == "atan" && c.reference)
+    throw example::UsageError(
+        "--reference: --model atan tracks the paper's y_d = -cos t of (180); a constant reference applies to "
+        "--model biped and flexible only");
+  Settings s;
+  s.model = c.model;
+  s.reading = c.reading;
+  s.tf = c.tf;
+  s.eps = c.eps.value_or(d.eps);
+  s.theta0 = c.theta0.value_or(d.theta0);
+  s.box = c.box.value_or(d.box);
+  s.reference = c.reference.value_or(d.reference);
+  s.amplitude = c.amplitude.value_or(d.amplitude);
+  s.omega = c.omega.value_or(d.omega);
+  s.alpha = c.alpha.empty() ? d.alpha : c.alpha;
+  return s;
+}
+
+int report(const example::App& app, const example::OutputDir& out, const Settings& s, const ModelRun& run) {
   const int p = run.outputs;
-  std::ostream& log = s.json ? std::cerr : std::cout;
+  std::ostream& log = app.log();
   bool ok = true;
   const Eigen::VectorXd alpha =
       Eigen::Map<const Eigen::VectorXd>(s.alpha.data(), Eigen::Index(s.alpha.size()));
@@ -230,9 +297,7 @@ int report(const Settings& s, const ModelRun& run) {
   const double allowance = 1e-8;  // CVODE global error of this contracting loop: a small multiple of atol
   double peak_torque = 0, tail = 0, worst_ratio = 0, max_error = 0;
   bool tail_seen = false;
-  const std::string csv = s.out + "/design_report_" + s.model + ".csv";
-  std::ofstream f(csv);
-  f << "t,error_norm,direct_bound,direct_ultimate,young_bound,young_ultimate\n";
+  example::Csv csv({"t", "error_norm", "direct_bound", "direct_ultimate", "young_bound", "young_ultimate"});
   for (std::size_t j = 0; j < run.t.size(); ++j) {
     double nrm2 = 0;
     for (const auto& ei : run.e[j]) nrm2 += ei.squaredNorm();
@@ -250,17 +315,15 @@ int report(const Settings& s, const ModelRun& run) {
       yb = std::sqrt(L0 / best.Q_min) * std::exp(-best.output_rate * t) + best.ultimate_bound;
       if (nrm > yb + allowance) ok = false;
     }
-    f << t << "," << nrm << "," << db << "," << direct.ultimate() << "," << yb << "," << best.ultimate_bound
-      << "\n";
+    csv.row({t, nrm, db, direct.ultimate(), yb, best.ultimate_bound});
   }
-  f.close();
   if (worst_ratio > 1) ok = false;
 
   // Settling time of each output error e_i = y_i - y_d (2 % of |e_i(0)|, the regulation semantics of
   // Table 2): the output time after the last sample with |e_i| >= band, and the crossing itself,
   // interpolating ln|e_i| linearly between the two samples around it (exact for an exponential decay,
   // which is what the error of a feedback-linearised loop is once the fast pole has died out).
-  std::vector<example::Json> settle_grid_json, settle_json;
+  // NaN (null in --json, "-" in the text): the error never settled inside the run.
   std::vector<double> settle_grid(static_cast<std::size_t>(p), NAN), settle(static_cast<std::size_t>(p), NAN);
   for (int i = 0; i < p; ++i) {
     const std::size_t si = static_cast<std::size_t>(i);
@@ -275,186 +338,179 @@ int report(const Settings& s, const ModelRun& run) {
           eb > 0 ? run.t[last] + (run.t[last + 1] - run.t[last]) * std::log(ea / band) / std::log(ea / eb)
                  : run.t[last + 1];
     }
-    settle_grid_json.push_back(std::isnan(settle_grid[si]) ? example::Json()
-                                                           : example::Json(settle_grid[si]));
-    settle_json.push_back(std::isnan(settle[si]) ? example::Json() : example::Json(settle[si]));
   }
   if (paper.condition_holds && paper.S > 0 && tail_seen && tail > paper.ultimate_bound) ok = false;
 
-  if (!s.no_plot && ok)
-    ok &= example::render(std::filesystem::path(CTRLKIT_SOURCE_DIR) / "examples/analysis/design_report.gp",
-                          {{"datafile", csv}, {"plottitle", s.model + ", eps = " + std::to_string(s.eps)}},
-                          s.out + "/design_report_" + s.model + ".png", log);
+  const std::string name = "design_report_" + s.model;
+  const auto written = csv.save(out, name + ".csv", log);
+  if (app.plot()) {
+    const std::string title = fmt::format(
+        "{}, eps = {}{}", s.model, s.eps,
+        run.integration_ok ? std::string()
+                           : fmt::format(" (the simulation stopped at t = {:.4f} s)", run.t_reached));
+    ok &= example::plot(out, plot_script,
+                        {{"datafile", written.string()},
+                         {"plottitle", title},
+                         {"tstop", fmt::format("{}", run.integration_ok ? s.tf : run.t_reached)}},
+                        name + ".png", log) != example::PlotOutcome::failed;
+  }
 
-  char ref_buf[32];
-  std::snprintf(ref_buf, sizeof ref_buf, "%g", s.reference);
-  const std::string reference = run.reference_text.empty() ? ref_buf : run.reference_text;
+  const std::string reference =
+      run.reference_text.empty() ? fmt::format("{}", s.reference) : run.reference_text;
   std::string failure;
   if (!run.integration_ok) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "the integration stopped at t = %.4f s of %g s: %s", run.t_reached, s.tf,
-                  failure_words(run.cvode_flag).c_str());
-    failure = buf;
+    failure =
+        fmt::format("status {} at t = {:.4f} s of {} s ({})", run.status, run.t_reached, s.tf, run.message);
     if (s.model == "atan")
       failure +=
-          "; for (177) this is a finite escape: x2 = tan(y_d' + e_bar_2/eps) leaves R when atan(x2) reaches "
-          "pi/2, while e_bar stays bounded (examples/control/atan_tracking --find-max-amplitude gives the "
+          "; for (177) this is the expected finite escape: x2 = tan(y_d' + e_bar_2/eps) leaves R when "
+          "atan(x2) "
+          "reaches pi/2, while e_bar stays bounded (examples/control/atan_tracking --find-max-amplitude "
+          "gives the "
           "largest amplitude without escape)";
   }
 
-  if (s.json) {
-    auto o = example::Json::object();
-    std::vector<double> r;
-    for (int d : run.degrees) r.push_back(d);
-    o.set("program", "design_report").set("model", s.model).set("eps", s.eps).set("k", k).set("tf", s.tf);
-    o.set("alpha", s.alpha).set("reference", reference).set("disturbance_amplitude", s.amplitude);
-    o.set("disturbance_omega", s.omega).set("relative_degrees", r).set("involutive", run.involutive);
-    o.set("involutivity_residual", run.involutivity_residual).set("decoupling_condition_max", cond_max);
-    o.set("decoupling_condition_min", cond_min)
-        .set("box_halfwidth", s.box)
-        .set("box_samples", int(run.decoupling.size()));
-    o.set("disturbance_gains_state_dependent", run.phi_state_dependent);
-    std::vector<example::Json> phis;
+  if (app.json()) {
+    example::JsonValue phis = example::JsonValue::array(), certs = example::JsonValue::array();
     for (const auto& F : run.Phi) phis.push_back(flat(F));
-    o.set("disturbance_gains", example::Json::array(phis)).set("E_L", flat(paper.E_L[0]));
-    std::vector<example::Json> certs;
     for (const auto& c : chosen) certs.push_back(certificate_json(c, 1.0 / 46.0));
-    o.set("certificates", example::Json::array(certs));
-    o.set("certificate_paper", certificate_json(paper, 1.0 / 46.0));
-    o.set("certificate_best_young", certificate_json(best, design.young_weight));
-    o.set("direct_output_rate", direct.rate()).set("direct_ultimate_bound", direct.ultimate());
-    o.set("integration_ok", run.integration_ok).set("t_reached", run.t_reached);
-    o.set("failure", failure.empty() ? example::Json() : example::Json(failure));
-    o.set("max_error_norm", max_error);
-    o.set("observed_ultimate", tail_seen ? example::Json(tail) : example::Json());
-    o.set("settling_time_grid", example::Json::array(settle_grid_json));
-    o.set("settling_time", example::Json::array(settle_json));
-    o.set("peak_torque", peak_torque).set("ok", ok);
-    std::cout << o.str() << "\n";
-  } else {
-    std::printf("design_report: model %s, eps = %g, k = 200 sqrt(eps) = %g, alpha = (", s.model.c_str(),
-                s.eps, k);
-    for (std::size_t i = 0; i < s.alpha.size(); ++i) std::printf("%s%g", i ? ", " : "", s.alpha[i]);
-    std::printf("), y_d = %s, w = %g sin(%g t)\n", reference.c_str(), s.amplitude, s.omega);
-    std::printf("relative degrees:");
-    for (int d : run.degrees) std::printf(" %d", d);
-    std::printf("\nspan{g} involutive at x0: %s (residual %.2e)\n", run.involutive ? "yes" : "no",
-                run.involutivity_residual);
-    std::printf("cond(decoupling matrix) over x0 +- %g (%zu samples): %.4g .. %.4g\n", s.box,
-                run.decoupling.size(), cond_min, cond_max);
-    std::printf("disturbance gains Phi^i (%s):",
-                run.phi_state_dependent ? "state-dependent: max over the box" : "constant");
-    for (const auto& F : run.Phi) std::printf(" %s", matrix_text(F).c_str());
-    std::printf("\nE_L^1 = %s\n\n", matrix_text(paper.E_L[0]).c_str());
-    for (const auto& c : chosen) {
-      std::printf("Certificate, reading %s (Young weight 1/46):\n",
-                  std::string(analysis::to_string(c.reading)).c_str());
-      std::cout << c;
-      std::printf("  -> %s\n\n", c.condition_holds ? "PASS" : "FAIL (condition S*S2 > 1 / P > 0 not met)");
-    }
-    std::printf("Same argument (reading corrected), Young weight %.4g (minimises the radius):\n",
-                design.young_weight);
-    std::cout << best;
-    std::printf("  -> %s\n\n", best.condition_holds
-                                   ? "PASS"
-                                   : (best.S > 0 ? "S*S2 <= 1, but S > 0: rate and bound (A121) valid"
-                                                 : "FAIL: nothing certified"));
-    std::printf(
-        "Direct Lyapunov bound (no Young split, theta = 1/2): output rate %.4g 1/s, ultimate bound %.4g\n",
-        direct.rate(), direct.ultimate());
-    if (!failure.empty()) std::printf("simulation: %s\n", failure.c_str());
-    std::printf("simulation: max ||e_bar|| = %.4g", max_error);
-    if (tail_seen) std::printf(", over the second half <= %.4g", tail);
-    std::printf("; max ||e_bar|| / direct bound = %.4f\n", worst_ratio);
-    std::printf("settling time of y_i - y_d (2 %% of |e_i(0)|), crossing [first output time after it]:");
-    for (int i = 0; i < p; ++i) {
-      const std::size_t si = static_cast<std::size_t>(i);
-      if (std::isnan(settle[si]))
-        std::printf(" -");
-      else
-        std::printf(" %.5f [%.4g]", settle[si], settle_grid[si]);
-    }
-    std::printf(" s\npeak torque: %.4g\nwrote %s\n", peak_torque, csv.c_str());
-    if (ok)
-      std::cout << "check passed: the simulation respects every certified bound\n";
-    else
-      std::cout << "CHECK FAILED" << (run.integration_ok ? "" : ": the run did not reach tf") << "\n";
+    example::print_json({{"program", "design_report"},
+                         {"model", s.model},
+                         {"eps", s.eps},
+                         {"k", k},
+                         {"tf", s.tf},
+                         {"alpha", s.alpha},
+                         {"reference", reference},
+                         {"disturbance_amplitude", s.amplitude},
+                         {"disturbance_omega", s.omega},
+                         {"theta0", s.theta0},
+                         {"relative_degrees", run.degrees},
+                         {"involutive", run.involutive},
+                         {"involutivity_residual", run.involutivity_residual},
+                         {"decoupling_condition_max", cond_max},
+                         {"decoupling_condition_min", cond_min},
+                         {"box_halfwidth", s.box},
+                         {"box_samples", run.decoupling.size()},
+                         {"disturbance_gains_state_dependent", run.phi_state_dependent},
+                         {"disturbance_gains", phis},
+                         {"E_L", flat(paper.E_L[0])},
+                         {"certificates", certs},
+                         {"certificate_paper", certificate_json(paper, 1.0 / 46.0)},
+                         {"certificate_best_young", certificate_json(best, design.young_weight)},
+                         {"direct_output_rate", direct.rate()},
+                         {"direct_ultimate_bound", direct.ultimate()},
+                         {"simulation_status", run.status},
+                         {"integration_ok", run.integration_ok},
+                         {"t_reached", run.t_reached},
+                         {"failure", failure.empty() ? example::JsonValue() : example::JsonValue(failure)},
+                         {"max_error_norm", max_error},
+                         {"observed_ultimate", tail_seen ? example::JsonValue(tail) : example::JsonValue()},
+                         {"settling_time_grid", settle_grid},
+                         {"settling_time", settle},
+                         {"peak_torque", peak_torque},
+                         {"ok", ok}});
+    return ok ? example::exit_ok : example::exit_check_failed;
   }
-  return ok ? 0 : 1;
+  std::string alpha_text;
+  for (std::size_t i = 0; i < s.alpha.size(); ++i)
+    alpha_text += fmt::format("{}{}", i ? ", " : "", s.alpha[i]);
+  std::string degrees, phi_text, settle_text;
+  for (int d : run.degrees) degrees += fmt::format(" {}", d);
+  for (const auto& F : run.Phi) phi_text += " " + matrix_text(F);
+  for (int i = 0; i < p; ++i) {
+    const std::size_t si = static_cast<std::size_t>(i);
+    settle_text += std::isnan(settle[si]) ? std::string(" -")
+                                          : fmt::format(" {:.5f} [{:.4g}]", settle[si], settle_grid[si]);
+  }
+  std::cout << fmt::format(
+                   "design_report: model {}, eps = {}, k = 200 sqrt(eps) = {:.6g}, alpha = ({}), "
+                   "y_d = {}, w = {} sin({} t)\n",
+                   s.model, s.eps, k, alpha_text, reference, s.amplitude, s.omega)
+            << "relative degrees:" << degrees << "\n"
+            << fmt::format("span{{g}} involutive at x0: {} (residual {:.2e})\n",
+                           run.involutive ? "yes" : "no", run.involutivity_residual)
+            << fmt::format("cond(decoupling matrix) over x0 +- {} ({} samples): {:.4g} .. {:.4g}\n", s.box,
+                           run.decoupling.size(), cond_min, cond_max)
+            << fmt::format("disturbance gains Phi^i ({}):{}\n",
+                           run.phi_state_dependent ? "state-dependent: max over the box" : "constant",
+                           phi_text)
+            << "E_L^1 = " << matrix_text(paper.E_L[0]) << "\n\n";
+  for (const auto& c : chosen)
+    std::cout << fmt::format("Certificate, reading {} (Young weight 1/46):\n", analysis::to_string(c.reading))
+              << certificate_text(c) << "\n";
+  std::cout << fmt::format("Same argument (reading corrected), Young weight {:.4g} (minimises the radius):\n",
+                           design.young_weight)
+            << certificate_text(best) << "\n"
+            << fmt::format(
+                   "Direct Lyapunov bound (no Young split, theta = 1/2): output rate {:.4g} 1/s, "
+                   "ultimate bound {:.4g}\n",
+                   direct.rate(), direct.ultimate());
+  if (failure.empty())
+    std::cout << fmt::format("simulation: status {}, reached tf = {} s\n", run.status, s.tf);
+  else
+    std::cout << "simulation: " << failure << "\n";
+  std::cout << fmt::format("simulation: max ||e_bar|| = {:.4g}", max_error)
+            << (tail_seen ? fmt::format(", over the second half <= {:.4g}", tail) : std::string())
+            << fmt::format("; max ||e_bar|| / direct bound = {:.4f}\n", worst_ratio)
+            << "settling time of y_i - y_d (2 % of |e_i(0)|), crossing [first output time after it]:"
+            << settle_text << " s\n"
+            << fmt::format("peak torque: {:.4g}\n", peak_torque);
+  if (ok)
+    std::cout << "check passed: the simulation respects every certified bound\n";
+  else
+    std::cout << "CHECK FAILED" << (run.integration_ok ? "" : ": the run did not reach tf") << "\n";
+  return ok ? example::exit_ok : example::exit_check_failed;
+}
+
+int run(int argc, char** argv) {
+  Choices c;
+  std::vector<std::string> readings;
+  for (const analysis::CertificateReading r : analysis::certificate_readings)
+    readings.emplace_back(analysis::to_string(r));
+  readings.emplace_back("all");
+  example::App app("design_report",
+                   "Feedback-linearizing design report: structure, convergence certificate (Theorem 2), "
+                   "simulation against "
+                   "the certified ball. Options without a default take the model's own design.");
+  app.text("--model", "NAME", c.model, "biped | atan | flexible (each with its own design, see the source)",
+           {"biped", "atan", "flexible"})
+      .text("--reading", "NAME", c.reading,
+            "reading of Theorem 2 (docs/analysis.md): " + fmt::format("{}", fmt::join(readings, " | ")),
+            readings)
+      .number("--eps", c.eps, "eps (the model's: biped and flexible 0.1, atan 1)", example::Range::positive())
+      .numbers("--alpha", c.alpha,
+               "gains alpha_1,...,alpha_r (the model's: biped 1000,1000; atan 256,16; flexible 1,4,6,4)",
+               example::Range::positive())
+      .number("--reference", c.reference, "constant reference y_d of every output (biped, flexible: 0)")
+      .number("--amplitude", c.amplitude,
+              "disturbance amplitude a of w = a sin(omega t) (the model's: biped 1, atan 0.8, flexible 1)",
+              example::Range::non_negative())
+      .number("--omega", c.omega,
+              "disturbance frequency omega [rad/s] (the model's: biped 1, atan 2, flexible 1)",
+              example::Range::non_negative())
+      .number("--theta0", c.theta0,
+              "initial output value, other states at rest (the model's: biped 0.2, atan -1, flexible 0.2)")
+      .number(
+          "--box", c.box,
+          "half-width of the sampled operating box around x0 (the model's: biped 0.3, atan 1, flexible 5)",
+          example::Range::positive())
+      .number("--tf", c.tf, "final time [s]", example::Range{0.0, 1000.0, true});
+  if (const auto code = app.parse(argc, argv)) return *code;
+  const Settings s = apply_defaults(c);
+  const Eigen::VectorXd alpha =
+      Eigen::Map<const Eigen::VectorXd>(s.alpha.data(), Eigen::Index(s.alpha.size()));
+  if (!analysis::check_hurwitz(analysis::companion_matrix(alpha)).stable)
+    throw example::UsageError("--alpha is not Hurwitz (s^r + alpha_r s^(r-1) + ... + alpha_1)");
+  const example::OutputDir out(app.out_dir());
+  const ModelRun run = s.model == "biped"  ? design_report::run_biped(s)
+                       : s.model == "atan" ? design_report::run_atan(s)
+                                           : design_report::run_flexible(s);
+  if (!run.error.empty()) throw example::UsageError(run.error);
+  return report(app, out, s, run);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  Settings s;
-  std::string alpha_text;
-  example::Cli cli(
-      "design_report",
-      "Feedback-linearizing design report: structure, certificate, simulation against the certified ball.");
-  cli.text("--model", "NAME", "biped | atan | flexible (each with its own design, see the source)", s.model);
-  cli.text(
-      "--reading", "NAME",
-      "reading of Theorem 2: corrected (default) | printed_paper_eigenvalue | printed_corrected_eigenvalue | "
-      "appendix_paper_eigenvalue | appendix_corrected_eigenvalue | corrected_paper_P | all",
-      s.reading);
-  cli.number("--eps", "eps > 0 (default: biped, flexible 0.1; atan 1)", s.eps);
-  cli.text("--alpha", "LIST",
-           "gains alpha_1,...,alpha_r (default: biped 1000,1000; atan 256,16; flexible 1,4,6,4)", alpha_text);
-  cli.number("--reference", "constant reference y_d of every output (biped, flexible; default 0)",
-             s.reference);
-  cli.number("--amplitude",
-             "disturbance amplitude a of w = a sin(omega t) (default: biped 1, atan 0.8, flexible 1)",
-             s.amplitude);
-  cli.number("--omega", "disturbance frequency omega [rad/s] (default: biped 1, atan 2, flexible 1)",
-             s.omega);
-  cli.number("--theta0",
-             "initial output value, other states at rest (default: biped 0.2, atan -1, flexible 0.2)",
-             s.theta0);
-  cli.number("--box",
-             "half-width of the sampled operating box around x0 (default: biped 0.3, atan 1, flexible 5)",
-             s.box);
-  cli.number("--tf", "final time [s]", s.tf);
-  cli.text("--out", "DIR", "folder for the CSV and PNG files", s.out);
-  cli.flag("--json", "print every quantity as one JSON object", s.json);
-  cli.flag("--no-plot", "do not render the PNG", s.no_plot);
-  if (const auto code = cli.parse(argc, argv)) return *code;
-  bool known_reading = s.reading == "all";
-  for (const analysis::CertificateReading r : analysis::certificate_readings)
-    known_reading |= s.reading == analysis::to_string(r);
-  if (!known_reading) {
-    std::cerr << "design_report: unknown --reading '" << s.reading << "'\n";
-    return 2;
-  }
-  if (!alpha_text.empty()) {
-    const auto v = example::parse_list(alpha_text);
-    if (!v) {
-      std::cerr << "design_report: --alpha: expected a comma-separated list of numbers\n";
-      return 2;
-    }
-    s.alpha = *v;
-  }
-  if (const std::string e = apply_defaults(s); !e.empty()) {
-    std::cerr << "design_report: " << e << "\n";
-    return 2;
-  }
-  const Eigen::VectorXd alpha =
-      Eigen::Map<const Eigen::VectorXd>(s.alpha.data(), Eigen::Index(s.alpha.size()));
-  if (!analysis::check_hurwitz(analysis::companion_matrix(alpha)).stable) {
-    std::cerr << "design_report: --alpha is not Hurwitz (s^r + alpha_r s^(r-1) + ... + alpha_1)\n";
-    return 2;
-  }
-  std::filesystem::create_directories(s.out);
-  try {
-    const ModelRun run = s.model == "biped"  ? design_report::run_biped(s)
-                         : s.model == "atan" ? design_report::run_atan(s)
-                                             : design_report::run_flexible(s);
-    if (!run.error.empty()) {
-      std::cerr << "design_report: " << run.error << "\n";
-      return 2;
-    }
-    return report(s, run);
-  } catch (const ctrlkit::invalid_argument& e) {
-    std::cerr << "design_report: " << e.what() << "\n";
-    return 2;
-  }
+  return example::guarded_main("design_report", [&] { return run(argc, argv); });
 }

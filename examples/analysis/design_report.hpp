@@ -6,7 +6,6 @@
 // numbers; the report half (design_report.cpp: certificates, bounds, printing) never instantiates a
 // model. Each half compiles on its own, so no translation unit pays for all three models.
 
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -14,16 +13,12 @@
 
 namespace design_report {
 
+// The design to report, every value filled in (the model's own design where the user gave none).
 struct Settings {
   std::string model = "biped";
-  // NaN / negative / empty: the model's own design (the paper's for biped and atan).
-  double eps = std::numeric_limits<double>::quiet_NaN(), tf = 10,
-         reference = std::numeric_limits<double>::quiet_NaN(), amplitude = -1, omega = -1,
-         theta0 = std::numeric_limits<double>::quiet_NaN(), box = std::numeric_limits<double>::quiet_NaN();
+  double eps = 0.1, tf = 10, reference = 0, amplitude = 1, omega = 1, theta0 = 0.2, box = 0.3;
   std::vector<double> alpha;
-  std::string out = ".";
   std::string reading = "corrected";
-  bool json = false, no_plot = false;
 };
 
 // What the model half computes.
@@ -45,6 +40,8 @@ struct ModelRun {
   bool integration_ok = true;
   int cvode_flag = 0;
   double t_reached = 0;
+  std::string status;   // the simulation's Status, e.g. "integration_failure"
+  std::string message;  // the simulation's message when it failed (the CVODE flag and a hint)
 };
 
 // The ModelRun of each model for settings whose defaults are filled in (design_report.cpp).

@@ -96,6 +96,8 @@ ModelRun run_model(const Settings& s, const Nominal& nominal,
   run.integration_ok = tr.ok();
   run.cvode_flag = tr.cvode_flag;
   run.t_reached = tr.t_reached;
+  run.status = std::string(to_string(tr.status));
+  run.message = tr.message;
 
   // e_bar_i = (e_i, eps e_i', ..., eps^{r-1} e_i^{(r-1)}), e_i^{(j)} = L_f^j h_i - y_d^{(j)}.
   auto scaled = [&](double t, const Vector<double, n>& x) {
