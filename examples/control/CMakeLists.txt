@@ -17,6 +17,10 @@ if(TARGET atan_tracking)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.atan_tracking_threshold PROPERTIES LABELS example)
 endif()
+# The contract on the paper's run (its explained escape is a pass, exit 0).
+ctrlkit_example_contract_test(atan_tracking FILES atan_tracking.csv PNGS atan_tracking.png
+                              BAD --tf 0 | --tf=abc | --eps -1 | --amplitude nan | --omega 0 | --rtol 0
+                                  | --atol 2 | --tf 1e999 | --no-such-option)
 ctrlkit_add_example(mpc_tracking SOURCES mpc_tracking.cpp SIMULATION ARGS --no-plot)
 ctrlkit_example_contract_test(mpc_tracking FILES mpc_tracking.csv PNGS mpc_tracking.png
                               BAD --horizon 0 | --umax nan | --tf -1 | --no-such-option)

@@ -24,17 +24,25 @@
 // exactly when max |z| < pi/2 on [0, tf], and otherwise stops inside the predicted escape interval.
 // With d = 0.8 sin 2t (the paper) |z| reaches pi/2 at t = 4.013314 s: Figure 8 cannot be reproduced
 // past it. The largest amplitude without escape on [0, 10] s is 0.757207 (--find-max-amplitude).
+// The escape is reported in ctrlkit's words: the simulation's Status (integration_failure), the time it
+// reached and its message (the CVODE flag and a hint); CVODE itself prints nothing, since
+// ctrlkit::simulation installs its own error handler, which records the message instead.
+// Error figures are given per interval of [0, tf] only for the part the run reached: an interval after
+// the escape is reported as not reached (null in --json), one cut by it with the time it ends at.
+//
+// Options, output and exit statuses follow docs/examples.md: --help, --json, --out DIR, --no-plot.
+// Writes atan_tracking.csv (t, y, y_d, e, x2, u, e_exact) and atan_tracking.png (y and y_d, the error
+// and its closed form); --find-max-amplitude writes no file.
 
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <numbers>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <ctrlkit/control/feedback_linearization.hpp>
@@ -42,7 +50,9 @@
 #include <ctrlkit/models/atan_system.hpp>
 #include <ctrlkit/simulation/closed_loop.hpp>
 
-#include "common/example_support.hpp"
+#include "common/cli.hpp"
+#include "common/output.hpp"
+#include "common/plot.hpp"
 
 namespace {
 
@@ -144,36 +154,60 @@ EscapeCondition escape_condition(const ErrorDynamics& d, double tf) {
   return c;
 }
 
-/// CVODE's failure flags in words (cvode.h: -1 CV_TOO_MUCH_WORK, -2 CV_TOO_MUCH_ACC, -3 CV_ERR_FAILURE,
-/// -4 CV_CONV_FAILURE).
-std::string failure_words(int flag) {
-  switch (flag) {
-    case -1:
-      return "too many internal steps before the next output time";
-    case -2:
-      return "the tolerances could not be met in double precision";
-    case -3:
-      return "the local error test failed repeatedly with the step size at its minimum";
-    case -4:
-      return "the Newton iteration failed to converge with the step size at its minimum";
-    default:
-      return "CVODE flag " + std::to_string(flag);
-  }
-}
+// Output and reference, then the error and its closed form; the escape time marked. Variables: datafile,
+// plottitle, tstop (the time the run reached).
+constexpr std::string_view plot_script = R"gp(
+tstop = tstop + 0
+set terminal pngcairo size 900,700 font ",11" noenhanced
+set output outfile
+set datafile separator ","
+set multiplot layout 2,1 title plottitle
+set grid
+set xlabel "t [s]"
+set arrow 1 from tstop, graph 0 to tstop, graph 1 nohead dt 3 lc rgb "#d62728"
+set ylabel "y"
+set key top right
+plot datafile using 1:2 skip 1 with lines lw 2 title "y = x1", datafile using 1:3 skip 1 with lines dt 2 lw 2 title "y_d = -cos t"
+set ylabel "y - y_d"
+plot datafile using 1:4 skip 1 with lines lw 2 title "e (simulated)", datafile using 1:7 skip 1 with lines dt 2 lw 1 title "e (closed form)"
+unset multiplot
+)gp";
+
+/// Max |e| over one interval [from, to) of [0, tf] (the last one closed), for the part the run reached.
+struct Interval {
+  double from = 0, to = 0;
+  double reached_to = 0;            ///< min(to, t_reached); meaningful when `max_error` is set
+  std::optional<double> max_error;  ///< empty: the run never reached the interval
+};
 
 struct RunResult {
   bool ok = false, escaped = false, escape_explained = false, bound_ok = false, controller_ok = false;
   double t_reached = 0, max_error = 0, ultimate = 0, max_u = 0, max_u_diff = 0, max_error_vs_exact = 0;
-  std::optional<double> error_at[4];  // max |e| over [0,1), [1,2), [2,5), [5,tf]; empty: not reached
+  std::optional<double> ultimate_bound;  ///< max |e| over [tf/2, tf]; empty unless the run reached tf
+  std::vector<Interval> intervals;
   double predicted = 0;
   int cvode_flag = 0;
   long steps = 0, rhs_evals = 0;
   EscapeCondition condition;
-  std::string status;
+  ctrlkit::Status status = ctrlkit::Status::success;
+  std::string message;  // the simulation's own message on failure
 };
 
-/// One closed-loop run at s.amplitude, with every check; writes the CSV when csv is non-empty.
-RunResult run_once(const Settings& s, const std::string& csv) {
+/// The intervals [0, 1), [1, 2), [2, 5), [5, tf], cut at tf.
+std::vector<Interval> intervals_of(double tf) {
+  std::vector<Interval> v;
+  double from = 0;
+  for (const double edge : {1.0, 2.0, 5.0}) {
+    if (edge >= tf) break;
+    v.push_back({from, edge, 0.0, std::nullopt});
+    from = edge;
+  }
+  v.push_back({from, tf, 0.0, std::nullopt});
+  return v;
+}
+
+/// One closed-loop run at s.amplitude, with every check; fills `csv` when given.
+RunResult run_once(const Settings& s, example::Csv* csv) {
   RunResult r;
   const models::AtanSystem model;
   // -cos t = sin(t - pi/2)
@@ -192,9 +226,10 @@ RunResult run_once(const Settings& s, const std::string& csv) {
   const auto tr = simulation::simulate_closed_loop(model, controller, disturbance,
                                                    Vector<double, 2>(-1.0, 0.0), grid, options);
   r.escaped = !tr.ok();
+  r.status = tr.status;
+  r.message = tr.message;
   r.cvode_flag = tr.cvode_flag;
   r.t_reached = tr.t_reached;
-  r.status = std::string(to_string(tr.status));
   r.steps = tr.stats.steps;
   r.rhs_evals = tr.stats.rhs_evals;
 
@@ -203,11 +238,7 @@ RunResult run_once(const Settings& s, const std::string& csv) {
   // Predicted steady-state error amplitude: |S_e| times the amplitude.
   r.predicted = s.amplitude * std::abs(exact.S_e);
 
-  std::ofstream f;
-  if (!csv.empty()) {
-    f.open(csv);
-    f << "t,y,y_d,e,x2,u,e_exact\n";
-  }
+  r.intervals = intervals_of(s.tf);
   for (std::size_t k = 0; k < tr.t.size(); ++k) {
     const double t = tr.t[k];
     const Vector<double, 2>& x = tr.x[k];
@@ -222,13 +253,15 @@ RunResult run_once(const Settings& s, const std::string& csv) {
     const double e = x(0) + std::cos(t), e_exact = exact.at(t).first;
     r.max_error = std::max(r.max_error, std::abs(e));
     r.max_error_vs_exact = std::max(r.max_error_vs_exact, std::abs(e - e_exact));
-    const int bin = t < 1 ? 0 : t < 2 ? 1 : t < 5 ? 2 : 3;
-    r.error_at[bin] = std::max(r.error_at[bin].value_or(0.0), std::abs(e));
+    for (Interval& b : r.intervals)
+      if (t >= b.from && (t < b.to || (t == b.to && b.to == s.tf))) {
+        b.max_error = std::max(b.max_error.value_or(0.0), std::abs(e));
+        b.reached_to = std::min(b.to, r.t_reached);
+      }
     if (t >= s.tf / 2) r.ultimate = std::max(r.ultimate, std::abs(e));
-    if (f.is_open())
-      f << t << "," << x(0) << "," << -std::cos(t) << "," << e << "," << x(1) << "," << tr.u[k](0) << ","
-        << e_exact << "\n";
+    if (csv != nullptr) csv->row({t, x(0), -std::cos(t), e, x(1), tr.u[k](0), e_exact});
   }
+  if (!r.escaped) r.ultimate_bound = r.ultimate;
   // (180) and the generic controller are the same formula, evaluated in another order: they agree to
   // a few ulps of the rounding scale above, sample by sample, also near an escape where |x2| ~ 1e150
   // and |u| ~ 1e303; 1e-13 leaves a wide margin.
@@ -253,7 +286,7 @@ RunResult run_once(const Settings& s, const std::string& csv) {
 void print_run(const Settings& s, const RunResult& r) {
   std::printf("amplitude %.9g: ", s.amplitude);
   if (r.escaped)
-    std::printf("escape at t = %.6f s (predicted: |z| >= pi/2 on [%.6f, %.6f] s)", r.t_reached,
+    std::printf("finite escape at t = %.6f s (predicted: |z| >= pi/2 on [%.6f, %.6f] s)", r.t_reached,
                 r.condition.t_escape.value_or(NAN), r.condition.t_escape_end);
   else
     std::printf("reached tf = %g s", s.tf);
@@ -261,157 +294,194 @@ void print_run(const Settings& s, const RunResult& r) {
               half_pi, r.condition.t_at_max, r.ok ? "consistent" : "INCONSISTENT");
 }
 
-example::Json interval_json(const RunResult& r) {
-  std::vector<example::Json> v;
-  for (const auto& b : r.error_at) v.push_back(b ? example::Json(*b) : example::Json());
-  return example::Json::array(v);
+example::JsonValue optional_json(const std::optional<double>& x) {
+  return x ? example::JsonValue(*x) : example::JsonValue();
 }
 
-}  // namespace
+example::JsonValue intervals_json(const RunResult& r) {
+  example::JsonValue v = example::JsonValue::array();
+  for (const Interval& b : r.intervals)
+    v.push_back({{"from", b.from},
+                 {"to", b.to},
+                 {"reached_to", b.max_error ? example::JsonValue(b.reached_to) : example::JsonValue()},
+                 {"max_abs_error", optional_json(b.max_error)}});
+  return v;
+}
 
-int main(int argc, char** argv) {
-  Settings s;
-  std::string out_dir = ".";
-  bool json = false, no_plot = false, find_max = false;
-  example::Cli cli(
-      "atan_tracking",
-      "The paper's system (177): feedback-linearizing tracking of -cos t under 0.8 sin 2t (Figure 8).");
-  cli.number("--tf", "final time [s]", s.tf);
-  cli.number("--eps", "eps (the paper: 1)", s.eps);
-  cli.number("--amplitude", "disturbance amplitude", s.amplitude);
-  cli.number("--omega", "disturbance frequency [rad/s]", s.omega);
-  cli.number("--rtol", "CVODE relative tolerance", s.rtol);
-  cli.number("--atol", "CVODE absolute tolerance", s.atol);
-  cli.text("--out", "DIR", "folder for CSV and PNG files", out_dir);
-  cli.flag("--find-max-amplitude",
-           "bisect the largest amplitude without escape on [0, tf] (simulated runs and the exact condition)",
-           find_max);
-  cli.flag("--json", "print the figures as one JSON object", json);
-  cli.flag("--no-plot", "do not render the PNG file", no_plot);
-  if (const auto code = cli.parse(argc, argv)) return *code;
-  if (s.tf <= 0 || s.eps <= 0 || s.rtol <= 0 || s.atol <= 0 || s.omega <= 0 || s.amplitude < 0) {
-    std::cerr
-        << "atan_tracking: expected positive --tf, --eps, --omega, --rtol, --atol and --amplitude >= 0\n";
-    return 2;
-  }
-  std::filesystem::create_directories(out_dir);
-  std::ostream& log = json ? std::cerr : std::cout;
-
-  if (find_max) {
-    // The exact threshold: max_t |z| is convex in the amplitude (z is affine in it), 1 at amplitude 0 for
-    // tf >= pi/2, so {no escape} is an interval [0, a*): bisection.
-    auto z_max = [&](double a) {
-      Settings t = s;
-      t.amplitude = a;
-      return escape_condition(ErrorDynamics(t), s.tf).z_max;
-    };
-    double lo = 0, hi = 1;
-    while (z_max(hi) < half_pi) hi *= 2;
-    while (hi - lo > 1e-12 * hi) {
-      const double mid = 0.5 * (lo + hi);
-      (z_max(mid) < half_pi ? lo : hi) = mid;
-    }
-    const double exact = lo;
-    // The simulated threshold: bisection on runs (escape or not), bracket width 1e-7 relative.
-    double slo = 0, shi = std::max(hi, 1.0);
-    int runs = 0;
+/// The largest amplitude without escape on [0, tf]: by the exact condition and by bisection on runs.
+int find_max_amplitude(const example::App& app, const Settings& s) {
+  // The exact threshold: max_t |z| is convex in the amplitude (z is affine in it), 1 at amplitude 0 for
+  // tf >= pi/2, so {no escape} is an interval [0, a*): bisection.
+  auto z_max = [&](double a) {
     Settings t = s;
-    while (shi - slo > 1e-7 * shi) {
-      t.amplitude = 0.5 * (slo + shi);
-      const RunResult r = run_once(t, "");
-      ++runs;
-      (r.escaped ? shi : slo) = t.amplitude;
-    }
-    Settings below = s, above = s;
-    below.amplitude = slo;
-    above.amplitude = shi;
-    const RunResult rb = run_once(below, ""), ra = run_once(above, "");
-    // The two thresholds agree when the bracket of runs contains the exact one, up to the bracket width.
-    const bool agree = slo <= exact * (1 + 1e-7) && exact <= shi * (1 + 1e-7);
-    const bool ok = !rb.escaped && rb.ok && ra.escaped && ra.ok && agree;
-    if (json) {
-      auto o = example::Json::object();
-      o.set("program", "atan_tracking").set("mode", "find_max_amplitude").set("tf", s.tf).set("eps", s.eps);
-      o.set("omega", s.omega).set("rtol", s.rtol).set("atol", s.atol);
-      o.set("max_amplitude_exact", exact)
-          .set("max_amplitude_simulated_low", slo)
-          .set("max_amplitude_simulated_high", shi);
-      o.set("bisection_runs", runs);
-      o.set("below_escaped", rb.escaped).set("below_z_max", rb.condition.z_max).set("below_ok", rb.ok);
-      o.set("above_escaped", ra.escaped).set("above_t_reached", ra.t_reached);
-      o.set("above_t_escape_predicted",
-            ra.condition.t_escape ? example::Json(*ra.condition.t_escape) : example::Json());
-      o.set("above_z_max", ra.condition.z_max).set("above_ok", ra.ok).set("ok", ok);
-      std::cout << o.str() << "\n";
-    } else {
-      std::printf(
-          "Largest disturbance amplitude without finite escape on [0, %g] s (omega = %g, eps = %g):\n", s.tf,
-          s.omega, s.eps);
-      std::printf("  exact condition max |sin t + xi(t)| < pi/2: a* = %.6f (%.12g)\n", exact, exact);
-      std::printf("  bisection on simulated runs (%d runs): a* in [%.9g, %.9g] -> %.6f\n", runs, slo, shi,
-                  slo);
-      std::printf("bracketing runs:\n  ");
-      print_run(below, rb);
-      std::printf("  ");
-      print_run(above, ra);
-      std::cout << (ok ? "check passed: the runs just below and above the threshold behave as predicted\n"
-                       : "CHECK FAILED\n");
-    }
-    return ok ? 0 : 1;
+    t.amplitude = a;
+    return escape_condition(ErrorDynamics(t), s.tf).z_max;
+  };
+  double lo = 0, hi = 1;
+  while (z_max(hi) < half_pi && hi < 1e6) hi *= 2;
+  if (z_max(hi) < half_pi)
+    throw example::UsageError("no amplitude up to 1e6 makes the run escape on [0, tf]");
+  while (hi - lo > 1e-12 * hi) {
+    const double mid = 0.5 * (lo + hi);
+    (z_max(mid) < half_pi ? lo : hi) = mid;
   }
+  const double exact = lo;
+  // The simulated threshold: bisection on runs (escape or not), bracket width 1e-7 relative.
+  double slo = 0, shi = std::max(hi, 1.0);
+  int runs = 0;
+  Settings t = s;
+  while (shi - slo > 1e-7 * shi) {
+    t.amplitude = 0.5 * (slo + shi);
+    const RunResult r = run_once(t, nullptr);
+    ++runs;
+    (r.escaped ? shi : slo) = t.amplitude;
+  }
+  Settings below = s, above = s;
+  below.amplitude = slo;
+  above.amplitude = shi;
+  const RunResult rb = run_once(below, nullptr), ra = run_once(above, nullptr);
+  // The two thresholds agree when the bracket of runs contains the exact one, up to the bracket width.
+  const bool agree = slo <= exact * (1 + 1e-7) && exact <= shi * (1 + 1e-7);
+  const bool ok = !rb.escaped && rb.ok && ra.escaped && ra.ok && agree;
+  if (app.json()) {
+    example::print_json({{"program", "atan_tracking"},
+                         {"mode", "find_max_amplitude"},
+                         {"tf", s.tf},
+                         {"eps", s.eps},
+                         {"omega", s.omega},
+                         {"rtol", s.rtol},
+                         {"atol", s.atol},
+                         {"max_amplitude_exact", exact},
+                         {"max_amplitude_simulated_low", slo},
+                         {"max_amplitude_simulated_high", shi},
+                         {"bisection_runs", runs},
+                         {"below_escaped", rb.escaped},
+                         {"below_z_max", rb.condition.z_max},
+                         {"below_ok", rb.ok},
+                         {"above_escaped", ra.escaped},
+                         {"above_status", std::string(to_string(ra.status))},
+                         {"above_t_reached", ra.t_reached},
+                         {"above_t_escape_predicted", optional_json(ra.condition.t_escape)},
+                         {"above_z_max", ra.condition.z_max},
+                         {"above_ok", ra.ok},
+                         {"ok", ok}});
+  } else {
+    std::printf("Largest disturbance amplitude without finite escape on [0, %g] s (omega = %g, eps = %g):\n",
+                s.tf, s.omega, s.eps);
+    std::printf("  exact condition max |sin t + xi(t)| < pi/2: a* = %.6f (%.12g)\n", exact, exact);
+    std::printf("  bisection on simulated runs (%d runs): a* in [%.9g, %.9g] -> %.6f\n", runs, slo, shi, slo);
+    std::printf("bracketing runs:\n  ");
+    print_run(below, rb);
+    std::printf("  ");
+    print_run(above, ra);
+    std::cout << (ok ? "check passed: the runs just below and above the threshold behave as predicted\n"
+                     : "CHECK FAILED\n");
+  }
+  return ok ? example::exit_ok : example::exit_check_failed;
+}
 
-  const RunResult r = run_once(s, out_dir + "/atan_tracking.csv");
-  log << "wrote " << out_dir << "/atan_tracking.csv\n";
+int run(int argc, char** argv) {
+  Settings s;
+  bool find_max = false;
+  example::App app(
+      "atan_tracking",
+      "The paper's system (177): feedback-linearizing tracking of -cos t under a sin(omega t) (Figure 8), "
+      "the finite escape it has at the paper's amplitude 0.8, and the exact condition that predicts it.");
+  const example::Range tolerance{0.0, 1.0, true};
+  app.number("--tf", s.tf, "final time [s]", example::Range{0.0, 1000.0, true})
+      .number("--eps", s.eps, "eps of the gains (the paper: 1)", example::Range{0.0, 100.0, true})
+      .number("--amplitude", s.amplitude, "disturbance amplitude a", example::Range::between(0, 100))
+      .number("--omega", s.omega, "disturbance frequency omega [rad/s]", example::Range{0.0, 1000.0, true})
+      .number("--rtol", s.rtol, "CVODE relative tolerance", tolerance)
+      .number("--atol", s.atol, "CVODE absolute tolerance", tolerance)
+      .flag(
+          "--find-max-amplitude", find_max,
+          "bisect the largest amplitude without escape on [0, tf] (simulated runs and the exact condition); "
+          "writes no file");
+  if (const auto code = app.parse(argc, argv)) return *code;
+  const example::OutputDir out(app.out_dir());
+  std::ostream& log = app.log();
+  if (find_max) return find_max_amplitude(app, s);
+
+  example::Csv csv({"t", "y", "y_d", "e", "x2", "u", "e_exact"});
+  const RunResult r = run_once(s, &csv);
+  const auto written = csv.save(out, "atan_tracking.csv", log);
   bool ok = r.ok;
-  if (!no_plot)
-    ok &=
-        example::render(std::filesystem::path(CTRLKIT_SOURCE_DIR) / "examples/control/atan_tracking.gp",
-                        {{"datafile", out_dir + "/atan_tracking.csv"}}, out_dir + "/atan_tracking.png", log);
-  const std::string failure = r.escaped ? "the integration stopped at t = " + std::to_string(r.t_reached) +
-                                              " s: " + failure_words(r.cvode_flag)
-                                        : std::string();
-  if (json) {
-    auto o = example::Json::object();
-    o.set("program", "atan_tracking").set("tf", s.tf).set("eps", s.eps).set("amplitude", s.amplitude);
-    o.set("omega", s.omega).set("rtol", s.rtol).set("atol", s.atol).set("status", r.status);
-    o.set("failure", failure.empty() ? example::Json() : example::Json(failure));
-    o.set("max_error", r.max_error)
-        .set("max_error_by_interval", interval_json(r))
-        .set("ultimate_error_bound", r.escaped ? example::Json() : example::Json(r.ultimate))
-        .set("predicted_steady_amplitude", r.predicted)
-        .set("max_error_vs_exact", r.max_error_vs_exact);
-    o.set("controller_vs_180_max_scaled_diff", r.max_u_diff).set("max_abs_u", r.max_u);
-    o.set("escaped", r.escaped).set("t_reached", r.t_reached);
-    o.set("t_escape_predicted",
-          r.condition.t_escape ? example::Json(*r.condition.t_escape) : example::Json());
-    o.set("max_abs_atan_x2", r.condition.z_max).set("escape_explained", r.escape_explained);
-    o.set("steps", r.steps).set("rhs_evaluations", r.rhs_evals).set("ok", ok);
-    std::cout << o.str() << "\n";
-    return ok ? 0 : 1;
+  if (app.plot()) {
+    const std::string title =
+        r.escaped ? fmt::format("System (177) under {} sin {}t: finite escape at t = {:.4f} s", s.amplitude,
+                                s.omega, r.t_reached)
+                  : fmt::format("System (177) under {} sin {}t: y tracks y_d = -cos t", s.amplitude, s.omega);
+    ok &= example::plot(out, plot_script,
+                        {{"datafile", written.string()},
+                         {"plottitle", title},
+                         {"tstop", fmt::format("{}", r.escaped ? r.t_reached : s.tf)}},
+                        "atan_tracking.png", log) != example::PlotOutcome::failed;
+  }
+  const std::string status(to_string(r.status));
+  if (app.json()) {
+    example::print_json(
+        {{"program", "atan_tracking"},
+         {"tf", s.tf},
+         {"eps", s.eps},
+         {"amplitude", s.amplitude},
+         {"omega", s.omega},
+         {"rtol", s.rtol},
+         {"atol", s.atol},
+         {"status", status},
+         {"t_reached", r.t_reached},
+         {"simulation_message", r.escaped ? example::JsonValue(r.message) : example::JsonValue()},
+         {"escaped", r.escaped},
+         {"t_escape_predicted", optional_json(r.condition.t_escape)},
+         {"escape_explained", r.escape_explained},
+         {"max_abs_atan_x2", r.condition.z_max},
+         {"max_error", r.max_error},
+         {"error_by_interval", intervals_json(r)},
+         {"ultimate_error_bound", optional_json(r.ultimate_bound)},
+         {"predicted_steady_amplitude", r.predicted},
+         {"max_error_vs_exact", r.max_error_vs_exact},
+         {"controller_vs_180_max_scaled_diff", r.max_u_diff},
+         {"max_abs_u", r.max_u},
+         {"steps", r.steps},
+         {"rhs_evaluations", r.rhs_evals},
+         {"ok", ok}});
+    return ok ? example::exit_ok : example::exit_check_failed;
   }
   std::printf("\nSystem (177): x1' = atan(x2) + %g sin %gt, x2' = u; y_d = -cos t, x0 = (-1, 0)\n",
               s.amplitude, s.omega);
-  std::printf("FL controller alpha = (256, 16), eps = %g; CVODE BDF rtol %g, atol %g\n\n", s.eps, s.rtol,
+  std::printf("FL controller alpha = (256, 16), eps = %g; CVODE BDF rtol %g, atol %g\n", s.eps, s.rtol,
               s.atol);
-  std::printf("max |y - y_d|:");
-  const char* names[4] = {"[0,1)", "[1,2)", "[2,5)", "[5,tf]"};
-  for (int b = 0; b < 4; ++b)
-    if (r.error_at[b]) std::printf("  %s s %.4f", names[b], *r.error_at[b]);
+  if (r.escaped)
+    std::printf("simulation: status %s, stopped at t = %.6f s of %g s\n", status.c_str(), r.t_reached, s.tf);
+  else
+    std::printf("simulation: status %s, reached tf = %g s\n", status.c_str(), s.tf);
+  std::printf("\nmax |y - y_d|:\n");
+  for (const Interval& b : r.intervals) {
+    const char* close = b.to == s.tf ? "]" : ")";
+    if (!b.max_error)
+      std::printf("  [%g, %g%s s: not reached\n", b.from, b.to, close);
+    else if (b.reached_to < b.to)
+      std::printf("  [%g, %g%s s: %.4f up to t = %.4f s, where the run stopped\n", b.from, b.to, close,
+                  *b.max_error, b.reached_to);
+    else
+      std::printf("  [%g, %g%s s: %.4f\n", b.from, b.to, close, *b.max_error);
+  }
   std::printf(
-      "\nexact condition: atan(x2) = z = sin t - d + e' must stay in (-pi/2, pi/2); max |z| on [0, %g] = "
-      "%.6f "
+      "exact condition: atan(x2) = z = sin t - d + e' must stay in (-pi/2, pi/2); max |z| on [0, %g] = %.6f "
       "at t = %.4f s\n",
       s.tf, r.condition.z_max, r.condition.t_at_max);
   if (r.escaped) {
-    std::printf("FINITE ESCAPE: %s\n", failure.c_str());
     if (r.condition.t_escape)
       std::printf(
-          "  predicted: |z| reaches pi/2 = %.6f at t = %.6f s, where x2 = tan z -> inf and u -> inf (max |u| "
-          "%.3g); the run stopped %.2g s from it\n",
+          "FINITE ESCAPE, as predicted: |z| reaches pi/2 = %.6f at t = %.6f s, where x2 = tan z -> inf and u "
+          "-> "
+          "inf (max |u| %.3g); the run stopped %.2g s from it\n",
           half_pi, *r.condition.t_escape, r.max_u, std::abs(r.t_reached - *r.condition.t_escape));
     else
-      std::printf("  NOT EXPLAINED: max |z| = %.6f < pi/2, the exact condition predicts no escape\n",
-                  r.condition.z_max);
+      std::printf(
+          "the run stopped, NOT EXPLAINED: max |z| = %.6f < pi/2, the exact condition predicts no escape\n",
+          r.condition.z_max);
+    std::printf("  the simulation's message: %s\n", r.message.c_str());
     std::printf("  before that, max |y - y_d| = %.4f (predicted steady amplitude %.4f)\n", r.max_error,
                 r.predicted);
   } else {
@@ -424,5 +494,11 @@ int main(int argc, char** argv) {
   std::printf("generic controller vs (180): max diff %.2e of the rounding scale of (180)\n", r.max_u_diff);
   std::printf("CVODE: %ld steps, %ld RHS evaluations\n", r.steps, r.rhs_evals);
   std::cout << (ok ? "check passed\n" : "CHECK FAILED\n");
-  return ok ? 0 : 1;
+  return ok ? example::exit_ok : example::exit_check_failed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return example::guarded_main("atan_tracking", [&] { return run(argc, argv); });
 }
