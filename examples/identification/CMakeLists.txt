@@ -1,5 +1,24 @@
+# identify_dryer reads DaISy's dryer.dat from CTRLKIT_DATA_DIR: without it the program exits with 77
+# and its tests are SKIPPED. identify_sys4 makes its own records.
 ctrlkit_add_example(identify_dryer SOURCES identify_dryer.cpp ARGS --no-plot)
 ctrlkit_add_example(identify_sys4 SOURCES identify_sys4.cpp ARGS --no-plot)
+if(TARGET identify_dryer)
+  set_tests_properties(example.identify_dryer PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+# Bad values and records: options, the column split, a strict reader's refusals (tests/io/data).
+set(io_data ${PROJECT_SOURCE_DIR}/tests/io/data)
+ctrlkit_example_contract_test(identify_dryer
+                              FILES dryer_output.csv dryer_singular_values.csv
+                              PNGS dryer_output.png dryer_singular_values.png
+                              BAD --order -1 | --order 2.5 | --block-rows 0 | --method pem | --inputs 0
+                                  | --inputs 2 | --outputs 2 | --ts 0 | --ts nan | --plot-samples -1
+                                  | --data ${io_data}/text_cell.csv | --data ${io_data}/no_such_file.csv
+                                  | --no-such-option)
+ctrlkit_example_contract_test(identify_sys4
+                              FILES sys4_output.csv sys4_singular_values.csv
+                              PNGS sys4_output.png sys4_singular_values.png
+                              BAD --order=x | --block-rows=1e30 | --outputs 3 | --inputs 5
+                                  | --validation ${io_data}/empty_cell.csv | --method=MOESP)
 # Identification examples.
 ctrlkit_add_example(lorenz_sindy SOURCES lorenz_sindy.cpp SIMULATION ARGS --no-plot)
 if(TARGET lorenz_sindy)

@@ -2,18 +2,30 @@
 // Subspace identification of the DaISy hair dryer (Feedback PT326): heater voltage -> outlet air
 // temperature, 1000 samples at 0.08 s. First half estimation, second half validation, means removed,
 // n = 4, s = 10 (MOESP); the validation fit uses an initial state estimated on the validation half.
-// Expected output: the model, singular values (a clear drop after the 4th), fit about 89 % (SLICOT: 85.9 %);
-// exit code 1 if the fit falls below SLICOT's. The data are read from CTRLKIT_DATA_DIR/daisy/dryer.dat
-// (or --data FILE --inputs K); without them the program prints "skipped: data not found" and exits 0.
+// Expected output: the model, singular values (a clear drop after the 4th), eigenvalues 0.4697 +-
+// 0.2445i, 0.7716, 0.9545, a validation fit of 92.0 % (SLICOT: 85.9 %); exit status 1 if the fit falls
+// below SLICOT's.
+// The record is read from daisy/dryer.dat in the data folder: the environment variable
+// CTRLKIT_DATA_DIR, else the CMake option of that name (the presets: ../shared/data). Without it the
+// program prints "skipped: ..." and exits with 77 (docs/examples.md), writing nothing.
+// Options, output and exit statuses follow docs/examples.md (identify_common.hpp).
 #include "identify_common.hpp"
 
 int main(int argc, char** argv) {
-  example::Settings s;
-  s.name = "dryer";
-  s.data = std::string(CTRLKIT_DATA_DIR) + "/daisy/dryer.dat";
-  s.inputs = 1;
-  s.order = 4;
-  s.block_rows = 10;
-  s.min_fit = 85.9;
-  return example::run(argc, argv, s);
+  example::identify::Case c;
+  c.program = "identify_dryer";
+  c.name = "dryer";
+  c.summary =
+      "Subspace identification of the DaISy hair dryer (heater voltage -> air temperature, 1000 samples at "
+      "0.08 s): first half estimation, second half validation, means removed.";
+  c.data_file = "daisy/dryer.dat";
+  c.data_help =
+      "record, one sample per line (whitespace or commas), inputs then outputs (default: daisy/dryer.dat in "
+      "the data folder, $CTRLKIT_DATA_DIR or the folder configured at build time)";
+  c.inputs = 1;
+  c.order = 4;
+  c.block_rows = 10;
+  c.ts = 0.08;
+  c.min_fit = 85.9;
+  return example::guarded_main(c.program, [&] { return example::identify::run(argc, argv, c); });
 }
