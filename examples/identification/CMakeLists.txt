@@ -1,7 +1,23 @@
 # identify_dryer reads DaISy's dryer.dat from CTRLKIT_DATA_DIR: without it the program exits with 77
 # and its tests are SKIPPED. identify_sys4 makes its own records.
+# Their driver (identify_common.hpp) is compiled once, into a library both link.
+add_library(ctrlkit_identify_driver STATIC identify_driver.cpp)
+target_link_libraries(ctrlkit_identify_driver PUBLIC ctrlkit_example_toolkit)
+target_include_directories(ctrlkit_identify_driver PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+target_compile_definitions(ctrlkit_identify_driver PRIVATE CTRLKIT_DATA_DIR="${CTRLKIT_DATA_DIR}")
+target_compile_options(ctrlkit_identify_driver PRIVATE ${CTRLKIT_WARNINGS})
+if(CTRLKIT_EXAMPLE_COMPILE_COST)  # as ctrlkit_add_example does for the programs
+  target_compile_options(ctrlkit_identify_driver PRIVATE -O2)
+  set_target_properties(ctrlkit_identify_driver PROPERTIES CXX_COMPILER_LAUNCHER
+                                                         ${PROJECT_SOURCE_DIR}/tests/compile_cost/measure_compile.sh)
+endif()
 ctrlkit_add_example(identify_dryer SOURCES identify_dryer.cpp ARGS --no-plot)
 ctrlkit_add_example(identify_sys4 SOURCES identify_sys4.cpp ARGS --no-plot)
+foreach(program identify_dryer identify_sys4)
+  if(TARGET ${program})
+    target_link_libraries(${program} PRIVATE ctrlkit_identify_driver)
+  endif()
+endforeach()
 if(TARGET identify_dryer)
   set_tests_properties(example.identify_dryer PROPERTIES SKIP_RETURN_CODE 77)
 endif()

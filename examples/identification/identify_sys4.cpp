@@ -15,6 +15,10 @@
 #include <numbers>
 #include <random>
 
+#include <Eigen/Core>
+
+#include <ctrlkit/identification/subspace/state_space.hpp>
+
 #include "identify_common.hpp"
 
 namespace {
