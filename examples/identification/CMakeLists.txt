@@ -1,5 +1,38 @@
+# identify_dryer reads DaISy's dryer.dat from CTRLKIT_DATA_DIR: without it the program exits with 77
+# and its tests are SKIPPED. identify_sys4 makes its own records.
+# Their driver (identify_common.hpp) is compiled once, into a library both link.
+add_library(ctrlkit_identify_driver STATIC identify_driver.cpp)
+target_link_libraries(ctrlkit_identify_driver PUBLIC ctrlkit_example_toolkit)
+target_include_directories(ctrlkit_identify_driver PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+target_compile_definitions(ctrlkit_identify_driver PRIVATE CTRLKIT_DATA_DIR="${CTRLKIT_DATA_DIR}")
+target_compile_options(ctrlkit_identify_driver PRIVATE ${CTRLKIT_WARNINGS})
+if(CTRLKIT_EXAMPLE_COMPILE_COST)  # as ctrlkit_add_example does for the programs
+  ctrlkit_measure_compile_cost(ctrlkit_identify_driver)
+endif()
 ctrlkit_add_example(identify_dryer SOURCES identify_dryer.cpp ARGS --no-plot)
 ctrlkit_add_example(identify_sys4 SOURCES identify_sys4.cpp ARGS --no-plot)
+foreach(program identify_dryer identify_sys4)
+  if(TARGET ${program})
+    target_link_libraries(${program} PRIVATE ctrlkit_identify_driver)
+  endif()
+endforeach()
+if(TARGET identify_dryer)
+  set_tests_properties(example.identify_dryer PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+# Bad values and records: options, the column split, a strict reader's refusals (tests/io/data).
+set(io_data ${PROJECT_SOURCE_DIR}/tests/io/data)
+ctrlkit_example_contract_test(identify_dryer
+                              FILES dryer_output.csv dryer_singular_values.csv
+                              PNGS dryer_output.png dryer_singular_values.png
+                              BAD --order -1 | --order 2.5 | --block-rows 0 | --method pem | --inputs 0
+                                  | --inputs 2 | --outputs 2 | --ts 0 | --ts nan | --plot-samples -1
+                                  | --data ${io_data}/text_cell.csv | --data ${io_data}/no_such_file.csv
+                                  | --no-such-option)
+ctrlkit_example_contract_test(identify_sys4
+                              FILES sys4_output.csv sys4_singular_values.csv
+                              PNGS sys4_output.png sys4_singular_values.png
+                              BAD --order=x | --block-rows=1e30 | --outputs 3 | --inputs 5
+                                  | --validation ${io_data}/empty_cell.csv | --method=MOESP)
 # Identification examples.
 ctrlkit_add_example(lorenz_sindy SOURCES lorenz_sindy.cpp SIMULATION ARGS --no-plot)
 if(TARGET lorenz_sindy)
