@@ -390,8 +390,12 @@ template <class CompiledOnUse = void>
 [[nodiscard]] std::string to_string(const ConvergenceCertificate& c) {
   std::ostringstream os;
   os.precision(6);
+  // "computed", not "success": whether the theorem's condition holds is reported below.
+  const std::string outcome = c.status == Status::success
+                                  ? std::string("computed (every A_L^i Hurwitz)")
+                                  : "status " + std::string(ctrlkit::to_string(c.status));
   os << "Convergence certificate (Theorem " << c.theorem << ", reading " << to_string(c.reading)
-     << ") at eps = " << c.eps << ", k = " << c.k << ": status " << ctrlkit::to_string(c.status) << "\n";
+     << ") at eps = " << c.eps << ", k = " << c.k << ": " << outcome << "\n";
   for (std::size_t i = 0; i < c.E_L.size(); ++i) {
     os << "  output " << i + 1 << ": E_L = [";
     for (Eigen::Index r = 0; r < c.E_L[i].rows(); ++r) {
