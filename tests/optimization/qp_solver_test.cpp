@@ -450,6 +450,32 @@ TEST(QpSolver, BadInputThrowsWithMessage) {
   s.setup(P, q, A, l, u);
   expect_throw_message([&] { s.update_bounds(u, l); }, "update_bounds: l <= u");
   expect_throw_message([&] { s.update_q(VectorXd::Zero(1)); }, "update_q: q: expected 2x1");
+  expect_throw_message([&] { s.update_constraint_matrix(MatrixXd::Identity(3, 2)); },
+                       "update_constraint_matrix: A: expected 2x2, got 3x2");
+  expect_throw_message([&] { s.update_constraint_matrix((MatrixXd(2, 2) << 1, 0, 0, NAN).finished()); },
+                       "update_constraint_matrix: A: contains NaN");
+}
+
+// A solver whose A is replaced (after solves with the old A, warm-started from their solution) gives
+// the solution of a solver set up with the new A: two derivations agreeing, for both methods.
+TEST(QpSolver, UpdatedConstraintMatrixGivesTheSolutionOfAFreshSetup) {
+  for (const QpMethod method : {QpMethod::active_set, QpMethod::admm}) {
+    const RandomQp before = random_qp(31, 10, 16, true), after = random_qp(32, 10, 16, true);
+    QpSolver updated, fresh;
+    updated.setup(before.P, before.q, before.A, before.l, before.u, method_settings(method));
+    ASSERT_EQ(updated.solve().status, QpStatus::solved);
+    updated.update_constraint_matrix(after.A);
+    updated.update_q(before.q);
+    updated.update_bounds(after.l, after.u);
+    fresh.setup(before.P, before.q, after.A, after.l, after.u, method_settings(method));
+    const QpResult& r = updated.solve();
+    const QpResult& f = fresh.solve();
+    ASSERT_EQ(r.status, QpStatus::solved);
+    ASSERT_EQ(f.status, QpStatus::solved);
+    // The active set reaches the same vertex to rounding; ADMM (polished) to its tolerance.
+    const double tol = method == QpMethod::active_set ? 1e-10 : 1e-6;
+    EXPECT_LE((r.x - f.x).lpNorm<Eigen::Infinity>(), tol * (1.0 + f.x.lpNorm<Eigen::Infinity>()));
+  }
 }
 
 }  // namespace

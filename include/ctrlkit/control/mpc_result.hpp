@@ -43,8 +43,9 @@ struct MpcResult {
   optimization::QpStatus qp_status = optimization::QpStatus::no_convergence;  ///< Of the MPC QP.
   int iterations = 0;       ///< QP iterations (active-set changes), of every QP solved in this step.
   double solve_time = 0.0;  ///< Wall time of the step [s] (estimate, QP data, solves).
-  /// Part of `solve_time` spent setting the QP solver up again (its Hessian re-factorised) because
-  /// `LinearMpc::set_input_polytope` changed a constraint matrix; 0 when only bounds changed.
+  /// Part of `solve_time` spent passing a constraint matrix that `LinearMpc::set_input_polytope`
+  /// changed to the QP solver (`QpSolver::update_constraint_matrix`: its factorisation of the Hessian is
+  /// kept); 0 when only bounds changed.
   double setup_time = 0.0;
   int active_constraints = 0;   ///< Constraint rows active at the solution (slack bounds excluded).
   double max_slack = 0.0;       ///< Largest slack: the largest violation of a soft constraint in the plan.

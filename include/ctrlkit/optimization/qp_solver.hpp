@@ -164,6 +164,20 @@ class BasicQpSolver {
     set_bounds(l, u, fn);
   }
 
+  /// Replaces A (m x n, the shape given to `setup`). Keeps the factorisation of P and the warm start:
+  /// the active set recomputes its cached columns L⁻¹aᵢ as it needs them, ADMM refactorises on its
+  /// next use. Allocates nothing. \throws ctrlkit::invalid_argument on a size mismatch or non-finite A.
+  void update_constraint_matrix(Eigen::Ref<const Matrix> A) {
+    constexpr const char* fn = "ctrlkit::optimization::QpSolver::update_constraint_matrix";
+    require_setup(fn);
+    CTRLKIT_REQUIRE_SIZE(A, m_, n_, fn, "A");
+    CTRLKIT_REQUIRE(A.allFinite(), fn, "A: contains NaN or Inf");
+    A_ = A;
+    if (m_ > 0) row_norm_ = A_.cwiseAbs().rowwise().maxCoeff().cwiseMax(1e-300);
+    std::fill(m_ready_.begin(), m_ready_.end(), char{0});
+    admm_ready_ = false;
+  }
+
   /// Replaces the settings (tolerances, method, ρ, ...). ADMM refactorises on its next use.
   /// \throws ctrlkit::invalid_argument on invalid settings or `active_set` with P not positive definite.
   void update_settings(const QpSettings& settings) {

@@ -39,13 +39,12 @@ struct CondensedMpcQp {
   std::vector<char> slack_bound;         // rows ε_s ≥ 0
   int hard_state_rows = 0;               // hard rows on x or y (an infeasible QP is possible)
   optimization::QpSolver solver;
-  optimization::QpSettings settings;
   Eigen::VectorXd q, l, u, tmp, wx, wy;
   bool has_plan = false;  // the last solve of this QP succeeded (shifted warm start available)
-  // A changed since the solver was set up: the next solve sets it up again. QpSolver has no update of
-  // its constraint matrix alone, so that re-factorises H too (measured in docs/predictive-control.md).
+  // A changed since the solver last saw it: the next solve passes the new A to the solver, which keeps
+  // its factorisation of H (measured in docs/predictive-control.md).
   bool matrix_changed = false;
-  double last_setup_time = 0.0;  // wall time [s] of the set-up in the last solve (0 if none)
+  double last_setup_time = 0.0;  // wall time [s] of passing a changed A in the last solve (0 if none)
 
   /// Assembles the QP from the cost (H, F, C_θ on U) and the rows, and sets the solver up.
   template <class CompiledOnUse = void>
@@ -143,7 +142,6 @@ struct CondensedMpcQp {
     tmp.resize(m);
     wx.resize(nz);
     wy.resize(m);
-    this->settings = qp_settings;
     solver.setup(H, q, A, l, u, qp_settings);
     has_plan = false;
     matrix_changed = false;
@@ -203,15 +201,14 @@ struct CondensedMpcQp {
       warm = true;
     }
     last_setup_time = 0.0;
-    if (matrix_changed) {
+    if (matrix_changed) {  // the Hessian, and so the factorisation of P, stays
       const auto t0 = std::chrono::steady_clock::now();
-      solver.setup(H, q, A, l, u, settings);
+      solver.update_constraint_matrix(A);
       matrix_changed = false;
       last_setup_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    } else {
-      solver.update_q(q);
-      solver.update_bounds(l, u);
     }
+    solver.update_q(q);
+    solver.update_bounds(l, u);
     if (warm)
       solver.warm_start(wx, wy);
     else if (cold)

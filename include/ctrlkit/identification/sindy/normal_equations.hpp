@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 
 namespace ctrlkit::identification::sindy {
 
@@ -82,29 +83,34 @@ void gram_tile_update(const double* a, Eigen::Index lda, Eigen::Index rows, Eige
 /// Sufficient statistics of the least-squares problems Theta Xi ~ Y with p features and m targets:
 /// G = Theta^T W Theta (p x p), B = Theta^T W Y (p x m), sum of w y^2 and w y per target, the
 /// (weighted) sample count, and each feature's range (to detect constant columns). Weights W are 1
-/// unless given.
+/// unless given. `NormalEquations` is `BasicNormalEquations<>`: the parameter only defers compiling
+/// the class to the programs that use it (`ctrlkit::on_use_t`).
 ///
 /// Numerics: the normal equations square the condition number of Theta. ctrlkit solves them after
 /// symmetric diagonal scaling (unit-diagonal G), which removes the ill-conditioning due to feature
 /// magnitudes (x vs x^2); what remains is the collinearity of the features, reported by the solvers
 /// as a condition estimate (and `Status::rank_deficient` when it exceeds 1/eps). Batch fits refit the
 /// final support by QR on the data when that estimate is poor (see `SindyOptions::qr_refit_condition`).
-class NormalEquations {
+template <class CompiledOnUse = void>
+class BasicNormalEquations {
+  using Matrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+  using Vector = on_use_t<Eigen::VectorXd, CompiledOnUse>;
+  using Array = on_use_t<Eigen::ArrayXd, CompiledOnUse>;
+
  public:
   /// Empty statistics for `features` columns and `targets` right-hand sides.
-  NormalEquations(int features, int targets)
-      : gram_(Eigen::MatrixXd::Zero(features, features)),
-        moment_(Eigen::MatrixXd::Zero(features, targets)),
-        yy_(Eigen::VectorXd::Zero(targets)),
-        ysum_(Eigen::VectorXd::Zero(targets)),
-        lo_(Eigen::VectorXd::Constant(features, std::numeric_limits<double>::infinity())),
-        hi_(Eigen::VectorXd::Constant(features, -std::numeric_limits<double>::infinity())) {}
+  BasicNormalEquations(int features, int targets)
+      : gram_(Matrix::Zero(features, features)),
+        moment_(Matrix::Zero(features, targets)),
+        yy_(Vector::Zero(targets)),
+        ysum_(Vector::Zero(targets)),
+        lo_(Vector::Constant(features, std::numeric_limits<double>::infinity())),
+        hi_(Vector::Constant(features, -std::numeric_limits<double>::infinity())) {}
 
   /// Adds a chunk of samples: `theta` (rows x p) and `y` (rows x m). O(rows (p + m)^2) flops, one pass:
   /// blocks of 256 samples [Theta | Y] are copied into a small cache-resident workspace and their Gram
   /// matrix accumulated at once (G, B and the target energies all come out of it).
-  template <class CompiledOnUse = void>
-  void add(const Eigen::Ref<const Eigen::MatrixXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& y) {
+  void add(const Eigen::Ref<const Matrix>& theta, const Eigen::Ref<const Matrix>& y) {
     CTRLKIT_ASSERT(theta.cols() == features() && y.cols() == targets() && theta.rows() == y.rows(),
                    "NormalEquations::add: shape mismatch");
     add_blocks(theta, y, nullptr);
@@ -112,9 +118,8 @@ class NormalEquations {
 
   /// Adds a chunk with per-sample weights `w` (rows), e.g. bootstrap counts: G += Theta^T W Theta,
   /// B += Theta^T W Y. Samples of weight 0 do not count for the feature ranges.
-  template <class CompiledOnUse = void>
-  void add_weighted(const Eigen::Ref<const Eigen::MatrixXd>& theta,
-                    const Eigen::Ref<const Eigen::MatrixXd>& y, const Eigen::Ref<const Eigen::VectorXd>& w) {
+  void add_weighted(const Eigen::Ref<const Matrix>& theta, const Eigen::Ref<const Matrix>& y,
+                    const Eigen::Ref<const Vector>& w) {
     CTRLKIT_ASSERT(w.size() == theta.rows() && theta.cols() == features() && y.cols() == targets() &&
                        theta.rows() == y.rows(),
                    "NormalEquations::add_weighted: shape mismatch");
@@ -123,9 +128,8 @@ class NormalEquations {
 
   /// The statistics of the sub-library `keep` (feature indices, increasing): the Gram matrix and
   /// moments restricted to those features (e.g. for library bagging).
-  template <class CompiledOnUse = void>
-  [[nodiscard]] NormalEquations select(const std::vector<int>& keep) const {
-    NormalEquations o(int(keep.size()), targets());
+  [[nodiscard]] BasicNormalEquations select(const std::vector<int>& keep) const {
+    BasicNormalEquations o(int(keep.size()), targets());
     for (std::size_t i = 0; i < keep.size(); ++i) {
       CTRLKIT_ASSERT(keep[i] >= 0 && keep[i] < features(), "NormalEquations::select: index out of range");
       for (std::size_t k = 0; k <= i; ++k)
@@ -143,8 +147,7 @@ class NormalEquations {
   }
 
   /// Adds another accumulator's statistics (e.g. another trajectory, or another thread's chunk).
-  template <class CompiledOnUse = void>
-  void merge(const NormalEquations& o) {
+  void merge(const BasicNormalEquations& o) {
     CTRLKIT_ASSERT(o.features() == features() && o.targets() == targets(),
                    "NormalEquations::merge: shape mismatch");
     gram_ += o.gram_;
@@ -166,27 +169,25 @@ class NormalEquations {
   /// Total weight (equals rows() without weights).
   [[nodiscard]] double weight() const noexcept { return weight_; }
   /// G = Theta^T Theta, full symmetric p x p.
-  template <class CompiledOnUse = void>
-  [[nodiscard]] Eigen::MatrixXd gram() const {
-    Eigen::MatrixXd g = gram_.selfadjointView<Eigen::Lower>();
+  [[nodiscard]] Matrix gram() const {
+    Matrix g = gram_.template selfadjointView<Eigen::Lower>();
     return g;
   }
   /// B = Theta^T Y, p x m.
-  [[nodiscard]] const Eigen::MatrixXd& moment() const noexcept { return moment_; }
+  [[nodiscard]] const Matrix& moment() const noexcept { return moment_; }
   /// sum_i y_ij^2 per target (for residuals).
-  [[nodiscard]] const Eigen::VectorXd& target_energy() const noexcept { return yy_; }
+  [[nodiscard]] const Vector& target_energy() const noexcept { return yy_; }
   /// sum_i y_ij per target (for R^2).
-  [[nodiscard]] const Eigen::VectorXd& target_sum() const noexcept { return ysum_; }
+  [[nodiscard]] const Vector& target_sum() const noexcept { return ysum_; }
   /// Smallest value of each feature over the data.
-  [[nodiscard]] const Eigen::VectorXd& feature_min() const noexcept { return lo_; }
+  [[nodiscard]] const Vector& feature_min() const noexcept { return lo_; }
   /// Largest value of each feature over the data.
-  [[nodiscard]] const Eigen::VectorXd& feature_max() const noexcept { return hi_; }
+  [[nodiscard]] const Vector& feature_max() const noexcept { return hi_; }
 
   /// Residual sum of squares ||Y - Theta Xi||^2 per target, from the statistics alone.
-  template <class CompiledOnUse = void>
-  [[nodiscard]] Eigen::VectorXd residual_energy(const Eigen::Ref<const Eigen::MatrixXd>& xi) const {
-    const Eigen::MatrixXd g = gram();
-    Eigen::VectorXd r(targets());
+  [[nodiscard]] Vector residual_energy(const Eigen::Ref<const Matrix>& xi) const {
+    const Matrix g = gram();
+    Vector r(targets());
     for (int j = 0; j < targets(); ++j)
       r(j) = std::max(0.0, yy_(j) - 2.0 * xi.col(j).dot(moment_.col(j)) + xi.col(j).dot(g * xi.col(j)));
     return r;
@@ -195,17 +196,17 @@ class NormalEquations {
  private:
   static constexpr Eigen::Index block_rows = 256;  // [Theta | Y] block: 256 x 16 doubles = 32 KiB
 
-  void add_blocks(const Eigen::Ref<const Eigen::MatrixXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& y,
-                  const Eigen::Ref<const Eigen::VectorXd>* w) {
+  void add_blocks(const Eigen::Ref<const Matrix>& theta, const Eigen::Ref<const Matrix>& y,
+                  const Eigen::Ref<const Vector>* w) {
     const Eigen::Index n = theta.rows();
     if (n == 0) return;
     const Eigen::Index p = features(), m = targets(), c = p + m;  // [Theta | Y]
     const Eigen::Index cp = (c + 3) / 4 * 4;
     const Eigen::Index rows = std::min<Eigen::Index>(block_rows, (n + 7) / 8 * 8);
-    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(rows, cp);  // zero padding: rows and columns add nothing
-    Eigen::VectorXd wb = Eigen::VectorXd::Zero(w != nullptr ? rows : 0);
-    Eigen::ArrayXd mask(w != nullptr ? rows : 0);
-    Eigen::MatrixXd s = Eigen::MatrixXd::Zero(cp, cp);
+    Matrix a = Matrix::Zero(rows, cp);  // zero padding: rows and columns add nothing
+    Vector wb = Vector::Zero(w != nullptr ? rows : 0);
+    Array mask(w != nullptr ? rows : 0);
+    Matrix s = Matrix::Zero(cp, cp);
     constexpr double inf = std::numeric_limits<double>::infinity();
     for (Eigen::Index r = 0; r < n; r += rows) {
       const Eigen::Index k = std::min(rows, n - r);
@@ -219,7 +220,7 @@ class NormalEquations {
         ysum_ += (y.middleRows(r, k).transpose() * wb.head(k));
         weight_ += wb.head(k).sum();
         // +inf where the weight is 0, so those samples drop out of the ranges (vectorised add + min).
-        mask.head(k) = (wb.head(k).array() != 0.0).select(Eigen::ArrayXd::Zero(k), inf);
+        mask.head(k) = (wb.head(k).array() != 0.0).select(Array::Zero(k), inf);
         for (Eigen::Index j = 0; j < p; ++j) {
           lo_(j) = std::min(lo_(j), (tb.col(j) + mask.head(k)).minCoeff());
           hi_(j) = std::max(hi_(j), (tb.col(j) - mask.head(k)).maxCoeff());
@@ -236,17 +237,20 @@ class NormalEquations {
         detail::gram_tile_update<false>(a.data(), rows, rows, c, nullptr, s.data(), cp);
     }
     // s (lower) = [Theta^T W Theta | .; Y^T W Theta | Y^T W Y].
-    gram_.triangularView<Eigen::Lower>() += s.topLeftCorner(p, p);
+    gram_.template triangularView<Eigen::Lower>() += s.topLeftCorner(p, p);
     moment_ += s.block(p, 0, m, p).transpose();
     yy_ += s.block(p, p, m, m).diagonal();
     rows_ += n;
   }
 
-  Eigen::MatrixXd gram_;  // lower triangle only
-  Eigen::MatrixXd moment_;
-  Eigen::VectorXd yy_, ysum_, lo_, hi_;
+  Matrix gram_;  // lower triangle only
+  Matrix moment_;
+  Vector yy_, ysum_, lo_, hi_;
   double weight_ = 0.0;
   Eigen::Index rows_ = 0;
 };
+
+/// The sufficient statistics of a SINDy regression (see `BasicNormalEquations`).
+using NormalEquations = BasicNormalEquations<>;
 
 }  // namespace ctrlkit::identification::sindy
