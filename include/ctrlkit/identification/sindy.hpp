@@ -12,6 +12,7 @@
 #include <ctrlkit/identification/sindy/fourier_library.hpp>
 #include <ctrlkit/identification/sindy/identity_library.hpp>
 #include <ctrlkit/identification/sindy/model.hpp>
+#include <ctrlkit/identification/sindy/model_io.hpp>
 #include <ctrlkit/identification/sindy/normal_equations.hpp>
 #include <ctrlkit/identification/sindy/optimizer_result.hpp>
 #include <ctrlkit/identification/sindy/polynomial_library.hpp>

@@ -2,9 +2,8 @@
 #pragma once
 
 // Small dense helpers of the realization tools: one SVD, order selection from singular values and
-// orthonormal Krylov bases (the orthogonal staircase). The subspace identification module has the same
-// kernels (identification/subspace/detail/linalg.hpp); both use the same two Eigen decompositions
-// (HouseholderQR, JacobiSVD without preconditioner), so a program including both instantiates them once.
+// orthonormal Krylov bases (the orthogonal staircase). The subspace identification module uses them too
+// (identification/subspace/detail/linalg.hpp), so a program using both compiles one SVD.
 
 #include <algorithm>
 #include <cmath>
