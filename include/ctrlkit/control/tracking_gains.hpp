@@ -4,8 +4,10 @@
 /// \file
 /// Epsilon-scaled tracking gains of the feedback-linearizing controller, paper (87)-(88).
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -14,6 +16,70 @@
 #include <ctrlkit/control/reference.hpp>
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/types.hpp>
+
+namespace ctrlkit::detail {
+
+/// True if s^r + alpha_r s^(r-1) + ... + alpha_1 (alpha(j-1) = alpha_j) has all its roots in the open left
+/// half-plane, by the Routh–Hurwitz criterion: every entry of the first column of the Routh array is
+/// positive (a zero entry means a root on the imaginary axis or a sign change, so the test is strict).
+/// Exact arithmetic on the coefficients, no eigenvalue iteration.
+template <class CompiledOnUse = void>
+[[nodiscard]] bool routh_hurwitz(const Eigen::VectorXd& alpha) {
+  const int r = static_cast<int>(alpha.size());
+  // c_0 = 1, c_k = alpha_(r+1-k): the coefficient of s^(r-k).
+  std::vector<double> c(static_cast<std::size_t>(r + 1));
+  c[0] = 1.0;
+  for (int k = 1; k <= r; ++k) c[static_cast<std::size_t>(k)] = alpha(r - k);
+  const int w = r / 2 + 1;
+  std::vector<double> prev(static_cast<std::size_t>(w), 0.0), cur(static_cast<std::size_t>(w), 0.0);
+  for (int j = 0; 2 * j <= r; ++j) prev[static_cast<std::size_t>(j)] = c[static_cast<std::size_t>(2 * j)];
+  for (int j = 0; 2 * j + 1 <= r; ++j)
+    cur[static_cast<std::size_t>(j)] = c[static_cast<std::size_t>(2 * j + 1)];
+  for (int row = 1; row <= r; ++row) {
+    if (!(cur[0] > 0.0)) return false;
+    std::vector<double> next(static_cast<std::size_t>(w), 0.0);
+    for (int j = 0; j + 1 < w; ++j)
+      next[static_cast<std::size_t>(j)] =
+          (cur[0] * prev[static_cast<std::size_t>(j + 1)] - prev[0] * cur[static_cast<std::size_t>(j + 1)]) /
+          cur[0];
+    prev = std::move(cur);
+    cur = std::move(next);
+  }
+  return true;
+}
+
+/// The roots of s^r + alpha_r s^(r-1) + ... + alpha_1 by the Weierstrass (Durand–Kerner) iteration, for
+/// messages: a few lines of complex arithmetic instead of an eigenvalue solver in every program that
+/// builds gains.
+template <class CompiledOnUse = void>
+[[nodiscard]] Eigen::VectorXcd polynomial_roots(const Eigen::VectorXd& alpha) {
+  const int r = static_cast<int>(alpha.size());
+  const auto p = [&](std::complex<double> s) {
+    std::complex<double> v = 1.0;
+    for (int j = r; j >= 1; --j) v = v * s + alpha(j - 1);
+    return v;
+  };
+  Eigen::VectorXcd z(r);
+  const std::complex<double> seed(0.4, 0.9);
+  double scale = 1.0;
+  for (int j = 0; j < r; ++j) scale = std::max(scale, std::abs(alpha(j)));
+  for (int i = 0; i < r; ++i) z(i) = scale * std::pow(seed, i);
+  for (int it = 0; it < 500; ++it) {
+    double change = 0.0;
+    for (int i = 0; i < r; ++i) {
+      std::complex<double> d = 1.0;
+      for (int j = 0; j < r; ++j)
+        if (j != i) d *= z(i) - z(j);
+      const std::complex<double> step = p(z(i)) / d;
+      z(i) -= step;
+      change = std::max(change, std::abs(step) / std::max(1.0, std::abs(z(i))));
+    }
+    if (change < 1e-14) break;
+  }
+  return z;
+}
+
+}  // namespace ctrlkit::detail
 
 namespace ctrlkit::control {
 
@@ -38,10 +104,11 @@ class TrackingGains {
       CTRLKIT_REQUIRE(a.size() >= 1 && a.size() <= max_reference_order, f, "alpha[", i, "]: expected 1..",
                       max_reference_order, " coefficients, got ", a.size());
       CTRLKIT_REQUIRE(a.allFinite(), f, "alpha[", i, "]: expected finite coefficients");
-      const Eigen::VectorXcd roots = analysis::poles_from_gains(a);
-      CTRLKIT_REQUIRE((roots.real().array() < 0).all(), f, "alpha[", i,
+      // Routh–Hurwitz on the coefficients (no eigenvalue solver compiled into every program with gains);
+      // the roots only for the message.
+      CTRLKIT_REQUIRE(ctrlkit::detail::routh_hurwitz(a), f, "alpha[", i,
                       "]: expected a Hurwitz polynomial s^r + alpha_r s^(r-1) + ... + alpha_1, got roots ",
-                      roots.transpose());
+                      ctrlkit::detail::polynomial_roots(a).transpose());
     }
   }
 
