@@ -41,6 +41,37 @@ template <int M>
   }
   return true;
 }
+
+/// x = A⁻¹ b for an AD scalar `S` (a `Dual` of any nesting depth, or `double`), given only a solver of
+/// the value matrix, `solve0(c) = A₀⁻¹ c` in `double`: forward-mode differentiation of the solve,
+/// A₀ x_k = b_k − A_k x₀ for each derivative part k, applied level by level. No factorisation runs in
+/// AD arithmetic, so no Eigen decomposition is instantiated at an AD scalar type.
+template <class S, int M, class Solve0>
+[[nodiscard]] Vector<S, M> solve_by_value_factor(const Matrix<S, M, M>& A, const Vector<S, M>& b,
+                                                 const Solve0& solve0) {
+  if constexpr (std::is_same_v<S, double>) {
+    return solve0(b);
+  } else {
+    using T = typename S::value_type;
+    const Eigen::Index n = b.size();
+    const Matrix<T, M, M> A0 = A.unaryExpr([](const S& a) { return a.value(); });
+    Vector<T, M> bk(n);
+    for (Eigen::Index i = 0; i < n; ++i) bk(i) = b(i).value();
+    const Vector<T, M> x0 = solve_by_value_factor(A0, bk, solve0);
+    Vector<S, M> x(n);
+    for (Eigen::Index i = 0; i < n; ++i) x(i) = S(x0(i));
+    for (int k = 0; k < S::directions; ++k) {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        T r = b(i).derivative(k);
+        for (Eigen::Index j = 0; j < n; ++j) r -= A(i, j).derivative(k) * x0(j);
+        bk(i) = r;
+      }
+      const Vector<T, M> xk = solve_by_value_factor(A0, bk, solve0);
+      for (Eigen::Index i = 0; i < n; ++i) x(i).derivative(k) = xk(i);
+    }
+    return x;
+  }
+}
 }  // namespace ctrlkit::detail
 
 namespace ctrlkit::control {
@@ -83,6 +114,11 @@ class FeedbackLinearization {
  public:
   static constexpr int state_dim = Model::state_dim;  ///< n
   static constexpr int input_dim = Model::input_dim;  ///< m
+  /// Columns per AD evaluation when a simulator differentiates this controller (the CVODE Jacobian of a
+  /// closed loop, `simulation::JacobianDual`): one. The controller differentiates the model itself (A, b
+  /// in `Dual<S, m + 1>`), so the Jacobian's dual nests inside the model's own AD; at one direction the
+  /// nested types stay narrow, which costs a few more evaluations per Jacobian but far less code.
+  static constexpr int jacobian_directions = 1;
   static_assert(Model::input_dim == Model::output_dim,
                 "ctrlkit::control::FeedbackLinearization needs as many outputs as inputs (a square A(x))");
   static_assert(K >= 1 && K <= max_reference_order,
@@ -152,13 +188,22 @@ class FeedbackLinearization {
         return step;
       }
       const double lambda = options_.damping * A_value.cwiseAbs().colwise().sum().maxCoeff();
-      const Matrix<S, input_dim, input_dim> AAt =
-          d.A * d.A.transpose() + Matrix<S, input_dim, input_dim>::Identity(p, p) * S(lambda * lambda);
-      step.u_unsaturated = d.A.transpose() * AAt.ldlt().solve(rhs);
-    } else if constexpr (std::is_same_v<S, double>) {
-      step.u_unsaturated = lu_value.solve(rhs);
+      Matrix<S, input_dim, input_dim> AAt = d.A * d.A.transpose();
+      for (int i = 0; i < p; ++i) AAt(i, i) += lambda * lambda;
+      const Matrix<double, input_dim, input_dim> AAt_value =
+          AAt.unaryExpr([](const S& s) { return ad::scalar_value(s); });
+      const Eigen::LDLT<Matrix<double, input_dim, input_dim>> ldlt_value(AAt_value);
+      step.u_unsaturated =
+          d.A.transpose() *
+          ctrlkit::detail::solve_by_value_factor(
+              AAt, rhs, [&](const Vector<double, input_dim>& c) -> Vector<double, input_dim> {
+                return ldlt_value.solve(c);
+              });
     } else {
-      step.u_unsaturated = d.A.partialPivLu().solve(rhs);
+      // In AD arithmetic the derivative parts follow from the value factor (no LU in S).
+      step.u_unsaturated = ctrlkit::detail::solve_by_value_factor(
+          d.A, rhs,
+          [&](const Vector<double, input_dim>& c) -> Vector<double, input_dim> { return lu_value.solve(c); });
     }
     saturate(step);
     return step;
