@@ -32,8 +32,11 @@ concept ControllerFor = requires(const C& c, double t, const Vector<S, N>& x) {
 };
 
 /// A controller usable in the continuous closed loop: at least callable with `double` states. When
-/// it is also a `ControllerFor<C, N, M, ad::Dual<double, N>>` (a template on the scalar), the
+/// it is also a `ControllerFor<C, N, M, JacobianDual<N, C>>` (a template on the scalar), the
 /// Newton Jacobian is taken by AD through model and controller; otherwise by difference quotients.
+/// A controller that differentiates the model itself may declare `static constexpr int
+/// jacobian_directions` (as `control::FeedbackLinearization` does) to have the Jacobian taken in
+/// narrower duals, a few columns per evaluation.
 template <class C, int N, int M>
 concept Controller = ControllerFor<C, N, M, double>;
 
@@ -82,6 +85,8 @@ Vector<S, Model::state_dim> plant_rhs(const Model& model, const D& w, double t,
 template <class Model, class C, class D>
 struct StaticLoopRhs {
   static constexpr int n = Model::state_dim, m = Model::input_dim;
+  /// The controller's preference for the width of the Jacobian's dual (see `JacobianDual`).
+  static constexpr int jacobian_directions = declared_jacobian_directions<C>();
   const Model& model;
   const C& controller;
   const D& disturbance;
@@ -98,6 +103,8 @@ struct StaticLoopRhs {
 template <class Model, class C, class D>
 struct DynamicLoopRhs {
   static constexpr int n = Model::state_dim, m = Model::input_dim, c = C::state_dim, nz = n + c;
+  /// The controller's preference for the width of the Jacobian's dual (see `JacobianDual`).
+  static constexpr int jacobian_directions = declared_jacobian_directions<C>();
   const Model& model;
   const C& controller;
   const D& disturbance;

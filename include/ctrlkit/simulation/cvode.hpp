@@ -5,6 +5,7 @@
 /// A generic ODE integrator `dx/dt = F(t, x)` on SUNDIALS CVODE, with Newton Jacobians by forward-mode
 /// automatic differentiation. This module is the only code in ctrlkit that includes SUNDIALS.
 
+#include <algorithm>
 #include <concepts>
 #include <exception>
 #include <span>
@@ -37,14 +38,33 @@ concept OdeRhs = requires(const F& f, double t, const Vector<double, N>& x) {
   { f(t, x) } -> std::convertible_to<Vector<double, N>>;
 };
 
-/// The AD scalar the integrator uses for the Jacobian of an `N`-state system: `ad::Dual<double, N>`
-/// (all columns in one evaluation) for a static `N`, `ad::Dual<double, 1>` (one column per
-/// evaluation) for a dynamic size.
-template <int N>
-using JacobianDual = ad::Dual<double, (N == dynamic ? 1 : N)>;
+namespace detail {
+/// `F::jacobian_directions` if `F` declares it (a positive constant), else 0 (no preference).
+template <class F>
+[[nodiscard]] consteval int declared_jacobian_directions() {
+  if constexpr (requires { std::remove_cvref_t<F>::jacobian_directions; })
+    return std::remove_cvref_t<F>::jacobian_directions;
+  else
+    return 0;
+}
+}  // namespace detail
+
+/// The AD scalar the integrator uses for the Jacobian of an `N`-state right-hand side `F`:
+/// `ad::Dual<double, N>` (all columns in one evaluation) for a static `N`, `ad::Dual<double, 1>` (one
+/// column per evaluation) for a dynamic size. A right-hand side that nests AD itself (a closed loop
+/// whose controller differentiates the model, see `control::FeedbackLinearization`) may declare
+/// `static constexpr int jacobian_directions = C;`: the Jacobian then takes ceil(N / C) evaluations in
+/// `ad::Dual<double, C>`, and every nested AD type inside it is C + 1 instead of N + 1 doubles wide
+/// (far less code to compile, for a few more evaluations per Jacobian).
+template <int N, class F = void>
+using JacobianDual = ad::Dual<double, (N == dynamic ? 1
+                                       : (detail::declared_jacobian_directions<F>() > 0 &&
+                                          detail::declared_jacobian_directions<F>() < N)
+                                           ? detail::declared_jacobian_directions<F>()
+                                           : N)>;
 
 /// A right-hand side that also accepts `Vector<S, N>` and returns a vector of scalar `S` (for
-/// example a generic lambda or a member template on the scalar); `S` is `JacobianDual<N>` when
+/// example a generic lambda or a member template on the scalar); `S` is `JacobianDual<N, F>` when
 /// checking whether AD Jacobians are available. A callable that only takes `double` states does
 /// not satisfy it (its result has scalar `double`).
 template <class F, int N, class S>
@@ -55,36 +75,34 @@ concept OdeRhsFor = requires(const F& f, double t, const Vector<S, N>& x) {
 
 /// True when the Jacobian of `F` can be taken by forward-mode AD.
 template <class F, int N>
-inline constexpr bool ad_differentiable = OdeRhsFor<F, N, JacobianDual<N>>;
+inline constexpr bool ad_differentiable = OdeRhsFor<F, N, JacobianDual<N, F>>;
 
-/// The Jacobian `dF/dx (t, x)` by forward-mode AD (one evaluation in `ad::Dual<double, N>` for a
-/// static N, n evaluations in `ad::Dual<double, 1>` for a dynamic size).
-/// \param rhs right-hand side satisfying `OdeRhsFor<F, N, JacobianDual<N>>`.
+/// The Jacobian `dF/dx (t, x)` by forward-mode AD: `JacobianDual<N, F>::directions` columns per
+/// evaluation of `F` in `JacobianDual<N, F>` (one evaluation for a static N unless `F` asks for fewer
+/// directions, n evaluations in `ad::Dual<double, 1>` for a dynamic size).
+/// \param rhs right-hand side satisfying `OdeRhsFor<F, N, JacobianDual<N, F>>`.
 /// \param t time.
 /// \param x state (n entries).
 /// \return the n x n Jacobian.
 template <int N, class F>
-requires OdeRhsFor<F, N, JacobianDual<N>>
+requires OdeRhsFor<F, N, JacobianDual<N, F>>
 [[nodiscard]] Matrix<double, N, N> rhs_jacobian(const F& rhs, double t, const Vector<double, N>& x) {
-  using D = JacobianDual<N>;
+  using D = JacobianDual<N, F>;
+  constexpr int C = D::directions;
   const Eigen::Index n = x.size();
   Matrix<double, N, N> J(n, n);
   Vector<D, N> xd(n);
-  if constexpr (N != dynamic) {
-    for (int i = 0; i < N; ++i) xd(i) = D(x(i), i);
+  for (Eigen::Index i = 0; i < n; ++i) xd(i) = D(x(i));
+  for (Eigen::Index j0 = 0; j0 < n; j0 += C) {
+    const int c = static_cast<int>(std::min<Eigen::Index>(C, n - j0));
+    for (int k = 0; k < c; ++k) xd(j0 + k).derivative(k) = 1.0;
     const Vector<D, N> fd = rhs(t, xd);
-    for (int i = 0; i < N; ++i)
-      for (int j = 0; j < N; ++j) J(i, j) = fd(i).derivative(j);
-  } else {
-    for (Eigen::Index i = 0; i < n; ++i) xd(i) = D(x(i));
-    for (Eigen::Index j = 0; j < n; ++j) {
-      xd(j).derivative(0) = 1.0;
-      const Vector<D, N> fd = rhs(t, xd);
+    if constexpr (N == dynamic)
       CTRLKIT_REQUIRE(fd.size() == n, "ctrlkit::simulation::rhs_jacobian", "F(t, x): expected ", n,
                       " entries, got ", fd.size());
-      for (Eigen::Index i = 0; i < n; ++i) J(i, j) = fd(i).derivative(0);
-      xd(j).derivative(0) = 0.0;
-    }
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (int k = 0; k < c; ++k) J(i, j0 + k) = fd(i).derivative(k);
+    for (int k = 0; k < c; ++k) xd(j0 + k).derivative(k) = 0.0;
   }
   return J;
 }
