@@ -14,8 +14,9 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/identification/subspace/identify.hpp>
-#include <ctrlkit/lti/state_space.hpp>
 #include <ctrlkit/io/read_table.hpp>
+#include <ctrlkit/lti/detail/eigenvalues.hpp>
+#include <ctrlkit/lti/state_space.hpp>
 
 #include "common/cli.hpp"
 #include "common/output.hpp"
@@ -223,7 +224,7 @@ int run(int argc, char** argv, const Case& c) {
   const bool fit_ok = !checked || fit.minCoeff() >= c.min_fit;
   ok &= fit_ok;
 
-  const Eigen::VectorXcd eig = r.model.A.eigenvalues();
+  const Eigen::VectorXcd eig = ctrlkit::lti::detail::eigenvalues(r.model.A).values;
   if (app.json()) {
     JsonValue eigen_json = JsonValue::array();
     for (const std::complex<double>& z : eig) eigen_json.push_back({{"re", z.real()}, {"im", z.imag()}});

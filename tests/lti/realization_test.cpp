@@ -10,8 +10,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <ctrlkit/lti/detail/eigenvalues.hpp>
 
 #include <ctrlkit/lti.hpp>
 #include <data/subspace/sys4.hpp>
@@ -25,7 +25,7 @@ using ctrlkit::testing::near_rel;
 
 // Sorted eigenvalues, for comparing spectra of similar matrices.
 std::vector<std::complex<double>> spectrum(const Eigen::MatrixXd& a) {
-  const Eigen::VectorXcd ev = a.eigenvalues();
+  const Eigen::VectorXcd ev = lti::detail::eigenvalues(a).values;
   std::vector<std::complex<double>> v(ev.data(), ev.data() + ev.size());
   std::sort(v.begin(), v.end(),
             [](auto x, auto y) { return x.real() != y.real() ? x.real() < y.real() : x.imag() < y.imag(); });

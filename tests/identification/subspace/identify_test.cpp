@@ -7,7 +7,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <Eigen/Eigenvalues>
+#include <ctrlkit/lti/detail/eigenvalues.hpp>
 
 #include <ctrlkit/identification/subspace.hpp>
 #include <ctrlkit/lti.hpp>
@@ -26,7 +26,7 @@ namespace lti = ctrlkit::lti;
 
 // Max over true eigenvalues of the distance to the nearest estimated eigenvalue.
 double eigenvalue_error(const Eigen::MatrixXd& a) {
-  const Eigen::VectorXcd est = a.eigenvalues();
+  const Eigen::VectorXcd est = ctrlkit::lti::detail::eigenvalues(a).values;
   const std::vector<std::complex<double>> truth{{0.85, 0.35}, {0.85, -0.35}, {0.6, 0.0}, {-0.5, 0.0}};
   double worst = 0.0;
   for (const auto& l : truth) {
@@ -86,7 +86,7 @@ CleanData clean_sys4(Eigen::Index n, std::uint64_t seed = 7) {
 }
 
 Eigen::VectorXd sorted_eigenvalues(const Eigen::MatrixXd& a) {
-  const Eigen::VectorXcd e = a.eigenvalues();
+  const Eigen::VectorXcd e = ctrlkit::lti::detail::eigenvalues(a).values;
   std::vector<std::complex<double>> v(e.data(), e.data() + e.size());
   std::sort(v.begin(), v.end(),
             [](auto x, auto y) { return x.real() != y.real() ? x.real() < y.real() : x.imag() < y.imag(); });
@@ -195,7 +195,7 @@ TEST(IdentifySubspace, KalmanGainSolvesRiccatiAndImprovesPrediction) {
   ASSERT_EQ(r.noise_status, ctrlkit::Status::success);
   EXPECT_LT(r.riccati_residual, 1e-10);
   const Eigen::MatrixXd ak = r.model.A - r.model.K * r.model.C;
-  EXPECT_LT(ak.eigenvalues().cwiseAbs().maxCoeff(), 1.0);
+  EXPECT_LT(ctrlkit::lti::detail::spectral_radius(ak), 1.0);
   EXPECT_TRUE(ctrlkit::testing::near(r.model.R, r.model.R.transpose(), 1e-14));
   const Eigen::VectorXd fit_sim = lti::fit_percent(est.y, lti::simulate(r.model, est.u, r.model.x0));
   const Eigen::VectorXd fit_pred = lti::fit_percent(est.y, lti::predict(r.model, est.u, est.y, r.model.x0));

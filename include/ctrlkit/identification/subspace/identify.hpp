@@ -14,7 +14,6 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/status.hpp>
@@ -22,6 +21,7 @@
 #include <ctrlkit/identification/subspace/hankel_correlation.hpp>
 #include <ctrlkit/identification/subspace/hankel_factor.hpp>
 #include <ctrlkit/identification/subspace/input_matrices.hpp>
+#include <ctrlkit/lti/detail/eigenvalues.hpp>
 #include <ctrlkit/lti/state_space.hpp>
 
 namespace ctrlkit::identification {
@@ -96,10 +96,11 @@ Eigen::MatrixXd state_coefficients(const HankelFactor& f, const Eigen::MatrixXd&
   return ::ctrlkit::detail::lstsq(gamma.topRows(nf * p), oblique, rtol);
 }
 
-/// Spectral radius of a square matrix (0 for an empty one).
+/// Spectral radius of a square matrix (0 for an empty one), by ctrlkit's eigenvalue-only Hessenberg QR
+/// (`lti::detail::eigenvalues`; Eigen's EigenSolver costs about 10 s of compile time at -O2).
 template <class CompiledOnUse = void>
 double spectral_radius(const Eigen::MatrixXd& a) {
-  return a.size() == 0 ? 0.0 : a.eigenvalues().cwiseAbs().maxCoeff();
+  return lti::detail::spectral_radius(a);
 }
 
 }  // namespace detail
