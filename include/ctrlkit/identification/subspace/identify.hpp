@@ -241,7 +241,8 @@ void check_excitation(const HankelFactor& f, double rtol, const char* fn) {
   const Eigen::MatrixXd lu = f.L.topLeftCorner(k, k);
   if (lu.diagonal().cwiseAbs().minCoeff() > 0.0) {
     Eigen::MatrixXd inv = Eigen::MatrixXd::Identity(k, k);
-    lu.triangularView<Eigen::Lower>().solveInPlace(inv);
+    lu.triangularView<Eigen::Lower>().solveInPlace<Eigen::OnTheRight>(
+        inv);  // X T = I (as right_divide_lower)
     const double bound = lu.norm() * inv.norm();
     if (std::isfinite(bound) && bound * rtol < 1.0) return;
   }

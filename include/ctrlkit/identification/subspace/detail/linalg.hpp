@@ -10,7 +10,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
@@ -119,7 +118,10 @@ FilterRiccati solve_filter_riccati(const Eigen::MatrixXd& a, const Eigen::Matrix
   Eigen::MatrixXd hk = qbar;
   const Eigen::MatrixXd eye = Eigen::MatrixXd::Identity(n, n);
   for (int it = 0; it < 100; ++it) {
-    const Eigen::PartialPivLU<Eigen::MatrixXd> w(eye + gk * hk);
+    // W = I + G_k H_k is nonsingular (G_k, H_k are positive semidefinite); a Householder QR solves with it,
+    // the decomposition type the module's SVD already compiles (an LU would be one more).
+    const Eigen::MatrixXd wk = eye + gk * hk;
+    const Eigen::HouseholderQR<Eigen::MatrixXd> w(wk);
     const Eigen::MatrixXd wa = w.solve(ak);  // W^{-1} A_k
     const Eigen::MatrixXd wg = w.solve(gk);  // W^{-1} G_k
     Eigen::MatrixXd hn = hk + ak.transpose() * hk * wa;
