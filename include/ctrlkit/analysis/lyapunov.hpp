@@ -57,8 +57,8 @@ inline constexpr double unit_roundoff = std::numeric_limits<double>::epsilon() /
 /// Shared driver of the two Lyapunov solvers.
 template <class CompiledOnUse = void>
 analysis::LyapunovResult solve_lyapunov_impl(LyapunovKind kind, const char* func,
-                                             const Eigen::Ref<const Eigen::MatrixXd>& A,
-                                             const Eigen::Ref<const Eigen::MatrixXd>& Q) {
+                                             const Eigen::Ref<const LyapunovMatrix<CompiledOnUse>>& A,
+                                             const Eigen::Ref<const LyapunovMatrix<CompiledOnUse>>& Q) {
   CTRLKIT_REQUIRE(A.rows() >= 1, func, "A: expected a non-empty square matrix, got ", A.rows(), "x",
                   A.cols());
   CTRLKIT_REQUIRE_SIZE(A, A.rows(), A.rows(), func, "A");
@@ -76,14 +76,14 @@ analysis::LyapunovResult solve_lyapunov_impl(LyapunovKind kind, const char* func
   const double a_norm = A.norm(), q_norm = Q.norm();
   const double op_norm = kind == LyapunovKind::continuous ? 2.0 * a_norm : a_norm * a_norm + 1.0;
 
-  Eigen::RealSchur<Eigen::MatrixXd> schur(A, /*computeU=*/true);
+  Eigen::RealSchur<LyapunovMatrix<CompiledOnUse>> schur(A, /*computeU=*/true);
   if (schur.info() != Eigen::Success) {
     out.status = Status::no_convergence;
     out.condition = std::numeric_limits<double>::infinity();
     return out;
   }
-  const Eigen::MatrixXd& T = schur.matrixT();
-  const Eigen::MatrixXd& U = schur.matrixU();
+  const LyapunovMatrix<CompiledOnUse>& T = schur.matrixT();
+  const LyapunovMatrix<CompiledOnUse>& U = schur.matrixU();
   const SchurBlocks blocks = schur_blocks(T);
   out.eigen_gap = lyapunov_eigen_gap(schur_eigenvalues(T, blocks), kind);
 
@@ -94,10 +94,10 @@ analysis::LyapunovResult solve_lyapunov_impl(LyapunovKind kind, const char* func
     return out;
   }
 
-  Eigen::MatrixXd C = U.transpose() * Q * U;
+  LyapunovMatrix<CompiledOnUse> C = U.transpose() * Q * U;
   C = 0.5 * (C + C.transpose()).eval();
-  const Eigen::MatrixXd Y = solve_schur_lyapunov(kind, T, blocks, C);
-  Eigen::MatrixXd X = U * Y * U.transpose();
+  const LyapunovMatrix<CompiledOnUse> Y = solve_schur_lyapunov(kind, T, blocks, C);
+  LyapunovMatrix<CompiledOnUse> X = U * Y * U.transpose();
   X = 0.5 * (X + X.transpose()).eval();
 
   const double x_norm = X.norm();
@@ -109,12 +109,12 @@ analysis::LyapunovResult solve_lyapunov_impl(LyapunovKind kind, const char* func
     return out;
   }
 
-  Eigen::MatrixXd Res(n, n);
+  LyapunovMatrix<CompiledOnUse> Res(n, n);
   if (kind == LyapunovKind::continuous) {
-    const Eigen::MatrixXd AtX = A.transpose() * X;
+    const LyapunovMatrix<CompiledOnUse> AtX = A.transpose() * X;
     Res = AtX + AtX.transpose() + Q;  // X A = (Aᵀ X)ᵀ for symmetric X
   } else {
-    const Eigen::MatrixXd XA = X * A;
+    const LyapunovMatrix<CompiledOnUse> XA = X * A;
     Res.noalias() = A.transpose() * XA;
     Res += Q - X;
   }
@@ -147,7 +147,7 @@ namespace ctrlkit::analysis {
 template <class CompiledOnUse = void>
 [[nodiscard]] LyapunovResult solve_lyapunov(Eigen::Ref<const Eigen::MatrixXd> A,
                                             Eigen::Ref<const Eigen::MatrixXd> Q) {
-  return detail::solve_lyapunov_impl(detail::LyapunovKind::continuous, "ctrlkit::analysis::solve_lyapunov", A,
+  return detail::solve_lyapunov_impl<CompiledOnUse>(detail::LyapunovKind::continuous, "ctrlkit::analysis::solve_lyapunov", A,
                                      Q);
 }
 
@@ -164,7 +164,7 @@ template <class CompiledOnUse = void>
 template <class CompiledOnUse = void>
 [[nodiscard]] LyapunovResult solve_discrete_lyapunov(Eigen::Ref<const Eigen::MatrixXd> A,
                                                      Eigen::Ref<const Eigen::MatrixXd> Q) {
-  return detail::solve_lyapunov_impl(detail::LyapunovKind::discrete,
+  return detail::solve_lyapunov_impl<CompiledOnUse>(detail::LyapunovKind::discrete,
                                      "ctrlkit::analysis::solve_discrete_lyapunov", A, Q);
 }
 
@@ -174,8 +174,8 @@ template <class CompiledOnUse = void>
 template <class CompiledOnUse = void>
 [[nodiscard]] LyapunovResult solve_lyap(Eigen::Ref<const Eigen::MatrixXd> A,
                                         Eigen::Ref<const Eigen::MatrixXd> Q) {
-  const Eigen::MatrixXd At = A.transpose();
-  return detail::solve_lyapunov_impl(detail::LyapunovKind::continuous, "ctrlkit::analysis::solve_lyap", At,
+  const detail::LyapunovMatrix<CompiledOnUse> At = A.transpose();
+  return detail::solve_lyapunov_impl<CompiledOnUse>(detail::LyapunovKind::continuous, "ctrlkit::analysis::solve_lyap", At,
                                      Q);
 }
 
@@ -185,8 +185,8 @@ template <class CompiledOnUse = void>
 template <class CompiledOnUse = void>
 [[nodiscard]] LyapunovResult solve_dlyap(Eigen::Ref<const Eigen::MatrixXd> A,
                                          Eigen::Ref<const Eigen::MatrixXd> Q) {
-  const Eigen::MatrixXd At = A.transpose();
-  return detail::solve_lyapunov_impl(detail::LyapunovKind::discrete, "ctrlkit::analysis::solve_dlyap", At, Q);
+  const detail::LyapunovMatrix<CompiledOnUse> At = A.transpose();
+  return detail::solve_lyapunov_impl<CompiledOnUse>(detail::LyapunovKind::discrete, "ctrlkit::analysis::solve_dlyap", At, Q);
 }
 
 }  // namespace ctrlkit::analysis

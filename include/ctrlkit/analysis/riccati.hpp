@@ -19,6 +19,7 @@
 #include <Eigen/LU>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/status.hpp>
 
 namespace ctrlkit::analysis {
@@ -72,6 +73,15 @@ struct LqrResult : RiccatiResult {
 
 namespace ctrlkit::detail {
 
+/// The Riccati solvers' matrix types, dependent on the solver's template parameter so that their
+/// code is instantiated only in a program that calls them (`ctrlkit::on_use_t`).
+template <class CompiledOnUse>
+using RiccatiMatrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+template <class CompiledOnUse>
+using RiccatiCMatrix = on_use_t<Eigen::MatrixXcd, CompiledOnUse>;
+template <class CompiledOnUse>
+using RiccatiCVector = on_use_t<Eigen::VectorXcd, CompiledOnUse>;
+
 /// Which Riccati equation a driver solves.
 enum class RiccatiKind { continuous, discrete };
 
@@ -79,7 +89,7 @@ enum class RiccatiKind { continuous, discrete };
 /// rotation Q (T <- Qᴴ T Q, U <- U Q). Q's first column is the eigenvector (t, b - a) of the 2x2
 /// block [[a, t], [0, b]] for b, so the rotated block is [[b, *], [0, a]] (LAPACK's ztrexc).
 template <class CompiledOnUse = void>
-void swap_schur_adjacent(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U, Eigen::Index k) {
+void swap_schur_adjacent(RiccatiCMatrix<CompiledOnUse>& T, RiccatiCMatrix<CompiledOnUse>& U, Eigen::Index k) {
   using C = std::complex<double>;
   const Eigen::Index N = T.rows();
   const C a = T(k, k), b = T(k + 1, k + 1);
@@ -110,7 +120,7 @@ void swap_schur_adjacent(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U, Eigen::Index 
 /// Reorders a complex Schur form T = Uᴴ M U so that the diagonal entries with Re < 0 come first,
 /// keeping their order; returns their number.
 template <class CompiledOnUse = void>
-Eigen::Index reorder_schur_left_half_plane(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U) {
+Eigen::Index reorder_schur_left_half_plane(RiccatiCMatrix<CompiledOnUse>& T, RiccatiCMatrix<CompiledOnUse>& U) {
   Eigen::Index next = 0;
   for (Eigen::Index i = 0; i < T.rows(); ++i) {
     if (!(T(i, i).real() < 0.0)) continue;
@@ -125,9 +135,9 @@ Eigen::Index reorder_schur_left_half_plane(Eigen::MatrixXcd& T, Eigen::MatrixXcd
 /// Complex systems are solved through it so that only the real LU is instantiated (a complex LU
 /// costs about 10 s of compile time at -O2).
 template <class CompiledOnUse = void>
-Eigen::MatrixXd real_embedding(const Eigen::MatrixXcd& M) {
+RiccatiMatrix<CompiledOnUse> real_embedding(const RiccatiCMatrix<CompiledOnUse>& M) {
   const Eigen::Index k = M.rows();
-  Eigen::MatrixXd E(2 * k, 2 * k);
+  RiccatiMatrix<CompiledOnUse> E(2 * k, 2 * k);
   E << M.real(), -M.imag(), M.imag(), M.real();
   return E;
 }
@@ -136,27 +146,27 @@ Eigen::MatrixXd real_embedding(const Eigen::MatrixXcd& M) {
 /// (through its real embedding), over the eigenvalues λ of A that `pick` selects (PBH: W(λ) is singular iff λ
 /// is an uncontrollable mode of (A, B)); `which` receives the minimising λ. +inf when none is picked.
 template <class Pick>
-double pbh_min_rcond(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::VectorXcd& eig,
+double pbh_min_rcond(const RiccatiMatrix<Pick>& A, const RiccatiMatrix<Pick>& B, const RiccatiCVector<Pick>& eig,
                      Pick pick, std::complex<double>& which) {
   const Eigen::Index n = A.rows();
   const double scale = std::max(1.0, A.squaredNorm() + B.squaredNorm());
-  const Eigen::MatrixXd BBt = B * B.transpose();
+  const RiccatiMatrix<Pick> BBt = B * B.transpose();
   double best = std::numeric_limits<double>::infinity();
   for (Eigen::Index i = 0; i < eig.size(); ++i) {
     if (!pick(eig(i))) continue;
-    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(2 * n, 2 * n);  // embedding of A - λI
+    RiccatiMatrix<Pick> E = RiccatiMatrix<Pick>::Zero(2 * n, 2 * n);  // embedding of A - λI
     E.topLeftCorner(n, n) = A;
     E.bottomRightCorner(n, n) = A;
     E.diagonal().array() -= eig(i).real();
     E.topRightCorner(n, n).diagonal().setConstant(eig(i).imag());
     E.bottomLeftCorner(n, n).diagonal().setConstant(-eig(i).imag());
-    Eigen::MatrixXd W = E * E.transpose();
+    RiccatiMatrix<Pick> W = E * E.transpose();
     W.topLeftCorner(n, n) += BBt;
     W.bottomRightCorner(n, n) += BBt;
     W /= scale;
     // rcond is scale-invariant; rcond ‖W‖₁ estimates 1/‖W⁻¹‖₁, i.e. σ_min(W) within a factor 2n.
     const double smin =
-        Eigen::PartialPivLU<Eigen::MatrixXd>(W).rcond() * W.cwiseAbs().colwise().sum().maxCoeff();
+        Eigen::PartialPivLU<RiccatiMatrix<Pick>>(W).rcond() * W.cwiseAbs().colwise().sum().maxCoeff();
     if (smin < best) best = smin, which = eig(i);
   }
   return best;
@@ -165,8 +175,8 @@ double pbh_min_rcond(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const E
 /// Eigenvalues of a real square matrix through the complex Schur form (the decomposition the
 /// Riccati solvers already use).
 template <class CompiledOnUse = void>
-bool complex_eigenvalues(const Eigen::MatrixXd& A, Eigen::VectorXcd& eig) {
-  Eigen::ComplexSchur<Eigen::MatrixXd> s(A, /*computeU=*/false);
+bool complex_eigenvalues(const RiccatiMatrix<CompiledOnUse>& A, RiccatiCVector<CompiledOnUse>& eig) {
+  Eigen::ComplexSchur<RiccatiMatrix<CompiledOnUse>> s(A, /*computeU=*/false);
   if (s.info() != Eigen::Success) return false;
   eig = s.matrixT().diagonal();
   return true;
@@ -175,8 +185,8 @@ bool complex_eigenvalues(const Eigen::MatrixXd& A, Eigen::VectorXcd& eig) {
 /// Fills status and message of a failed solve: the reason found first among not stabilisable,
 /// not detectable on the boundary, and `what` (the failing step).
 template <class CompiledOnUse = void>
-void diagnose_riccati_failure(RiccatiKind kind, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                              const Eigen::MatrixXd& At, const Eigen::MatrixXd& Qt, const std::string& what,
+void diagnose_riccati_failure(RiccatiKind kind, const RiccatiMatrix<CompiledOnUse>& A, const RiccatiMatrix<CompiledOnUse>& B,
+                              const RiccatiMatrix<CompiledOnUse>& At, const RiccatiMatrix<CompiledOnUse>& Qt, const std::string& what,
                               analysis::LqrResult& out) {
   using C = std::complex<double>;
   const bool cont = kind == RiccatiKind::continuous;
@@ -191,7 +201,7 @@ void diagnose_riccati_failure(RiccatiKind kind, const Eigen::MatrixXd& A, const 
   // relative to ‖[A, B]‖_F; an exactly uncontrollable mode gives about u.
   constexpr double pbh_tol = 1e-12;
   out.condition = std::numeric_limits<double>::infinity();
-  Eigen::VectorXcd eig;
+  RiccatiCVector<CompiledOnUse> eig;
   C which(0);
   if (complex_eigenvalues(A, eig) && pbh_min_rcond(A, B, eig, not_stable, which) < pbh_tol) {
     out.status = Status::not_stabilisable;
@@ -200,7 +210,7 @@ void diagnose_riccati_failure(RiccatiKind kind, const Eigen::MatrixXd& A, const 
                          " and is not reached by the input (", what, ")");
     return;
   }
-  const Eigen::MatrixXd AtT = At.transpose(), QtT = Qt.transpose();
+  const RiccatiMatrix<CompiledOnUse> AtT = At.transpose(), QtT = Qt.transpose();
   if (complex_eigenvalues(At, eig) && pbh_min_rcond(AtT, QtT, eig, on_boundary, which) < pbh_tol) {
     out.status = Status::not_detectable;
     out.message =
@@ -215,7 +225,7 @@ void diagnose_riccati_failure(RiccatiKind kind, const Eigen::MatrixXd& A, const 
 /// Whether the unblocked Cholesky factorisation of the symmetric R runs to the end with positive
 /// pivots, i.e. R ≻ 0 to working precision (R is m x m, small).
 template <class CompiledOnUse = void>
-bool cholesky_succeeds(Eigen::MatrixXd L) {
+bool cholesky_succeeds(RiccatiMatrix<CompiledOnUse> L) {
   const Eigen::Index m = L.rows();
   for (Eigen::Index j = 0; j < m; ++j) {
     double d = L(j, j);
@@ -234,12 +244,12 @@ bool cholesky_succeeds(Eigen::MatrixXd L) {
 /// Shared driver of solve_care, solve_dare, lqr and dlqr.
 template <class CompiledOnUse = void>
 analysis::LqrResult solve_riccati_impl(RiccatiKind kind, const char* func,
-                                       const Eigen::Ref<const Eigen::MatrixXd>& A,
-                                       const Eigen::Ref<const Eigen::MatrixXd>& B,
-                                       const Eigen::Ref<const Eigen::MatrixXd>& Q,
-                                       const Eigen::Ref<const Eigen::MatrixXd>& R,
-                                       const Eigen::Ref<const Eigen::MatrixXd>& N) {
-  using Eigen::MatrixXd;
+                                       const Eigen::Ref<const RiccatiMatrix<CompiledOnUse>>& A,
+                                       const Eigen::Ref<const RiccatiMatrix<CompiledOnUse>>& B,
+                                       const Eigen::Ref<const RiccatiMatrix<CompiledOnUse>>& Q,
+                                       const Eigen::Ref<const RiccatiMatrix<CompiledOnUse>>& R,
+                                       const Eigen::Ref<const RiccatiMatrix<CompiledOnUse>>& N) {
+  using MatrixXd = RiccatiMatrix<CompiledOnUse>;
   CTRLKIT_REQUIRE(A.rows() >= 1, func, "A: expected a non-empty square matrix, got ", A.rows(), "x",
                   A.cols());
   CTRLKIT_REQUIRE_SIZE(A, A.rows(), A.rows(), func, "A");
@@ -312,8 +322,8 @@ analysis::LqrResult solve_riccati_impl(RiccatiKind kind, const char* func,
   Eigen::ComplexSchur<MatrixXd> schur(H, /*computeU=*/true);
   if (schur.info() != Eigen::Success)
     return fail(Status::no_convergence, "the Schur decomposition of the Hamiltonian did not converge");
-  Eigen::MatrixXcd T = schur.matrixT();
-  Eigen::MatrixXcd U = schur.matrixU();
+  RiccatiCMatrix<CompiledOnUse> T = schur.matrixT();
+  RiccatiCMatrix<CompiledOnUse> U = schur.matrixU();
   // The eigenvalues of H come in pairs ±s; one within 100 n u ‖H‖_F of the axis is taken as on it.
   const double axis_tol = 100.0 * double(n) * u * std::max(1.0, H.norm());
   double gap = std::numeric_limits<double>::infinity();
@@ -345,7 +355,7 @@ analysis::LqrResult solve_riccati_impl(RiccatiKind kind, const char* func,
     return out;
   }
   out.condition = inv_norm;
-  const Eigen::MatrixXcd U21t = U.bottomLeftCorner(n, n).transpose();
+  const RiccatiCMatrix<CompiledOnUse> U21t = U.bottomLeftCorner(n, n).transpose();
   MatrixXd rhs(2 * n, n);
   rhs << U21t.real(), U21t.imag();
   MatrixXd X = lu11.solve(rhs).topRows(n).transpose();
@@ -377,7 +387,7 @@ analysis::LqrResult solve_riccati_impl(RiccatiKind kind, const char* func,
   out.residual = Res.norm();
   out.relative_residual = denom > 0.0 ? out.residual / denom : 0.0;
   const MatrixXd Acl = A - B * K;
-  Eigen::VectorXcd eig;
+  RiccatiCVector<CompiledOnUse> eig;
   if (!complex_eigenvalues(Acl, eig))
     return fail(Status::no_convergence, "the Schur decomposition of the closed loop did not converge");
   double worst = -std::numeric_limits<double>::infinity();
@@ -430,7 +440,7 @@ template <class CompiledOnUse = void>
                                        Eigen::Ref<const Eigen::MatrixXd> Q,
                                        Eigen::Ref<const Eigen::MatrixXd> R,
                                        Eigen::Ref<const Eigen::MatrixXd> N) {
-  return detail::solve_riccati_impl(detail::RiccatiKind::continuous, "ctrlkit::solve_care", A, B, Q, R, N);
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::continuous, "ctrlkit::solve_care", A, B, Q, R, N);
 }
 
 /// solve_care without cross term (N = 0).
@@ -440,8 +450,8 @@ template <class CompiledOnUse = void>
                                        Eigen::Ref<const Eigen::MatrixXd> B,
                                        Eigen::Ref<const Eigen::MatrixXd> Q,
                                        Eigen::Ref<const Eigen::MatrixXd> R) {
-  const Eigen::MatrixXd N = Eigen::MatrixXd::Zero(A.rows(), B.cols());
-  return detail::solve_riccati_impl(detail::RiccatiKind::continuous, "ctrlkit::solve_care", A, B, Q, R, N);
+  const detail::RiccatiMatrix<CompiledOnUse> N = detail::RiccatiMatrix<CompiledOnUse>::Zero(A.rows(), B.cols());
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::continuous, "ctrlkit::solve_care", A, B, Q, R, N);
 }
 
 /// Stabilising solution of the discrete algebraic Riccati equation (DARE)
@@ -467,7 +477,7 @@ template <class CompiledOnUse = void>
                                        Eigen::Ref<const Eigen::MatrixXd> Q,
                                        Eigen::Ref<const Eigen::MatrixXd> R,
                                        Eigen::Ref<const Eigen::MatrixXd> N) {
-  return detail::solve_riccati_impl(detail::RiccatiKind::discrete, "ctrlkit::solve_dare", A, B, Q, R, N);
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::discrete, "ctrlkit::solve_dare", A, B, Q, R, N);
 }
 
 /// solve_dare without cross term (N = 0).
@@ -477,8 +487,8 @@ template <class CompiledOnUse = void>
                                        Eigen::Ref<const Eigen::MatrixXd> B,
                                        Eigen::Ref<const Eigen::MatrixXd> Q,
                                        Eigen::Ref<const Eigen::MatrixXd> R) {
-  const Eigen::MatrixXd N = Eigen::MatrixXd::Zero(A.rows(), B.cols());
-  return detail::solve_riccati_impl(detail::RiccatiKind::discrete, "ctrlkit::solve_dare", A, B, Q, R, N);
+  const detail::RiccatiMatrix<CompiledOnUse> N = detail::RiccatiMatrix<CompiledOnUse>::Zero(A.rows(), B.cols());
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::discrete, "ctrlkit::solve_dare", A, B, Q, R, N);
 }
 
 /// Continuous linear-quadratic regulator: u = -K x minimises ∫ xᵀQx + 2 xᵀN u + uᵀR u dt for
@@ -489,7 +499,7 @@ template <class CompiledOnUse = void>
 [[nodiscard]] LqrResult lqr(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::MatrixXd> B,
                             Eigen::Ref<const Eigen::MatrixXd> Q, Eigen::Ref<const Eigen::MatrixXd> R,
                             Eigen::Ref<const Eigen::MatrixXd> N) {
-  return detail::solve_riccati_impl(detail::RiccatiKind::continuous, "ctrlkit::lqr", A, B, Q, R, N);
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::continuous, "ctrlkit::lqr", A, B, Q, R, N);
 }
 
 /// lqr without cross term (N = 0).
@@ -497,8 +507,8 @@ template <class CompiledOnUse = void>
 template <class CompiledOnUse = void>
 [[nodiscard]] LqrResult lqr(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::MatrixXd> B,
                             Eigen::Ref<const Eigen::MatrixXd> Q, Eigen::Ref<const Eigen::MatrixXd> R) {
-  const Eigen::MatrixXd N = Eigen::MatrixXd::Zero(A.rows(), B.cols());
-  return detail::solve_riccati_impl(detail::RiccatiKind::continuous, "ctrlkit::lqr", A, B, Q, R, N);
+  const detail::RiccatiMatrix<CompiledOnUse> N = detail::RiccatiMatrix<CompiledOnUse>::Zero(A.rows(), B.cols());
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::continuous, "ctrlkit::lqr", A, B, Q, R, N);
 }
 
 /// Discrete linear-quadratic regulator: u_k = -K x_k minimises Σ x_kᵀQx_k + 2 x_kᵀN u_k + u_kᵀR u_k for
@@ -509,7 +519,7 @@ template <class CompiledOnUse = void>
 [[nodiscard]] LqrResult dlqr(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::MatrixXd> B,
                              Eigen::Ref<const Eigen::MatrixXd> Q, Eigen::Ref<const Eigen::MatrixXd> R,
                              Eigen::Ref<const Eigen::MatrixXd> N) {
-  return detail::solve_riccati_impl(detail::RiccatiKind::discrete, "ctrlkit::dlqr", A, B, Q, R, N);
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::discrete, "ctrlkit::dlqr", A, B, Q, R, N);
 }
 
 /// dlqr without cross term (N = 0).
@@ -517,8 +527,8 @@ template <class CompiledOnUse = void>
 template <class CompiledOnUse = void>
 [[nodiscard]] LqrResult dlqr(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::MatrixXd> B,
                              Eigen::Ref<const Eigen::MatrixXd> Q, Eigen::Ref<const Eigen::MatrixXd> R) {
-  const Eigen::MatrixXd N = Eigen::MatrixXd::Zero(A.rows(), B.cols());
-  return detail::solve_riccati_impl(detail::RiccatiKind::discrete, "ctrlkit::dlqr", A, B, Q, R, N);
+  const detail::RiccatiMatrix<CompiledOnUse> N = detail::RiccatiMatrix<CompiledOnUse>::Zero(A.rows(), B.cols());
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::discrete, "ctrlkit::dlqr", A, B, Q, R, N);
 }
 
 }  // namespace ctrlkit::analysis

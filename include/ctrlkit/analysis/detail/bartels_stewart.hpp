@@ -15,7 +15,14 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include <ctrlkit/core/on_use.hpp>
+
 namespace ctrlkit::detail {
+
+/// The Lyapunov solvers' matrix type, dependent on the solver's template parameter so that their code
+/// is instantiated only in a program that calls them (`ctrlkit::on_use_t`).
+template <class CompiledOnUse>
+using LyapunovMatrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
 
 /// Which Lyapunov equation a kernel solves in Schur coordinates.
 enum class LyapunovKind {
@@ -31,7 +38,7 @@ struct SchurBlocks {
 
 /// Reads the block structure of T: a nonzero sub-diagonal entry T(i+1, i) opens a 2x2 block.
 template <class CompiledOnUse = void>
-SchurBlocks schur_blocks(const Eigen::MatrixXd& T) {
+SchurBlocks schur_blocks(const LyapunovMatrix<CompiledOnUse>& T) {
   SchurBlocks b;
   const Eigen::Index n = T.rows();
   for (Eigen::Index i = 0; i < n;) {
@@ -46,7 +53,7 @@ SchurBlocks schur_blocks(const Eigen::MatrixXd& T) {
 /// Eigenvalues of T read off its diagonal blocks (a 2x2 block [[a, b], [c, d]] has
 /// (a + d)/2 ± sqrt(((a - d)/2)² + b c)).
 template <class CompiledOnUse = void>
-std::vector<std::complex<double>> schur_eigenvalues(const Eigen::MatrixXd& T, const SchurBlocks& b) {
+std::vector<std::complex<double>> schur_eigenvalues(const LyapunovMatrix<CompiledOnUse>& T, const SchurBlocks& b) {
   std::vector<std::complex<double>> ev;
   ev.reserve(static_cast<std::size_t>(T.rows()));
   for (std::size_t k = 0; k < b.start.size(); ++k) {
@@ -94,8 +101,8 @@ inline void solve_block_sylvester(LyapunovKind kind, const BlockK& Tkk, const Bl
     R(0, 0) /= m;
     return;
   }
-  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
-  using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
+  using Small = on_use_t<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>, BlockK>;
+  using SmallVec = on_use_t<Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>, BlockK>;
   const Eigen::Index nn = bk * bl;
   Small M = Small::Zero(nn, nn);
   // Column-major vec: entry Z(i, j) sits at i + bk j.
@@ -127,12 +134,12 @@ inline void solve_block_sylvester(LyapunovKind kind, const BlockK& Tkk, const Bl
 /// and below it from the block equation with every known term moved to the right-hand side.
 /// O(n³) flops; the caller has checked that the equation is nonsingular.
 template <class CompiledOnUse = void>
-Eigen::MatrixXd solve_schur_lyapunov(LyapunovKind kind, const Eigen::MatrixXd& T, const SchurBlocks& b,
-                                     const Eigen::MatrixXd& C) {
+LyapunovMatrix<CompiledOnUse> solve_schur_lyapunov(LyapunovKind kind, const LyapunovMatrix<CompiledOnUse>& T, const SchurBlocks& b,
+                                     const LyapunovMatrix<CompiledOnUse>& C) {
   const Eigen::Index n = T.rows();
-  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(n, n);
-  Eigen::MatrixXd G(n, 2);
-  Eigen::MatrixXd R(2, 2);
+  LyapunovMatrix<CompiledOnUse> Y = LyapunovMatrix<CompiledOnUse>::Zero(n, n);
+  LyapunovMatrix<CompiledOnUse> G(n, 2);
+  LyapunovMatrix<CompiledOnUse> R(2, 2);
   const std::size_t nb = b.start.size();
   for (std::size_t l = 0; l < nb; ++l) {
     const Eigen::Index ol = b.start[l], bl = b.size[l];
