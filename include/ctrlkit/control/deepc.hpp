@@ -26,6 +26,7 @@
 #include <Eigen/QR>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/status.hpp>
 #include <ctrlkit/identification/behavioral/hankel.hpp>
 #include <ctrlkit/identification/behavioral/persistency_of_excitation.hpp>
@@ -111,15 +112,17 @@ struct DeepcResult {
 /// persistency of excitation (a diagnostic, not an exception), builds the QP and factorises its
 /// Hessian; each `step` only updates the linear term and the bounds of the QP from (u_ini, y_ini, r)
 /// and solves it warm-started from the previous solution, without allocating (active-set path).
-class Deepc {
+template <class CompiledOnUse = void>
+class BasicDeepc {
+  using Matrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+  using Vector = on_use_t<Eigen::VectorXd, CompiledOnUse>;
+
  public:
   /// \param ud T x m recorded inputs, \param yd T x p recorded outputs (samples as rows).
   /// \param settings horizon, weights, bounds and regularisation (see `DeepcSettings`).
   /// \throws ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf, T < T_ini + N, T_ini or N < 1,
   /// asymmetric or indefinite Q or R, λ_g < 0, λ_y <= 0 with a slack, or bounds with min > max.
-  template <class CompiledOnUse = void>
-  Deepc(Eigen::Ref<const Eigen::MatrixXd> ud, Eigen::Ref<const Eigen::MatrixXd> yd,
-        const DeepcSettings& settings = {}) {
+  BasicDeepc(Eigen::Ref<const Matrix> ud, Eigen::Ref<const Matrix> yd, const DeepcSettings& settings = {}) {
     build(ud, yd, settings);
   }
 
@@ -129,9 +132,8 @@ class Deepc {
   /// \param reference N p (r_0..r_{N−1} stacked) or p (constant over the horizon).
   /// \return the result, valid until the next `step`. \throws ctrlkit::invalid_argument on a size
   /// mismatch or NaN/Inf.
-  template <class CompiledOnUse = void>
-  const DeepcResult& step(Eigen::Ref<const Eigen::VectorXd> u_ini, Eigen::Ref<const Eigen::VectorXd> y_ini,
-                          Eigen::Ref<const Eigen::VectorXd> reference) {
+  const DeepcResult& step(Eigen::Ref<const Vector> u_ini, Eigen::Ref<const Vector> y_ini,
+                          Eigen::Ref<const Vector> reference) {
     constexpr const char* fn = "ctrlkit::control::Deepc::step";
     CTRLKIT_REQUIRE_SIZE(u_ini, tini_ * m_, 1, fn, "u_ini");
     CTRLKIT_REQUIRE_SIZE(y_ini, tini_ * p_, 1, fn, "y_ini");
@@ -142,8 +144,7 @@ class Deepc {
 
   /// Appends one measured sample (the input applied and the output measured with it) to the internal
   /// buffer of the latest T_ini samples. \throws ctrlkit::invalid_argument on a size mismatch or NaN/Inf.
-  template <class CompiledOnUse = void>
-  void observe(Eigen::Ref<const Eigen::VectorXd> u, Eigen::Ref<const Eigen::VectorXd> y) {
+  void observe(Eigen::Ref<const Vector> u, Eigen::Ref<const Vector> y) {
     constexpr const char* fn = "ctrlkit::control::Deepc::observe";
     CTRLKIT_REQUIRE_SIZE(u, m_, 1, fn, "u");
     CTRLKIT_REQUIRE_SIZE(y, p_, 1, fn, "y");
@@ -158,8 +159,7 @@ class Deepc {
 
   /// `step` on the buffered samples of `observe`. \throws ctrlkit::invalid_argument if fewer than
   /// T_ini samples were observed, or on a bad reference.
-  template <class CompiledOnUse = void>
-  const DeepcResult& step(Eigen::Ref<const Eigen::VectorXd> reference) {
+  const DeepcResult& step(Eigen::Ref<const Vector> reference) {
     constexpr const char* fn = "ctrlkit::control::Deepc::step";
     CTRLKIT_REQUIRE(observed_ >= tini_, fn, "expected T_ini = ", tini_, " observed samples, got ", observed_);
     check_reference(reference, fn);
@@ -188,29 +188,26 @@ class Deepc {
   /// The prediction horizon N.
   [[nodiscard]] Eigen::Index horizon() const noexcept { return N_; }
   /// The QP solver (its settings, last result).
-  [[nodiscard]] const optimization::QpSolver& solver() const noexcept { return solver_; }
+  [[nodiscard]] const optimization::BasicQpSolver<CompiledOnUse>& solver() const noexcept { return solver_; }
 
  private:
   static constexpr double inf_ = std::numeric_limits<double>::infinity();
 
-  template <class CompiledOnUse = void>
-  static void check_weight(const Eigen::MatrixXd& W, Eigen::Index n, const char* fn, const char* name) {
+  static void check_weight(const Matrix& W, Eigen::Index n, const char* fn, const char* name) {
     CTRLKIT_REQUIRE_SIZE(W, n, n, fn, name);
     CTRLKIT_REQUIRE(W.allFinite(), fn, name, ": contains NaN or Inf");
     const double asym = (W - W.transpose()).cwiseAbs().maxCoeff();
     CTRLKIT_REQUIRE(asym <= 1e-12 * std::max(1.0, W.cwiseAbs().maxCoeff()), fn, name,
                     ": expected symmetric, got max |W - W^T| = ", asym);
-    Eigen::LDLT<Eigen::MatrixXd> ldlt(W);
+    Eigen::LDLT<Matrix> ldlt(W);
     const double dmin = ldlt.vectorD().minCoeff();
     CTRLKIT_REQUIRE(dmin >= -1e-12 * std::max(1.0, W.cwiseAbs().maxCoeff()), fn, name,
                     ": expected positive semidefinite, got a negative pivot ", dmin);
   }
 
-  template <class CompiledOnUse = void>
-  static void check_bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi, Eigen::Index n, const char* fn,
-                           const char* name) {
-    if (lo.size() == 0) lo = Eigen::VectorXd::Constant(n, -inf_);
-    if (hi.size() == 0) hi = Eigen::VectorXd::Constant(n, inf_);
+  static void check_bounds(Vector& lo, Vector& hi, Eigen::Index n, const char* fn, const char* name) {
+    if (lo.size() == 0) lo = Vector::Constant(n, -inf_);
+    if (hi.size() == 0) hi = Vector::Constant(n, inf_);
     CTRLKIT_REQUIRE(lo.size() == n && hi.size() == n, fn, name, ": expected ", n,
                     " lower and upper bounds, got ", lo.size(), " and ", hi.size());
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -221,16 +218,13 @@ class Deepc {
     }
   }
 
-  template <class CompiledOnUse = void>
-  void check_reference(const Eigen::Ref<const Eigen::VectorXd>& r, const char* fn) const {
+  void check_reference(const Eigen::Ref<const Vector>& r, const char* fn) const {
     CTRLKIT_REQUIRE(r.size() == N_ * p_ || r.size() == p_, fn, "reference: expected ", N_ * p_, " (N p) or ",
                     p_, " (p) entries, got ", r.size());
     CTRLKIT_REQUIRE(r.allFinite(), fn, "reference: contains NaN or Inf");
   }
 
-  template <class CompiledOnUse = void>
-  void build(Eigen::Ref<const Eigen::MatrixXd> ud, Eigen::Ref<const Eigen::MatrixXd> yd,
-             const DeepcSettings& s) {
+  void build(Eigen::Ref<const Matrix> ud, Eigen::Ref<const Matrix> yd, const DeepcSettings& s) {
     constexpr const char* fn = "ctrlkit::control::Deepc";
     set_ = s;
     m_ = ud.cols();
@@ -246,8 +240,8 @@ class Deepc {
     const Eigen::Index L = tini_ + N_, T = ud.rows();
     CTRLKIT_REQUIRE(T >= L, fn, "ud: expected at least T_ini + N = ", L, " samples, got ", T);
     CTRLKIT_REQUIRE(ud.allFinite() && yd.allFinite(), fn, "ud, yd: contain NaN or Inf");
-    if (set_.Q.size() == 0) set_.Q = Eigen::MatrixXd::Identity(p_, p_);
-    if (set_.R.size() == 0) set_.R = Eigen::MatrixXd::Identity(m_, m_);
+    if (set_.Q.size() == 0) set_.Q = Matrix::Identity(p_, p_);
+    if (set_.R.size() == 0) set_.R = Matrix::Identity(m_, m_);
     check_weight(set_.Q, p_, fn, "Q");
     check_weight(set_.R, m_, fn, "R");
     check_bounds(set_.u_min, set_.u_max, m_, fn, "u_min, u_max");
@@ -265,13 +259,13 @@ class Deepc {
     CTRLKIT_REQUIRE(s.state_dim >= -1, fn, "state_dim: expected >= 0 or -1 (estimate), got ", s.state_dim);
 
     // Hankel blocks of depth L.
-    const Eigen::MatrixXd hu = identification::block_hankel(ud, L), hy = identification::block_hankel(yd, L);
+    const Matrix hu = identification::block_hankel(ud, L), hy = identification::block_hankel(yd, L);
     const Eigen::Index ng = hu.cols();
-    Eigen::MatrixXd H(L * (m_ + p_), ng);  // [U_p; Y_p; U_f; Y_f]
+    Matrix H(L * (m_ + p_), ng);  // [U_p; Y_p; U_f; Y_f]
     H << hu.topRows(tini_ * m_), hy.topRows(tini_ * p_), hu.bottomRows(N_ * m_), hy.bottomRows(N_ * p_);
 
     // Diagnostics: rank of H_L and persistency of excitation of order T_ini + N + n.
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(H.transpose());
+    Eigen::ColPivHouseholderQR<Matrix> qr(H.transpose());
     qr.setThreshold(s.rank_tolerance);
     const Eigen::Index rank = qr.rank();
     diag_ = {};
@@ -290,18 +284,18 @@ class Deepc {
     diag_.status = diag_.persistently_exciting ? Status::success : Status::rank_deficient;
 
     // Parametrisation of g by the QP variables z_g: g = W z_g.
-    Eigen::MatrixXd W;
+    Matrix W;
     if (s.regularization == DeepcRegularization::l2_squared) {
       // The constraints and the tracking cost depend on g only through H_L g, and ‖g‖² = ‖V α‖² + ‖g⊥‖²:
       // the optimal g lies in the row space of H_L, g = V α with V an orthonormal basis of it.
       const Eigen::Index r = std::max<Eigen::Index>(rank, 1);
-      W = qr.householderQ() * Eigen::MatrixXd::Identity(ng, r);
+      W = qr.householderQ() * Matrix::Identity(ng, r);
     } else {
       W.resize(ng, 2 * ng);
-      W << Eigen::MatrixXd::Identity(ng, ng), -Eigen::MatrixXd::Identity(ng, ng);
+      W << Matrix::Identity(ng, ng), -Matrix::Identity(ng, ng);
     }
     W_ = W;
-    const Eigen::MatrixXd HW = H * W;
+    const Matrix HW = H * W;
     const Eigen::Index nzg = W.cols();
     const Eigen::Index nsy = tini_ * p_;
     const Eigen::Index nzs = s.slack == DeepcSlack::none         ? 0
@@ -314,10 +308,10 @@ class Deepc {
     nzs_ = nzs;
     nsoft_ = nsoft;
     const Eigen::Index nz = nzg + nzs + nsoft;
-    const Eigen::MatrixXd Up = HW.topRows(tini_ * m_);
-    const Eigen::MatrixXd Yp = HW.middleRows(tini_ * m_, nsy);
-    const Eigen::MatrixXd Uf = HW.middleRows(tini_ * (m_ + p_), N_ * m_);
-    const Eigen::MatrixXd Yf = HW.bottomRows(N_ * p_);
+    const Matrix Up = HW.topRows(tini_ * m_);
+    const Matrix Yp = HW.middleRows(tini_ * m_, nsy);
+    const Matrix Uf = HW.middleRows(tini_ * (m_ + p_), N_ * m_);
+    const Matrix Yf = HW.bottomRows(N_ * p_);
     Uf_ = Uf;
     Yf_ = Yf;
 
@@ -328,16 +322,16 @@ class Deepc {
     const Eigen::Index nsign = (s.regularization == DeepcRegularization::l1 ? nzg : 0) +
                                (s.slack == DeepcSlack::l1 ? nzs : 0) + nsoft;
     const Eigen::Index nrows = ne + nu_rows + ny_rows + nsign;
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nrows, nz);
-    l_ = Eigen::VectorXd::Zero(nrows);
-    u_ = Eigen::VectorXd::Zero(nrows);
+    Matrix A = Matrix::Zero(nrows, nz);
+    l_ = Vector::Zero(nrows);
+    u_ = Vector::Zero(nrows);
     A.topLeftCorner(tini_ * m_, nzg) = Up;
     A.block(tini_ * m_, 0, nsy, nzg) = Yp;
     if (s.slack == DeepcSlack::l2_squared)
-      A.block(tini_ * m_, nzg, nsy, nsy) = -Eigen::MatrixXd::Identity(nsy, nsy);
+      A.block(tini_ * m_, nzg, nsy, nsy) = -Matrix::Identity(nsy, nsy);
     else if (s.slack == DeepcSlack::l1) {
-      A.block(tini_ * m_, nzg, nsy, nsy) = -Eigen::MatrixXd::Identity(nsy, nsy);
-      A.block(tini_ * m_, nzg + nsy, nsy, nsy) = Eigen::MatrixXd::Identity(nsy, nsy);
+      A.block(tini_ * m_, nzg, nsy, nsy) = -Matrix::Identity(nsy, nsy);
+      A.block(tini_ * m_, nzg + nsy, nsy, nsy) = Matrix::Identity(nsy, nsy);
     }
     Eigen::Index row = ne;
     if (u_bounded) {
@@ -354,18 +348,18 @@ class Deepc {
     } else if (y_bounded) {  // y + s >= y_min and y − s <= y_max
       const Eigen::Index np = N_ * p_;
       A.block(row, 0, np, nzg) = Yf;
-      A.block(row, nzg + nzs, np, np) = Eigen::MatrixXd::Identity(np, np);
+      A.block(row, nzg + nzs, np, np) = Matrix::Identity(np, np);
       l_.segment(row, np) = set_.y_min.replicate(N_, 1);
       u_.segment(row, np).setConstant(inf_);
       row += np;
       A.block(row, 0, np, nzg) = Yf;
-      A.block(row, nzg + nzs, np, np) = -Eigen::MatrixXd::Identity(np, np);
+      A.block(row, nzg + nzs, np, np) = -Matrix::Identity(np, np);
       l_.segment(row, np).setConstant(-inf_);
       u_.segment(row, np) = set_.y_max.replicate(N_, 1);
       row += np;
     }
     auto sign_rows = [&](Eigen::Index col, Eigen::Index count) {
-      A.block(row, col, count, count) = Eigen::MatrixXd::Identity(count, count);
+      A.block(row, col, count, count) = Matrix::Identity(count, count);
       l_.segment(row, count).setZero();
       u_.segment(row, count).setConstant(inf_);
       row += count;
@@ -375,15 +369,14 @@ class Deepc {
     if (nsoft > 0) sign_rows(nzg + nzs, nsoft);
 
     // Cost ½ zᵀPz + qᵀz = the DeePC objective − rᵀQ̄r.
-    Eigen::MatrixXd Qbar = Eigen::MatrixXd::Zero(N_ * p_, N_ * p_),
-                    Rbar = Eigen::MatrixXd::Zero(N_ * m_, N_ * m_);
+    Matrix Qbar = Matrix::Zero(N_ * p_, N_ * p_), Rbar = Matrix::Zero(N_ * m_, N_ * m_);
     for (Eigen::Index k = 0; k < N_; ++k) {
       Qbar.block(k * p_, k * p_, p_, p_) = set_.Q;
       Rbar.block(k * m_, k * m_, m_, m_) = set_.R;
     }
-    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(nz, nz);
+    Matrix P = Matrix::Zero(nz, nz);
     P.topLeftCorner(nzg, nzg) = 2.0 * (Yf.transpose() * Qbar * Yf + Uf.transpose() * Rbar * Uf);
-    q0_ = Eigen::VectorXd::Zero(nz);
+    q0_ = Vector::Zero(nz);
     if (s.regularization == DeepcRegularization::l2_squared)
       P.topLeftCorner(nzg, nzg).diagonal().array() += 2.0 * s.lambda_g;
     else
@@ -402,7 +395,7 @@ class Deepc {
     // Augmented Lagrangian term ½ρ‖E z − b‖² of the equality rows: zero on the feasible set, so the
     // solution is unchanged, but P + ρ EᵀE is positive definite (active-set method) whenever the
     // tracking cost is only semidefinite (λ_g = 0, noise-free data; docs/predictive-control.md ("DeePC")).
-    const Eigen::MatrixXd E = A.topRows(ne);
+    const Matrix E = A.topRows(ne);
     const double pscale = P.diagonal().cwiseAbs().maxCoeff();
     const double rho = std::max(1.0, pscale);
     P.noalias() += rho * E.transpose() * E;
@@ -410,32 +403,30 @@ class Deepc {
     Fb_ = -rho * E.transpose();  // q += F_b b, b = [u_ini; y_ini]
 
     q_ = q0_;
-    rstack_ = Eigen::VectorXd::Zero(N_ * p_);
-    b_ = Eigen::VectorXd::Zero(ne);
+    rstack_ = Vector::Zero(N_ * p_);
+    b_ = Vector::Zero(ne);
     solver_.setup(P, q_, A, l_, u_, s.qp);
     diag_.qp_variables = nz;
     diag_.qp_constraints = nrows;
 
-    buf_u_ = Eigen::VectorXd::Zero(tini_ * m_);
-    buf_y_ = Eigen::VectorXd::Zero(tini_ * p_);
+    buf_u_ = Vector::Zero(tini_ * m_);
+    buf_y_ = Vector::Zero(tini_ * p_);
     observed_ = 0;
-    res_.u = Eigen::VectorXd::Zero(m_);
-    res_.u_plan = Eigen::VectorXd::Zero(N_ * m_);
-    res_.y_plan = Eigen::VectorXd::Zero(N_ * p_);
-    res_.g = Eigen::VectorXd::Zero(ng);
-    res_.sigma_y = Eigen::VectorXd::Zero(nsy);
-    plan_ = Eigen::VectorXd::Zero(N_ * m_);
-    ey_ = Eigen::VectorXd::Zero(N_ * p_);
-    wy_ = Eigen::VectorXd::Zero(N_ * p_);
-    wu_ = Eigen::VectorXd::Zero(N_ * m_);
+    res_.u = Vector::Zero(m_);
+    res_.u_plan = Vector::Zero(N_ * m_);
+    res_.y_plan = Vector::Zero(N_ * p_);
+    res_.g = Vector::Zero(ng);
+    res_.sigma_y = Vector::Zero(nsy);
+    plan_ = Vector::Zero(N_ * m_);
+    ey_ = Vector::Zero(N_ * p_);
+    wy_ = Vector::Zero(N_ * p_);
+    wu_ = Vector::Zero(N_ * m_);
     has_plan_ = false;
     plan_age_ = 0;
   }
 
-  template <class CompiledOnUse = void>
-  const DeepcResult& solve_step(const Eigen::Ref<const Eigen::VectorXd>& u_ini,
-                                const Eigen::Ref<const Eigen::VectorXd>& y_ini,
-                                const Eigen::Ref<const Eigen::VectorXd>& reference) {
+  const DeepcResult& solve_step(const Eigen::Ref<const Vector>& u_ini, const Eigen::Ref<const Vector>& y_ini,
+                                const Eigen::Ref<const Vector>& reference) {
     const auto t0 = std::chrono::steady_clock::now();
     const Eigen::Index ne = b_.size(), nsy = tini_ * p_;
     if (reference.size() == p_)
@@ -502,12 +493,15 @@ class Deepc {
   DeepcSettings set_;
   DeepcDiagnostics diag_;
   DeepcResult res_;
-  optimization::QpSolver solver_;
+  optimization::BasicQpSolver<CompiledOnUse> solver_;
   Eigen::Index m_ = 0, p_ = 0, tini_ = 0, N_ = 0, nzg_ = 0, nzs_ = 0, nsoft_ = 0;
-  Eigen::MatrixXd W_, Uf_, Yf_, Fr_, Fb_, Qbar_, Rbar_;
-  Eigen::VectorXd q0_, q_, l_, u_, rstack_, b_, buf_u_, buf_y_, plan_, ey_, wy_, wu_;
+  Matrix W_, Uf_, Yf_, Fr_, Fb_, Qbar_, Rbar_;
+  Vector q0_, q_, l_, u_, rstack_, b_, buf_u_, buf_y_, plan_, ey_, wy_, wu_;
   Eigen::Index observed_ = 0, plan_age_ = 0;
   bool has_plan_ = false;
 };
+
+/// The DeePC controller (`BasicDeepc`, compiled where used).
+using Deepc = BasicDeepc<>;
 
 }  // namespace ctrlkit::control

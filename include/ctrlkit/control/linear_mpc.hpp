@@ -22,6 +22,7 @@
 #include <ctrlkit/control/mpc_problem.hpp>
 #include <ctrlkit/control/mpc_result.hpp>
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/lti/discretize.hpp>
 #include <ctrlkit/lti/state_space.hpp>
 #include <ctrlkit/optimization/qp_solver.hpp>
@@ -30,7 +31,7 @@ namespace ctrlkit::detail {
 
 /// Throws unless M is symmetric (1e-10 relative) and positive semidefinite (`definite`: definite).
 template <class CompiledOnUse = void>
-void require_mpc_weight(const Eigen::MatrixXd& M, Eigen::Index n, bool definite, const char* fn,
+void require_mpc_weight(const MpcMatrix<CompiledOnUse>& M, Eigen::Index n, bool definite, const char* fn,
                         const char* what) {
   CTRLKIT_REQUIRE_SIZE(M, n, n, fn, what);
   CTRLKIT_REQUIRE(M.allFinite(), fn, what, ": contains NaN or Inf");
@@ -38,15 +39,15 @@ void require_mpc_weight(const Eigen::MatrixXd& M, Eigen::Index n, bool definite,
   CTRLKIT_REQUIRE((M - M.transpose()).cwiseAbs().maxCoeff() <= 1e-10 * scale, fn, what,
                   ": expected symmetric");
   if (definite)
-    CTRLKIT_REQUIRE(cholesky_definite(M, true), fn, what, ": expected positive definite");
+    CTRLKIT_REQUIRE(cholesky_definite<CompiledOnUse>(M, true), fn, what, ": expected positive definite");
   else
-    CTRLKIT_REQUIRE(cholesky_definite(M, false), fn, what, ": expected positive semidefinite");
+    CTRLKIT_REQUIRE(cholesky_definite<CompiledOnUse>(M, false), fn, what, ": expected positive semidefinite");
 }
 
 /// Throws unless lo/hi are empty or of size n, not NaN, lo ≤ hi.
 template <class CompiledOnUse = void>
-void require_mpc_bounds(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, Eigen::Index n, const char* fn,
-                        const char* what_lo, const char* what_hi) {
+void require_mpc_bounds(const MpcVector<CompiledOnUse>& lo, const MpcVector<CompiledOnUse>& hi,
+                        Eigen::Index n, const char* fn, const char* what_lo, const char* what_hi) {
   if (lo.size() > 0) CTRLKIT_REQUIRE_SIZE(lo, n, 1, fn, what_lo);
   if (hi.size() > 0) CTRLKIT_REQUIRE_SIZE(hi, n, 1, fn, what_hi);
   CTRLKIT_REQUIRE(!lo.array().isNaN().any() && !hi.array().isNaN().any(), fn, what_lo, ", ", what_hi,
@@ -59,8 +60,8 @@ void require_mpc_bounds(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, Ei
 
 /// Throws unless (F, f) is empty or F has n columns, f as many rows, F finite, f not NaN.
 template <class CompiledOnUse = void>
-void require_mpc_polytope(const Eigen::MatrixXd& F, const Eigen::VectorXd& f, Eigen::Index n, const char* fn,
-                          const char* what) {
+void require_mpc_polytope(const MpcMatrix<CompiledOnUse>& F, const MpcVector<CompiledOnUse>& f,
+                          Eigen::Index n, const char* fn, const char* what) {
   if (F.size() == 0 && f.size() == 0) return;
   CTRLKIT_REQUIRE(F.cols() == n, fn, what, ": expected ", n, " columns, got ", F.rows(), "x", F.cols());
   CTRLKIT_REQUIRE_SIZE(f, F.rows(), 1, fn, what);
@@ -87,7 +88,13 @@ namespace ctrlkit::control {
 ///
 /// Infeasibility: the QP's status is reported (`MpcResult::qp_status`) and `MpcSettings::fallback`
 /// gives the input (`MpcStatus`). See docs/predictive-control.md for the derivation.
-class LinearMpc {
+template <class CompiledOnUse = void>
+class BasicLinearMpc {
+  using Matrix = ctrlkit::detail::MpcMatrix<CompiledOnUse>;
+  using Vector = ctrlkit::detail::MpcVector<CompiledOnUse>;
+  using RowVector = on_use_t<Eigen::RowVectorXd, CompiledOnUse>;
+  using Qp = ctrlkit::detail::BasicCondensedMpcQp<CompiledOnUse>;
+
  public:
   /// Builds the controller (prediction matrices, QP, factorisations).
   /// \param A nx x nx, \param B nx x nu, \param C ny x nx, \param D ny x nu: the discrete model, finite.
@@ -97,35 +104,33 @@ class LinearMpc {
   /// \throws ctrlkit::invalid_argument on a size mismatch, a non-finite entry, an asymmetric or
   /// indefinite weight, R not positive definite, N < 1, min > max, or settings out of range;
   /// ctrlkit::numerical_error when the DARE for the default terminal weight has no stabilising solution.
-  template <class CompiledOnUse = void>
-  LinearMpc(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::MatrixXd> B,
-            Eigen::Ref<const Eigen::MatrixXd> C, Eigen::Ref<const Eigen::MatrixXd> D,
-            const MpcWeights& weights, const MpcConstraints& constraints = {},
-            const MpcSettings& settings = {}) {
+  BasicLinearMpc(Eigen::Ref<const Matrix> A, Eigen::Ref<const Matrix> B, Eigen::Ref<const Matrix> C,
+                 Eigen::Ref<const Matrix> D, const MpcWeights& weights,
+                 const MpcConstraints& constraints = {}, const MpcSettings& settings = {}) {
     init(A, B, C, D, weights, constraints, settings);
   }
 
   /// From an identified (or any) discrete `StateSpaceModel` (A, B, C, D; the noise model is unused).
   /// \throws as the constructor.
-  template <class CompiledOnUse = void>
-  [[nodiscard]] static LinearMpc from_model(const lti::StateSpaceModel& model, const MpcWeights& weights,
-                                            const MpcConstraints& constraints = {},
-                                            const MpcSettings& settings = {}) {
-    return LinearMpc(model.A, model.B, model.C, model.D, weights, constraints, settings);
+  [[nodiscard]] static BasicLinearMpc from_model(const lti::StateSpaceModel& model, const MpcWeights& weights,
+                                                 const MpcConstraints& constraints = {},
+                                                 const MpcSettings& settings = {}) {
+    return BasicLinearMpc(model.A, model.B, model.C, model.D, weights, constraints, settings);
   }
 
   /// From a continuous model x' = A_c x + B_c u, y = C x + D u sampled with period h by zero-order hold
   /// (`lti::discretize_zoh`). \throws as the constructor and `discretize_zoh`; ctrlkit::numerical_error
   /// when e^{A_c h} overflows.
-  template <class CompiledOnUse = void>
-  [[nodiscard]] static LinearMpc from_continuous(
-      Eigen::Ref<const Eigen::MatrixXd> Ac, Eigen::Ref<const Eigen::MatrixXd> Bc,
-      Eigen::Ref<const Eigen::MatrixXd> C, Eigen::Ref<const Eigen::MatrixXd> D, double h,
-      const MpcWeights& weights, const MpcConstraints& constraints = {}, const MpcSettings& settings = {}) {
+  [[nodiscard]] static BasicLinearMpc from_continuous(Eigen::Ref<const Matrix> Ac,
+                                                      Eigen::Ref<const Matrix> Bc, Eigen::Ref<const Matrix> C,
+                                                      Eigen::Ref<const Matrix> D, double h,
+                                                      const MpcWeights& weights,
+                                                      const MpcConstraints& constraints = {},
+                                                      const MpcSettings& settings = {}) {
     const lti::ZohDiscretization z = lti::discretize_zoh(Ac, Bc, h);
     if (z.status != Status::success)
       throw numerical_error("ctrlkit::control::LinearMpc::from_continuous: " + z.message);
-    return LinearMpc(z.A, z.B, C, D, weights, constraints, settings);
+    return BasicLinearMpc(z.A, z.B, C, D, weights, constraints, settings);
   }
 
   /// One receding-horizon step from the measured state x with the output reference r: updates the
@@ -134,8 +139,7 @@ class LinearMpc {
   /// \param x nx, finite.  \param r ny, finite.
   /// \return the result (valid until the next step).
   /// \throws ctrlkit::invalid_argument on a size mismatch or a non-finite x or r.
-  template <class CompiledOnUse = void>
-  const MpcResult& step(Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<const Eigen::VectorXd> r) {
+  const MpcResult& step(Eigen::Ref<const Vector> x, Eigen::Ref<const Vector> r) {
     constexpr const char* fn = "ctrlkit::control::LinearMpc::step";
     const auto t0 = std::chrono::steady_clock::now();
     CTRLKIT_REQUIRE_SIZE(x, nx_, 1, fn, "x");
@@ -185,10 +189,7 @@ class LinearMpc {
   }
 
   /// `step(x, r)` with r = 0 (regulation).
-  template <class CompiledOnUse = void>
-  const MpcResult& step(Eigen::Ref<const Eigen::VectorXd> x) {
-    return step(x, zero_r_);
-  }
+  const MpcResult& step(Eigen::Ref<const Vector> x) { return step(x, zero_r_); }
 
   /// Replaces the polytopic input constraint of one stage k of the horizon by lo ≤ Fu u_k ≤ hi
   /// (`MpcConstraints::Fu` gave the number of rows pu at construction). Takes effect at the next `step`.
@@ -198,9 +199,8 @@ class LinearMpc {
   /// \param stage k in [0, N).  \param Fu pu x nu, finite.  \param lo, hi pu, not NaN, lo ≤ hi (±∞ allowed).
   /// \throws ctrlkit::invalid_argument on a size mismatch, a stage out of range, NaN/∞ in Fu, NaN or lo >
   /// hi in the bounds, or finite bounds for a row that is not in the QP.
-  template <class CompiledOnUse = void>
-  void set_input_polytope(int stage, Eigen::Ref<const Eigen::MatrixXd> Fu,
-                          Eigen::Ref<const Eigen::VectorXd> lo, Eigen::Ref<const Eigen::VectorXd> hi) {
+  void set_input_polytope(int stage, Eigen::Ref<const Matrix> Fu, Eigen::Ref<const Vector> lo,
+                          Eigen::Ref<const Vector> hi) {
     constexpr const char* fn = "ctrlkit::control::LinearMpc::set_input_polytope";
     CTRLKIT_REQUIRE(stage >= 0 && stage < N_, fn, "stage: expected in [0, ", N_, "), got ", stage);
     CTRLKIT_REQUIRE(pu_ > 0, fn, "no polytopic input constraint: construct with MpcConstraints::Fu, fu");
@@ -216,7 +216,7 @@ class LinearMpc {
           main_.find_row(2, static_cast<int>(j), 0, stage) >= 0 || (lo(j) == -inf && hi(j) == inf), fn,
           "row ", j, ": not in the QP (both bounds were infinite at construction)");
     }
-    for (ctrlkit::detail::CondensedMpcQp* qp : {&main_, &relaxed_}) {
+    for (Qp* qp : {&main_, &relaxed_}) {
       if (qp == &relaxed_ && !has_relaxed_) continue;
       for (Eigen::Index j = 0; j < pu_; ++j) {
         const Eigen::Index row = qp->find_row(2, static_cast<int>(j), 0, stage);
@@ -227,9 +227,8 @@ class LinearMpc {
 
   /// `set_input_polytope(k, Fu, lo, hi)` for every stage k = 0..N−1 (the constraint frozen over the
   /// horizon). \throws as `set_input_polytope`.
-  template <class CompiledOnUse = void>
-  void set_input_polytope(Eigen::Ref<const Eigen::MatrixXd> Fu, Eigen::Ref<const Eigen::VectorXd> lo,
-                          Eigen::Ref<const Eigen::VectorXd> hi) {
+  void set_input_polytope(Eigen::Ref<const Matrix> Fu, Eigen::Ref<const Vector> lo,
+                          Eigen::Ref<const Vector> hi) {
     for (int k = 0; k < N_; ++k) set_input_polytope(k, Fu, lo, hi);
   }
 
@@ -250,27 +249,26 @@ class LinearMpc {
   /// Sets the input applied at the previous sample (u_{−1} of the Δu terms and of the disturbance
   /// estimate), e.g. when the plant saturated or another controller ran. \param u nu, finite.
   /// \throws ctrlkit::invalid_argument on a size mismatch or non-finite u.
-  template <class CompiledOnUse = void>
-  void set_previous_input(Eigen::Ref<const Eigen::VectorXd> u) {
+  void set_previous_input(Eigen::Ref<const Vector> u) {
     constexpr const char* fn = "ctrlkit::control::LinearMpc::set_previous_input";
     CTRLKIT_REQUIRE_SIZE(u, nu_, 1, fn, "u");
     CTRLKIT_REQUIRE(u.allFinite(), fn, "u: contains NaN or Inf");
     u_prev_ = u;
   }
 
-  [[nodiscard]] Eigen::Index states() const noexcept { return nx_; }      ///< nx
-  [[nodiscard]] Eigen::Index inputs() const noexcept { return nu_; }      ///< nu
-  [[nodiscard]] Eigen::Index outputs() const noexcept { return ny_; }     ///< ny
-  [[nodiscard]] int horizon() const noexcept { return N_; }               ///< N
-  [[nodiscard]] const Eigen::MatrixXd& A() const noexcept { return A_; }  ///< discrete A
-  [[nodiscard]] const Eigen::MatrixXd& B() const noexcept { return B_; }  ///< discrete B
+  [[nodiscard]] Eigen::Index states() const noexcept { return nx_; }   ///< nx
+  [[nodiscard]] Eigen::Index inputs() const noexcept { return nu_; }   ///< nu
+  [[nodiscard]] Eigen::Index outputs() const noexcept { return ny_; }  ///< ny
+  [[nodiscard]] int horizon() const noexcept { return N_; }            ///< N
+  [[nodiscard]] const Matrix& A() const noexcept { return A_; }        ///< discrete A
+  [[nodiscard]] const Matrix& B() const noexcept { return B_; }        ///< discrete B
   /// The terminal weight P used (given, or the DARE solution).
-  [[nodiscard]] const Eigen::MatrixXd& terminal_weight() const noexcept { return P_; }
+  [[nodiscard]] const Matrix& terminal_weight() const noexcept { return P_; }
   /// QP variables (N nu inputs plus the slacks) and constraint rows of the MPC QP.
   [[nodiscard]] Eigen::Index qp_variables() const noexcept { return main_.nz; }
   [[nodiscard]] Eigen::Index qp_constraints() const noexcept { return main_.m; }  ///< rows of the MPC QP
   /// The QP Hessian (nz x nz): 2(ΣGᵀMG) on the inputs, 2ρ₂I on the slacks.
-  [[nodiscard]] const Eigen::MatrixXd& qp_hessian() const noexcept { return main_.H; }
+  [[nodiscard]] const Matrix& qp_hessian() const noexcept { return main_.H; }
   /// The result of the last step.
   [[nodiscard]] const MpcResult& result() const noexcept { return res_; }
 
@@ -281,10 +279,9 @@ class LinearMpc {
   [[nodiscard]] Eigen::Index ir() const { return 2 * nx_; }
   [[nodiscard]] Eigen::Index ip() const { return 2 * nx_ + ny_; }
 
-  template <class CompiledOnUse = void>
-  void init(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::MatrixXd>& B,
-            const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::MatrixXd>& D,
-            const MpcWeights& w, const MpcConstraints& c, const MpcSettings& s) {
+  void init(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const Matrix>& B,
+            const Eigen::Ref<const Matrix>& C, const Eigen::Ref<const Matrix>& D, const MpcWeights& w,
+            const MpcConstraints& c, const MpcSettings& s) {
     constexpr const char* fn = "ctrlkit::control::LinearMpc";
     nx_ = A.rows();
     CTRLKIT_REQUIRE(nx_ >= 1 && A.cols() == nx_, fn, "A: expected a non-empty square matrix, got ", A.rows(),
@@ -305,40 +302,42 @@ class LinearMpc {
                     "soft_penalty: expected positive and finite, got ", s.soft_penalty);
     CTRLKIT_REQUIRE(s.soft_quadratic > 0.0 && std::isfinite(s.soft_quadratic), fn,
                     "soft_quadratic: expected positive and finite, got ", s.soft_quadratic);
-    ctrlkit::detail::require_mpc_weight(w.Q, ny_, false, fn, "Q");
-    ctrlkit::detail::require_mpc_weight(w.R, nu_, true, fn, "R");
-    if (w.S.size() > 0) ctrlkit::detail::require_mpc_weight(w.S, nu_, false, fn, "S");
-    if (w.P.size() > 0) ctrlkit::detail::require_mpc_weight(w.P, nx_, false, fn, "P");
-    ctrlkit::detail::require_mpc_bounds(c.u_min, c.u_max, nu_, fn, "u_min", "u_max");
-    ctrlkit::detail::require_mpc_bounds(c.du_min, c.du_max, nu_, fn, "du_min", "du_max");
-    ctrlkit::detail::require_mpc_bounds(c.x_min, c.x_max, nx_, fn, "x_min", "x_max");
-    ctrlkit::detail::require_mpc_bounds(c.y_min, c.y_max, ny_, fn, "y_min", "y_max");
-    ctrlkit::detail::require_mpc_polytope(c.Fu, c.fu, nu_, fn, "Fu, fu");
+    ctrlkit::detail::require_mpc_weight<CompiledOnUse>(w.Q, ny_, false, fn, "Q");
+    ctrlkit::detail::require_mpc_weight<CompiledOnUse>(w.R, nu_, true, fn, "R");
+    if (w.S.size() > 0) ctrlkit::detail::require_mpc_weight<CompiledOnUse>(w.S, nu_, false, fn, "S");
+    if (w.P.size() > 0) ctrlkit::detail::require_mpc_weight<CompiledOnUse>(w.P, nx_, false, fn, "P");
+    ctrlkit::detail::require_mpc_bounds<CompiledOnUse>(c.u_min, c.u_max, nu_, fn, "u_min", "u_max");
+    ctrlkit::detail::require_mpc_bounds<CompiledOnUse>(c.du_min, c.du_max, nu_, fn, "du_min", "du_max");
+    ctrlkit::detail::require_mpc_bounds<CompiledOnUse>(c.x_min, c.x_max, nx_, fn, "x_min", "x_max");
+    ctrlkit::detail::require_mpc_bounds<CompiledOnUse>(c.y_min, c.y_max, ny_, fn, "y_min", "y_max");
+    ctrlkit::detail::require_mpc_polytope<CompiledOnUse>(c.Fu, c.fu, nu_, fn, "Fu, fu");
     if (c.fu_min.size() > 0) {
       CTRLKIT_REQUIRE_SIZE(c.fu_min, c.fu.size(), 1, fn, "fu_min");
-      ctrlkit::detail::require_mpc_bounds(c.fu_min, c.fu, c.fu.size(), fn, "fu_min", "fu");
+      ctrlkit::detail::require_mpc_bounds<CompiledOnUse>(c.fu_min, c.fu, c.fu.size(), fn, "fu_min", "fu");
     }
-    ctrlkit::detail::require_mpc_polytope(c.Fx, c.fx, nx_, fn, "Fx, fx");
-    ctrlkit::detail::require_mpc_polytope(c.Fy, c.fy, ny_, fn, "Fy, fy");
+    ctrlkit::detail::require_mpc_polytope<CompiledOnUse>(c.Fx, c.fx, nx_, fn, "Fx, fx");
+    ctrlkit::detail::require_mpc_polytope<CompiledOnUse>(c.Fy, c.fy, ny_, fn, "Fy, fy");
 
     A_ = A;
     B_ = B;
     pu_ = c.Fu.rows();
     settings_ = s;
     N_ = s.horizon;
-    const Eigen::MatrixXd Cm = C, Dm = D;
-    const Eigen::MatrixXd Q = 0.5 * (w.Q + w.Q.transpose()), R = 0.5 * (w.R + w.R.transpose());
+    const Matrix Cm = C, Dm = D;
+    const Matrix Q = 0.5 * (w.Q + w.Q.transpose()), R = 0.5 * (w.R + w.R.transpose());
     if (w.P.size() > 0) {
       P_ = 0.5 * (w.P + w.P.transpose());
     } else {
-      const Eigen::MatrixXd CtQ = ctrlkit::detail::mpc_mul(ctrlkit::detail::mpc_t(Cm), Q);
-      Eigen::MatrixXd Qx = ctrlkit::detail::mpc_mul(CtQ, Cm);
+      const Matrix CtQ =
+          ctrlkit::detail::mpc_mul<CompiledOnUse>(ctrlkit::detail::mpc_t<CompiledOnUse>(Cm), Q);
+      Matrix Qx = ctrlkit::detail::mpc_mul<CompiledOnUse>(CtQ, Cm);
       Qx = (0.5 * (Qx + Qx.transpose())).eval();
-      Eigen::MatrixXd Ru =
-          R + ctrlkit::detail::mpc_mul(ctrlkit::detail::mpc_mul(ctrlkit::detail::mpc_t(Dm), Q), Dm);
+      Matrix Ru =
+          R + ctrlkit::detail::mpc_mul<CompiledOnUse>(
+                  ctrlkit::detail::mpc_mul<CompiledOnUse>(ctrlkit::detail::mpc_t<CompiledOnUse>(Dm), Q), Dm);
       Ru = (0.5 * (Ru + Ru.transpose())).eval();
-      const Eigen::MatrixXd Nx = ctrlkit::detail::mpc_mul(CtQ, Dm);
-      if (!ctrlkit::detail::doubling_dare(A_, B_, Qx, Ru, Nx, P_))
+      const Matrix Nx = ctrlkit::detail::mpc_mul<CompiledOnUse>(CtQ, Dm);
+      if (!ctrlkit::detail::doubling_dare<CompiledOnUse>(A_, B_, Qx, Ru, Nx, P_))
         throw numerical_error(
             std::string(fn) +
             ": no terminal weight: the DARE with CᵀQC, R + DᵀQD, CᵀQD has no stabilising "
@@ -347,11 +346,11 @@ class LinearMpc {
     const Eigen::Index N = N_, nU = N * nu_, nth = 2 * nx_ + ny_ + nu_;
 
     // Steady-state target: [I − A, −B; C, D] [x_s; u_s] = [d; r].
-    Eigen::MatrixXd M(nx_ + ny_, nx_ + nu_);
-    M << Eigen::MatrixXd::Identity(nx_, nx_) - A_, -B_, Cm, Dm;
-    const Eigen::MatrixXd T = ctrlkit::detail::gram_pseudo_inverse(M);
-    Xs_ = Eigen::MatrixXd::Zero(nx_, nth);
-    Us_ = Eigen::MatrixXd::Zero(nu_, nth);
+    Matrix M(nx_ + ny_, nx_ + nu_);
+    M << Matrix::Identity(nx_, nx_) - A_, -B_, Cm, Dm;
+    const Matrix T = ctrlkit::detail::gram_pseudo_inverse<CompiledOnUse>(M);
+    Xs_ = Matrix::Zero(nx_, nth);
+    Us_ = Matrix::Zero(nu_, nth);
     Xs_.middleCols(id(), nx_) = T.block(0, 0, nx_, nx_);
     Xs_.middleCols(ir(), ny_) = T.block(0, nx_, nx_, ny_);
     if (s.input_target) {
@@ -360,45 +359,48 @@ class LinearMpc {
     }
 
     // Predictions x_k = Φ_k U + Ψ_k θ, k = 0..N.
-    Eigen::MatrixXd Phi = Eigen::MatrixXd::Zero((N + 1) * nx_, nU),
-                    Psi = Eigen::MatrixXd::Zero((N + 1) * nx_, nth);
+    Matrix Phi = Matrix::Zero((N + 1) * nx_, nU), Psi = Matrix::Zero((N + 1) * nx_, nth);
     Psi.block(0, ix(), nx_, nx_).setIdentity();
     for (Eigen::Index k = 0; k < N; ++k) {
-      Phi.middleRows((k + 1) * nx_, nx_) = ctrlkit::detail::mpc_mul(A_, Phi.middleRows(k * nx_, nx_));
+      Phi.middleRows((k + 1) * nx_, nx_) =
+          ctrlkit::detail::mpc_mul<CompiledOnUse>(A_, Phi.middleRows(k * nx_, nx_));
       Phi.block((k + 1) * nx_, k * nu_, nx_, nu_) += B_;
-      Psi.middleRows((k + 1) * nx_, nx_) = ctrlkit::detail::mpc_mul(A_, Psi.middleRows(k * nx_, nx_));
-      Psi.block((k + 1) * nx_, id(), nx_, nx_) += Eigen::MatrixXd::Identity(nx_, nx_);
+      Psi.middleRows((k + 1) * nx_, nx_) =
+          ctrlkit::detail::mpc_mul<CompiledOnUse>(A_, Psi.middleRows(k * nx_, nx_));
+      Psi.block((k + 1) * nx_, id(), nx_, nx_) += Matrix::Identity(nx_, nx_);
     }
     auto sel = [&](Eigen::Index k) {  // u_k = Sel_k U
-      Eigen::MatrixXd S = Eigen::MatrixXd::Zero(nu_, nU);
+      Matrix S = Matrix::Zero(nu_, nU);
       S.middleCols(k * nu_, nu_).setIdentity();
       return S;
     };
 
     // Cost: residuals e = G U + W θ with weights M.
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nU, nU), F = Eigen::MatrixXd::Zero(nU, nth),
-                    Cth = Eigen::MatrixXd::Zero(nth, nth);
-    auto add = [&](const Eigen::MatrixXd& G, const Eigen::MatrixXd& W, const Eigen::MatrixXd& Wt) {
-      const Eigen::MatrixXd WtG = ctrlkit::detail::mpc_mul(Wt, G), WtW = ctrlkit::detail::mpc_mul(Wt, W);
-      const Eigen::MatrixXd Gt = ctrlkit::detail::mpc_t(G), Wtr = ctrlkit::detail::mpc_t(W);
-      H += 2.0 * ctrlkit::detail::mpc_mul(Gt, WtG);
-      F += 2.0 * ctrlkit::detail::mpc_mul(ctrlkit::detail::mpc_t(WtG), W);
-      Cth += ctrlkit::detail::mpc_mul(Wtr, WtW);
+    Matrix H = Matrix::Zero(nU, nU), F = Matrix::Zero(nU, nth), Cth = Matrix::Zero(nth, nth);
+    auto add = [&](const Matrix& G, const Matrix& W, const Matrix& Wt) {
+      const Matrix WtG = ctrlkit::detail::mpc_mul<CompiledOnUse>(Wt, G),
+                   WtW = ctrlkit::detail::mpc_mul<CompiledOnUse>(Wt, W);
+      const Matrix Gt = ctrlkit::detail::mpc_t<CompiledOnUse>(G),
+                   Wtr = ctrlkit::detail::mpc_t<CompiledOnUse>(W);
+      H += 2.0 * ctrlkit::detail::mpc_mul<CompiledOnUse>(Gt, WtG);
+      F += 2.0 * ctrlkit::detail::mpc_mul<CompiledOnUse>(ctrlkit::detail::mpc_t<CompiledOnUse>(WtG), W);
+      Cth += ctrlkit::detail::mpc_mul<CompiledOnUse>(Wtr, WtW);
     };
-    Eigen::MatrixXd Rsel = Eigen::MatrixXd::Zero(ny_, nth), Psel = Eigen::MatrixXd::Zero(nu_, nth);
+    Matrix Rsel = Matrix::Zero(ny_, nth), Psel = Matrix::Zero(nu_, nth);
     Rsel.middleCols(ir(), ny_).setIdentity();
     Psel.middleCols(ip(), nu_).setIdentity();
     for (Eigen::Index k = 0; k < N; ++k) {
-      const Eigen::MatrixXd Sk = sel(k);
-      add(ctrlkit::detail::mpc_mul(Cm, Phi.middleRows(k * nx_, nx_)) + ctrlkit::detail::mpc_mul(Dm, Sk),
-          ctrlkit::detail::mpc_mul(Cm, Psi.middleRows(k * nx_, nx_)) - Rsel, Q);
+      const Matrix Sk = sel(k);
+      add(ctrlkit::detail::mpc_mul<CompiledOnUse>(Cm, Phi.middleRows(k * nx_, nx_)) +
+              ctrlkit::detail::mpc_mul<CompiledOnUse>(Dm, Sk),
+          ctrlkit::detail::mpc_mul<CompiledOnUse>(Cm, Psi.middleRows(k * nx_, nx_)) - Rsel, Q);
       add(Sk, -Us_, R);
       if (w.S.size() > 0) {
-        const Eigen::MatrixXd Sw = 0.5 * (w.S + w.S.transpose());
+        const Matrix Sw = 0.5 * (w.S + w.S.transpose());
         if (k == 0)
           add(Sk, -Psel, Sw);
         else
-          add(Sk - sel(k - 1), Eigen::MatrixXd::Zero(nu_, nth), Sw);
+          add(Sk - sel(k - 1), Matrix::Zero(nu_, nth), Sw);
       }
     }
     add(Phi.middleRows(N * nx_, nx_), Psi.middleRows(N * nx_, nx_) - Xs_, P_);
@@ -408,38 +410,37 @@ class LinearMpc {
     constexpr double inf = std::numeric_limits<double>::infinity();
     auto rows_for = [&](bool soft_x, bool soft_y) {
       std::vector<ctrlkit::detail::MpcConstraintRow> rows;
-      auto push = [&](int family, int comp, Eigen::Index stage, const Eigen::RowVectorXd& g,
-                      const Eigen::RowVectorXd& wv, double lo, double hi, bool soft) {
+      auto push = [&](int family, int comp, Eigen::Index stage, const RowVector& g, const RowVector& wv,
+                      double lo, double hi, bool soft) {
         if (lo == -inf && hi == inf) return;
         rows.push_back({g, wv, lo, hi, soft, family, comp, static_cast<int>(stage)});
       };
-      const Eigen::RowVectorXd w0 = Eigen::RowVectorXd::Zero(nth);
-      auto lo_of = [&](const Eigen::VectorXd& v, Eigen::Index i) { return v.size() > 0 ? v(i) : -inf; };
-      auto hi_of = [&](const Eigen::VectorXd& v, Eigen::Index i) { return v.size() > 0 ? v(i) : inf; };
+      const RowVector w0 = RowVector::Zero(nth);
+      auto lo_of = [&](const Vector& v, Eigen::Index i) { return v.size() > 0 ? v(i) : -inf; };
+      auto hi_of = [&](const Vector& v, Eigen::Index i) { return v.size() > 0 ? v(i) : inf; };
       for (Eigen::Index k = 0; k < N; ++k) {
-        const Eigen::MatrixXd Sk = sel(k);
+        const Matrix Sk = sel(k);
         for (Eigen::Index i = 0; i < nu_; ++i)
           push(0, static_cast<int>(i), k, Sk.row(i), w0, lo_of(c.u_min, i), hi_of(c.u_max, i), false);
         for (Eigen::Index i = 0; i < nu_; ++i) {
-          const Eigen::RowVectorXd g =
-              k == 0 ? Eigen::RowVectorXd(Sk.row(i)) : Eigen::RowVectorXd(Sk.row(i) - sel(k - 1).row(i));
-          const Eigen::RowVectorXd wv = k == 0 ? Eigen::RowVectorXd(-Psel.row(i)) : w0;
+          const RowVector g = k == 0 ? RowVector(Sk.row(i)) : RowVector(Sk.row(i) - sel(k - 1).row(i));
+          const RowVector wv = k == 0 ? RowVector(-Psel.row(i)) : w0;
           push(1, static_cast<int>(i), k, g, wv, lo_of(c.du_min, i), hi_of(c.du_max, i), false);
         }
-        const Eigen::MatrixXd FuS = c.Fu.rows() > 0 ? ctrlkit::detail::mpc_mul(c.Fu, Sk) : Eigen::MatrixXd();
+        const Matrix FuS = c.Fu.rows() > 0 ? ctrlkit::detail::mpc_mul<CompiledOnUse>(c.Fu, Sk) : Matrix();
         for (Eigen::Index j = 0; j < c.Fu.rows(); ++j)
           push(2, static_cast<int>(j), k, FuS.row(j), w0, lo_of(c.fu_min, j), c.fu(j), false);
       }
       for (Eigen::Index k = 1; k <= N; ++k) {
-        const Eigen::MatrixXd Px = Phi.middleRows(k * nx_, nx_), Wx = Psi.middleRows(k * nx_, nx_);
-        const Eigen::MatrixXd Py = ctrlkit::detail::mpc_mul(Cm, Px) +
-                                   ctrlkit::detail::mpc_mul(Dm, sel(std::min(k, N - 1))),
-                              Wy = ctrlkit::detail::mpc_mul(Cm, Wx);
+        const Matrix Px = Phi.middleRows(k * nx_, nx_), Wx = Psi.middleRows(k * nx_, nx_);
+        const Matrix Py = ctrlkit::detail::mpc_mul<CompiledOnUse>(Cm, Px) +
+                          ctrlkit::detail::mpc_mul<CompiledOnUse>(Dm, sel(std::min(k, N - 1))),
+                     Wy = ctrlkit::detail::mpc_mul<CompiledOnUse>(Cm, Wx);
         const bool hx = c.Fx.rows() > 0, hy = c.Fy.rows() > 0;
-        const Eigen::MatrixXd FxP = hx ? ctrlkit::detail::mpc_mul(c.Fx, Px) : Eigen::MatrixXd(),
-                              FxW = hx ? ctrlkit::detail::mpc_mul(c.Fx, Wx) : Eigen::MatrixXd(),
-                              FyP = hy ? ctrlkit::detail::mpc_mul(c.Fy, Py) : Eigen::MatrixXd(),
-                              FyW = hy ? ctrlkit::detail::mpc_mul(c.Fy, Wy) : Eigen::MatrixXd();
+        const Matrix FxP = hx ? ctrlkit::detail::mpc_mul<CompiledOnUse>(c.Fx, Px) : Matrix(),
+                     FxW = hx ? ctrlkit::detail::mpc_mul<CompiledOnUse>(c.Fx, Wx) : Matrix(),
+                     FyP = hy ? ctrlkit::detail::mpc_mul<CompiledOnUse>(c.Fy, Py) : Matrix(),
+                     FyW = hy ? ctrlkit::detail::mpc_mul<CompiledOnUse>(c.Fy, Wy) : Matrix();
         for (Eigen::Index i = 0; i < nx_; ++i)
           push(3, static_cast<int>(i), k, Px.row(i), Wx.row(i), lo_of(c.x_min, i), hi_of(c.x_max, i), soft_x);
         for (Eigen::Index j = 0; j < c.Fx.rows(); ++j)
@@ -459,22 +460,22 @@ class LinearMpc {
       relaxed_.assemble(H, F, Cth, rows_for(true, true), s.soft_penalty, s.soft_quadratic, s.qp);
     }
 
-    theta_ = Eigen::VectorXd::Zero(nth);
-    theta_tmp_ = Eigen::VectorXd::Zero(nth);
-    d_ = Eigen::VectorXd::Zero(nx_);
-    pred_ = Eigen::VectorXd::Zero(nx_);
-    x_prev_ = Eigen::VectorXd::Zero(nx_);
-    u_prev_ = Eigen::VectorXd::Zero(nu_);
-    zero_r_ = Eigen::VectorXd::Zero(ny_);
-    res_.u = Eigen::VectorXd::Zero(nu_);
-    res_.plan = Eigen::VectorXd::Zero(nU);
-    res_.disturbance = Eigen::VectorXd::Zero(nx_);
-    res_.x_target = Eigen::VectorXd::Zero(nx_);
-    res_.u_target = Eigen::VectorXd::Zero(nu_);
+    theta_ = Vector::Zero(nth);
+    theta_tmp_ = Vector::Zero(nth);
+    d_ = Vector::Zero(nx_);
+    pred_ = Vector::Zero(nx_);
+    x_prev_ = Vector::Zero(nx_);
+    u_prev_ = Vector::Zero(nu_);
+    zero_r_ = Vector::Zero(ny_);
+    res_.u = Vector::Zero(nu_);
+    res_.plan = Vector::Zero(nU);
+    res_.disturbance = Vector::Zero(nx_);
+    res_.x_target = Vector::Zero(nx_);
+    res_.u_target = Vector::Zero(nu_);
   }
 
   // Copies a solved QP's plan into the result.
-  void take(const ctrlkit::detail::CondensedMpcQp& qp, const optimization::QpResult& qr, MpcStatus status) {
+  void take(const Qp& qp, const optimization::QpResult& qr, MpcStatus status) {
     res_.status = status;
     res_.plan = qr.x.head(qp.nU);
     res_.u = qr.x.head(nu_);
@@ -509,13 +510,16 @@ class LinearMpc {
 
   Eigen::Index nx_ = 0, nu_ = 0, ny_ = 0, pu_ = 0;
   int N_ = 0;
-  Eigen::MatrixXd A_, B_, P_, Xs_, Us_;
+  Matrix A_, B_, P_, Xs_, Us_;
   MpcSettings settings_;
-  ctrlkit::detail::CondensedMpcQp main_, relaxed_;
+  Qp main_, relaxed_;
   bool has_relaxed_ = false;
-  Eigen::VectorXd theta_, theta_tmp_, d_, pred_, x_prev_, u_prev_, zero_r_;
+  Vector theta_, theta_tmp_, d_, pred_, x_prev_, u_prev_, zero_r_;
   bool has_previous_ = false, has_plan_ = false;
   MpcResult res_;
 };
+
+/// The linear MPC controller (`BasicLinearMpc`, compiled where used).
+using LinearMpc = BasicLinearMpc<>;
 
 }  // namespace ctrlkit::control

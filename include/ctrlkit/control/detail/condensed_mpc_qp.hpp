@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include <ctrlkit/control/detail/mpc_terminal_weight.hpp>
 #include <ctrlkit/optimization/qp_solver.hpp>
 
 namespace ctrlkit::detail {
@@ -30,16 +31,20 @@ struct MpcConstraintRow {
 
 /// The condensed QP  min ½ zᵀHz + (q₀ + Fθ)ᵀz  s.t.  lo − Eθ ≤ A z ≤ hi − Eθ,  z = (U, ε);
 /// J(U) = ½ zᵀHz + (q₀ + Fθ)ᵀz + θᵀ C_θ θ.
-struct CondensedMpcQp {
+template <class CompiledOnUse = void>
+struct BasicCondensedMpcQp {
+  using Matrix = MpcMatrix<CompiledOnUse>;  ///< `Eigen::MatrixXd`, deferred
+  using Vector = MpcVector<CompiledOnUse>;  ///< `Eigen::VectorXd`, deferred
+
   Eigen::Index nU = 0, ns = 0, nz = 0, m = 0;
-  Eigen::MatrixXd H, F, C_theta, A, E;
-  Eigen::VectorXd q0, lo, hi;
+  Matrix H, F, C_theta, A, E;
+  Vector q0, lo, hi;
   std::vector<Eigen::Index> next_row;    // the same row one stage later (itself at the last stage)
   std::vector<Eigen::Index> next_slack;  // the same slack one stage later (itself at the last stage)
   std::vector<char> slack_bound;         // rows ε_s ≥ 0
   int hard_state_rows = 0;               // hard rows on x or y (an infeasible QP is possible)
-  optimization::QpSolver solver;
-  Eigen::VectorXd q, l, u, tmp, wx, wy;
+  optimization::BasicQpSolver<CompiledOnUse> solver;
+  Vector q, l, u, tmp, wx, wy;
   bool has_plan = false;  // the last solve of this QP succeeded (shifted warm start available)
   // A changed since the solver last saw it: the next solve passes the new A to the solver, which keeps
   // its factorisation of H (measured in docs/predictive-control.md).
@@ -47,8 +52,7 @@ struct CondensedMpcQp {
   double last_setup_time = 0.0;  // wall time [s] of passing a changed A in the last solve (0 if none)
 
   /// Assembles the QP from the cost (H, F, C_θ on U) and the rows, and sets the solver up.
-  template <class CompiledOnUse = void>
-  void assemble(const Eigen::MatrixXd& H_U, const Eigen::MatrixXd& F_U, const Eigen::MatrixXd& C_th,
+  void assemble(const Matrix& H_U, const Matrix& F_U, const Matrix& C_th,
                 const std::vector<MpcConstraintRow>& rows, double rho1, double rho2,
                 const optimization::QpSettings& qp_settings) {
     constexpr double inf = std::numeric_limits<double>::infinity();
@@ -80,16 +84,16 @@ struct CondensedMpcQp {
     nz = nU + ns;
     m = static_cast<Eigen::Index>(built.size());
 
-    H = Eigen::MatrixXd::Zero(nz, nz);
+    H = Matrix::Zero(nz, nz);
     H.topLeftCorner(nU, nU) = H_U;
     H.bottomRightCorner(ns, ns).diagonal().setConstant(2.0 * rho2);
-    F = Eigen::MatrixXd::Zero(nz, nth);
+    F = Matrix::Zero(nz, nth);
     F.topRows(nU) = F_U;
     C_theta = C_th;
-    q0 = Eigen::VectorXd::Zero(nz);
+    q0 = Vector::Zero(nz);
     q0.tail(ns).setConstant(rho1);
-    A = Eigen::MatrixXd::Zero(m, nz);
-    E = Eigen::MatrixXd::Zero(m, nth);
+    A = Matrix::Zero(m, nz);
+    E = Matrix::Zero(m, nth);
     lo.resize(m);
     hi.resize(m);
     slack_bound.assign(static_cast<std::size_t>(m), 0);
@@ -157,8 +161,7 @@ struct CondensedMpcQp {
   /// Replaces the U-part of hard row j by row i of `G` in the columns [col, col + G.cols()) (zero
   /// elsewhere, as assembled) and its bounds by lo ≤ · ≤ hi (the row must have no θ-part: E.row(j) = 0).
   /// Marks the matrix as changed only if an entry differs. Allocates nothing.
-  template <class CompiledOnUse = void>
-  void set_row(Eigen::Index j, Eigen::Index col, const Eigen::Ref<const Eigen::MatrixXd>& G, Eigen::Index i,
+  void set_row(Eigen::Index j, Eigen::Index col, const Eigen::Ref<const Matrix>& G, Eigen::Index i,
                double lo_j, double hi_j) {
     for (Eigen::Index c = 0; c < G.cols(); ++c)
       if (A(j, col + c) != G(i, c)) {
@@ -171,8 +174,7 @@ struct CondensedMpcQp {
 
   /// Updates q and the bounds for θ (and the solver's matrix if `set_row` changed it), warm-starts as
   /// asked, solves. \return the solver's result.
-  template <class CompiledOnUse = void>
-  const optimization::QpResult& solve(const Eigen::VectorXd& theta, bool shifted, bool cold) {
+  const optimization::QpResult& solve(const Vector& theta, bool shifted, bool cold) {
     q = q0;
     q.noalias() += F * theta;
     tmp.noalias() = E * theta;
@@ -226,5 +228,8 @@ struct CondensedMpcQp {
   Eigen::Index last_block_ = 0;
   std::map<Key, Eigen::Index> row_at_;
 };
+
+/// The condensed MPC QP (`BasicCondensedMpcQp` compiled where used).
+using CondensedMpcQp = BasicCondensedMpcQp<>;
 
 }  // namespace ctrlkit::detail

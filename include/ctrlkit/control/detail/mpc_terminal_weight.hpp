@@ -15,20 +15,33 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include <ctrlkit/core/on_use.hpp>
+
 namespace ctrlkit::detail {
+
+/// The matrix type of the MPC set-up, dependent on the template parameter of the function or class
+/// that uses it so that nothing is instantiated until called (`ctrlkit::on_use_t`).
+template <class CompiledOnUse>
+using MpcMatrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+/// The vector type of the MPC set-up (see `MpcMatrix`).
+template <class CompiledOnUse>
+using MpcVector = on_use_t<Eigen::VectorXd, CompiledOnUse>;
 
 /// a b for column-major dense matrices: every product of the MPC construction goes through this one
 /// instantiation (each product expression of Eigen with another operand type or storage order
 /// instantiates its own kernels, seconds of compile time each at -O2).
 template <class CompiledOnUse = void>
-Eigen::MatrixXd mpc_mul(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  Eigen::MatrixXd c(a.rows(), b.cols());
+MpcMatrix<CompiledOnUse> mpc_mul(const MpcMatrix<CompiledOnUse>& a, const MpcMatrix<CompiledOnUse>& b) {
+  MpcMatrix<CompiledOnUse> c(a.rows(), b.cols());
   c.noalias() = a * b;
   return c;
 }
 
 /// aᵀ as a column-major matrix (for mpc_mul).
-inline Eigen::MatrixXd mpc_t(const Eigen::MatrixXd& a) { return a.transpose(); }
+template <class CompiledOnUse = void>
+MpcMatrix<CompiledOnUse> mpc_t(const MpcMatrix<CompiledOnUse>& a) {
+  return a.transpose();
+}
 
 /// Stabilising X of Aᵀ X A − X − (Aᵀ X B + N)(R + Bᵀ X B)⁻¹(Bᵀ X A + Nᵀ) + Q = 0 by the doubling
 /// algorithm (Chu, Fan, Lin, "A structure-preserving doubling algorithm for continuous-time algebraic
@@ -40,23 +53,24 @@ inline Eigen::MatrixXd mpc_t(const Eigen::MatrixXd& a) { return a.transpose(); }
 /// stabilisable and the cost detectable. \return false when it does not converge in 64 doublings,
 /// A_k does not vanish, or X is not finite.
 template <class CompiledOnUse = void>
-bool doubling_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-                   const Eigen::MatrixXd& R, const Eigen::MatrixXd& N, Eigen::MatrixXd& X) {
+bool doubling_dare(const MpcMatrix<CompiledOnUse>& A, const MpcMatrix<CompiledOnUse>& B,
+                   const MpcMatrix<CompiledOnUse>& Q, const MpcMatrix<CompiledOnUse>& R,
+                   const MpcMatrix<CompiledOnUse>& N, MpcMatrix<CompiledOnUse>& X) {
   const Eigen::Index n = A.rows();
-  const Eigen::LLT<Eigen::MatrixXd> llt(R);
+  const Eigen::LLT<MpcMatrix<CompiledOnUse>> llt(R);
   if (llt.info() != Eigen::Success) return false;
-  const Eigen::MatrixXd RiNt = llt.solve(mpc_t(N)), RiBt = llt.solve(mpc_t(B));
-  Eigen::MatrixXd Ak = A - mpc_mul(B, RiNt);
-  Eigen::MatrixXd Gk = mpc_mul(B, RiBt);
-  Eigen::MatrixXd Hk = Q - mpc_mul(N, RiNt);
+  const MpcMatrix<CompiledOnUse> RiNt = llt.solve(mpc_t(N)), RiBt = llt.solve(mpc_t(B));
+  MpcMatrix<CompiledOnUse> Ak = A - mpc_mul(B, RiNt);
+  MpcMatrix<CompiledOnUse> Gk = mpc_mul(B, RiBt);
+  MpcMatrix<CompiledOnUse> Hk = Q - mpc_mul(N, RiNt);
   Gk = (0.5 * (Gk + Gk.transpose())).eval();
   Hk = (0.5 * (Hk + Hk.transpose())).eval();
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  const MpcMatrix<CompiledOnUse> I = MpcMatrix<CompiledOnUse>::Identity(n, n);
   bool converged = false;
   for (int k = 0; k < 64 && !converged; ++k) {
-    const Eigen::PartialPivLU<Eigen::MatrixXd> W(I + mpc_mul(Gk, Hk));
-    const Eigen::MatrixXd WA = W.solve(Ak), WG = W.solve(Gk), At = mpc_t(Ak);
-    const Eigen::MatrixXd dH = mpc_mul(mpc_mul(At, Hk), WA);
+    const Eigen::PartialPivLU<MpcMatrix<CompiledOnUse>> W(I + mpc_mul(Gk, Hk));
+    const MpcMatrix<CompiledOnUse> WA = W.solve(Ak), WG = W.solve(Gk), At = mpc_t(Ak);
+    const MpcMatrix<CompiledOnUse> dH = mpc_mul(mpc_mul(At, Hk), WA);
     Gk += mpc_mul(mpc_mul(Ak, WG), At);
     Gk = (0.5 * (Gk + Gk.transpose())).eval();
     Ak = mpc_mul(Ak, WA);
@@ -74,28 +88,28 @@ bool doubling_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eig
 /// minimum-norm solutions); a rank-deficient Gram matrix gets a relative shift 1e-12 (then M⁺ is the
 /// Tikhonov-regularised inverse, the least-squares solution of smallest norm to about 1e-12).
 template <class CompiledOnUse = void>
-Eigen::MatrixXd gram_pseudo_inverse(const Eigen::MatrixXd& M) {
+MpcMatrix<CompiledOnUse> gram_pseudo_inverse(const MpcMatrix<CompiledOnUse>& M) {
   const bool tall = M.rows() >= M.cols();
-  const Eigen::MatrixXd Mt = mpc_t(M);
-  Eigen::MatrixXd G = tall ? mpc_mul(Mt, M) : mpc_mul(M, Mt);
-  Eigen::LLT<Eigen::MatrixXd> llt(G);
+  const MpcMatrix<CompiledOnUse> Mt = mpc_t(M);
+  MpcMatrix<CompiledOnUse> G = tall ? mpc_mul(Mt, M) : mpc_mul(M, Mt);
+  Eigen::LLT<MpcMatrix<CompiledOnUse>> llt(G);
   const double scale = std::max(1e-300, G.diagonal().maxCoeff());
   if (llt.info() != Eigen::Success || llt.matrixLLT().diagonal().minCoeff() <= 1e-7 * std::sqrt(scale)) {
     G.diagonal().array() += 1e-12 * scale;
     llt.compute(G);
   }
   if (tall) return llt.solve(Mt);
-  return mpc_mul(Mt, llt.solve(Eigen::MatrixXd::Identity(M.rows(), M.rows())));
+  return mpc_mul(Mt, llt.solve(MpcMatrix<CompiledOnUse>::Identity(M.rows(), M.rows())));
 }
 
 /// Whether the symmetric M is positive definite (`definite`) or semidefinite, by Cholesky of M, or of
 /// M + 1e-10 max|M| I for semidefinite.
 template <class CompiledOnUse = void>
-bool cholesky_definite(const Eigen::MatrixXd& M, bool definite) {
+bool cholesky_definite(const MpcMatrix<CompiledOnUse>& M, bool definite) {
   const double scale = std::max(1.0, M.cwiseAbs().maxCoeff());
-  Eigen::MatrixXd S = 0.5 * (M + M.transpose());
+  MpcMatrix<CompiledOnUse> S = 0.5 * (M + M.transpose());
   if (!definite) S.diagonal().array() += 1e-10 * scale;
-  const Eigen::LLT<Eigen::MatrixXd> llt(S);
+  const Eigen::LLT<MpcMatrix<CompiledOnUse>> llt(S);
   if (llt.info() != Eigen::Success) return false;
   const double d = llt.matrixLLT().diagonal().minCoeff();
   return !definite || d * d > 1e-12 * scale;
