@@ -147,8 +147,8 @@ namespace ctrlkit::analysis {
 template <class CompiledOnUse = void>
 [[nodiscard]] LyapunovResult solve_lyapunov(Eigen::Ref<const Eigen::MatrixXd> A,
                                             Eigen::Ref<const Eigen::MatrixXd> Q) {
-  return detail::solve_lyapunov_impl<CompiledOnUse>(detail::LyapunovKind::continuous, "ctrlkit::analysis::solve_lyapunov", A,
-                                     Q);
+  return detail::solve_lyapunov_impl<CompiledOnUse>(detail::LyapunovKind::continuous,
+                                                    "ctrlkit::analysis::solve_lyapunov", A, Q);
 }
 
 /// Solves the discrete Lyapunov (Stein) equation **Aᵀ X A - X + Q = 0** for the symmetric X (the
@@ -165,7 +165,7 @@ template <class CompiledOnUse = void>
 [[nodiscard]] LyapunovResult solve_discrete_lyapunov(Eigen::Ref<const Eigen::MatrixXd> A,
                                                      Eigen::Ref<const Eigen::MatrixXd> Q) {
   return detail::solve_lyapunov_impl<CompiledOnUse>(detail::LyapunovKind::discrete,
-                                     "ctrlkit::analysis::solve_discrete_lyapunov", A, Q);
+                                                    "ctrlkit::analysis::solve_discrete_lyapunov", A, Q);
 }
 
 /// MATLAB's and python-control's `lyap(A, Q)`: solves **A X + X Aᵀ + Q = 0** (the controllability-Gramian
@@ -175,8 +175,8 @@ template <class CompiledOnUse = void>
 [[nodiscard]] LyapunovResult solve_lyap(Eigen::Ref<const Eigen::MatrixXd> A,
                                         Eigen::Ref<const Eigen::MatrixXd> Q) {
   const detail::LyapunovMatrix<CompiledOnUse> At = A.transpose();
-  return detail::solve_lyapunov_impl<CompiledOnUse>(detail::LyapunovKind::continuous, "ctrlkit::analysis::solve_lyap", At,
-                                     Q);
+  return detail::solve_lyapunov_impl<CompiledOnUse>(detail::LyapunovKind::continuous,
+                                                    "ctrlkit::analysis::solve_lyap", At, Q);
 }
 
 /// MATLAB's and python-control's `dlyap(A, Q)`: solves **A X Aᵀ - X + Q = 0**, i.e.
@@ -186,7 +186,8 @@ template <class CompiledOnUse = void>
 [[nodiscard]] LyapunovResult solve_dlyap(Eigen::Ref<const Eigen::MatrixXd> A,
                                          Eigen::Ref<const Eigen::MatrixXd> Q) {
   const detail::LyapunovMatrix<CompiledOnUse> At = A.transpose();
-  return detail::solve_lyapunov_impl<CompiledOnUse>(detail::LyapunovKind::discrete, "ctrlkit::analysis::solve_dlyap", At, Q);
+  return detail::solve_lyapunov_impl<CompiledOnUse>(detail::LyapunovKind::discrete,
+                                                    "ctrlkit::analysis::solve_dlyap", At, Q);
 }
 
 }  // namespace ctrlkit::analysis

@@ -120,7 +120,8 @@ void swap_schur_adjacent(RiccatiCMatrix<CompiledOnUse>& T, RiccatiCMatrix<Compil
 /// Reorders a complex Schur form T = Uᴴ M U so that the diagonal entries with Re < 0 come first,
 /// keeping their order; returns their number.
 template <class CompiledOnUse = void>
-Eigen::Index reorder_schur_left_half_plane(RiccatiCMatrix<CompiledOnUse>& T, RiccatiCMatrix<CompiledOnUse>& U) {
+Eigen::Index reorder_schur_left_half_plane(RiccatiCMatrix<CompiledOnUse>& T,
+                                           RiccatiCMatrix<CompiledOnUse>& U) {
   Eigen::Index next = 0;
   for (Eigen::Index i = 0; i < T.rows(); ++i) {
     if (!(T(i, i).real() < 0.0)) continue;
@@ -146,8 +147,8 @@ RiccatiMatrix<CompiledOnUse> real_embedding(const RiccatiCMatrix<CompiledOnUse>&
 /// (through its real embedding), over the eigenvalues λ of A that `pick` selects (PBH: W(λ) is singular iff λ
 /// is an uncontrollable mode of (A, B)); `which` receives the minimising λ. +inf when none is picked.
 template <class Pick>
-double pbh_min_rcond(const RiccatiMatrix<Pick>& A, const RiccatiMatrix<Pick>& B, const RiccatiCVector<Pick>& eig,
-                     Pick pick, std::complex<double>& which) {
+double pbh_min_rcond(const RiccatiMatrix<Pick>& A, const RiccatiMatrix<Pick>& B,
+                     const RiccatiCVector<Pick>& eig, Pick pick, std::complex<double>& which) {
   const Eigen::Index n = A.rows();
   const double scale = std::max(1.0, A.squaredNorm() + B.squaredNorm());
   const RiccatiMatrix<Pick> BBt = B * B.transpose();
@@ -185,8 +186,9 @@ bool complex_eigenvalues(const RiccatiMatrix<CompiledOnUse>& A, RiccatiCVector<C
 /// Fills status and message of a failed solve: the reason found first among not stabilisable,
 /// not detectable on the boundary, and `what` (the failing step).
 template <class CompiledOnUse = void>
-void diagnose_riccati_failure(RiccatiKind kind, const RiccatiMatrix<CompiledOnUse>& A, const RiccatiMatrix<CompiledOnUse>& B,
-                              const RiccatiMatrix<CompiledOnUse>& At, const RiccatiMatrix<CompiledOnUse>& Qt, const std::string& what,
+void diagnose_riccati_failure(RiccatiKind kind, const RiccatiMatrix<CompiledOnUse>& A,
+                              const RiccatiMatrix<CompiledOnUse>& B, const RiccatiMatrix<CompiledOnUse>& At,
+                              const RiccatiMatrix<CompiledOnUse>& Qt, const std::string& what,
                               analysis::LqrResult& out) {
   using C = std::complex<double>;
   const bool cont = kind == RiccatiKind::continuous;
@@ -440,7 +442,8 @@ template <class CompiledOnUse = void>
                                        Eigen::Ref<const Eigen::MatrixXd> Q,
                                        Eigen::Ref<const Eigen::MatrixXd> R,
                                        Eigen::Ref<const Eigen::MatrixXd> N) {
-  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::continuous, "ctrlkit::solve_care", A, B, Q, R, N);
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::continuous, "ctrlkit::solve_care", A,
+                                                   B, Q, R, N);
 }
 
 /// solve_care without cross term (N = 0).
@@ -450,8 +453,10 @@ template <class CompiledOnUse = void>
                                        Eigen::Ref<const Eigen::MatrixXd> B,
                                        Eigen::Ref<const Eigen::MatrixXd> Q,
                                        Eigen::Ref<const Eigen::MatrixXd> R) {
-  const detail::RiccatiMatrix<CompiledOnUse> N = detail::RiccatiMatrix<CompiledOnUse>::Zero(A.rows(), B.cols());
-  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::continuous, "ctrlkit::solve_care", A, B, Q, R, N);
+  const detail::RiccatiMatrix<CompiledOnUse> N =
+      detail::RiccatiMatrix<CompiledOnUse>::Zero(A.rows(), B.cols());
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::continuous, "ctrlkit::solve_care", A,
+                                                   B, Q, R, N);
 }
 
 /// Stabilising solution of the discrete algebraic Riccati equation (DARE)
@@ -477,7 +482,8 @@ template <class CompiledOnUse = void>
                                        Eigen::Ref<const Eigen::MatrixXd> Q,
                                        Eigen::Ref<const Eigen::MatrixXd> R,
                                        Eigen::Ref<const Eigen::MatrixXd> N) {
-  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::discrete, "ctrlkit::solve_dare", A, B, Q, R, N);
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::discrete, "ctrlkit::solve_dare", A, B,
+                                                   Q, R, N);
 }
 
 /// solve_dare without cross term (N = 0).
@@ -487,8 +493,10 @@ template <class CompiledOnUse = void>
                                        Eigen::Ref<const Eigen::MatrixXd> B,
                                        Eigen::Ref<const Eigen::MatrixXd> Q,
                                        Eigen::Ref<const Eigen::MatrixXd> R) {
-  const detail::RiccatiMatrix<CompiledOnUse> N = detail::RiccatiMatrix<CompiledOnUse>::Zero(A.rows(), B.cols());
-  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::discrete, "ctrlkit::solve_dare", A, B, Q, R, N);
+  const detail::RiccatiMatrix<CompiledOnUse> N =
+      detail::RiccatiMatrix<CompiledOnUse>::Zero(A.rows(), B.cols());
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::discrete, "ctrlkit::solve_dare", A, B,
+                                                   Q, R, N);
 }
 
 /// Continuous linear-quadratic regulator: u = -K x minimises ∫ xᵀQx + 2 xᵀN u + uᵀR u dt for
@@ -499,7 +507,8 @@ template <class CompiledOnUse = void>
 [[nodiscard]] LqrResult lqr(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::MatrixXd> B,
                             Eigen::Ref<const Eigen::MatrixXd> Q, Eigen::Ref<const Eigen::MatrixXd> R,
                             Eigen::Ref<const Eigen::MatrixXd> N) {
-  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::continuous, "ctrlkit::lqr", A, B, Q, R, N);
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::continuous, "ctrlkit::lqr", A, B, Q,
+                                                   R, N);
 }
 
 /// lqr without cross term (N = 0).
@@ -507,8 +516,10 @@ template <class CompiledOnUse = void>
 template <class CompiledOnUse = void>
 [[nodiscard]] LqrResult lqr(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::MatrixXd> B,
                             Eigen::Ref<const Eigen::MatrixXd> Q, Eigen::Ref<const Eigen::MatrixXd> R) {
-  const detail::RiccatiMatrix<CompiledOnUse> N = detail::RiccatiMatrix<CompiledOnUse>::Zero(A.rows(), B.cols());
-  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::continuous, "ctrlkit::lqr", A, B, Q, R, N);
+  const detail::RiccatiMatrix<CompiledOnUse> N =
+      detail::RiccatiMatrix<CompiledOnUse>::Zero(A.rows(), B.cols());
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::continuous, "ctrlkit::lqr", A, B, Q,
+                                                   R, N);
 }
 
 /// Discrete linear-quadratic regulator: u_k = -K x_k minimises Σ x_kᵀQx_k + 2 x_kᵀN u_k + u_kᵀR u_k for
@@ -519,7 +530,8 @@ template <class CompiledOnUse = void>
 [[nodiscard]] LqrResult dlqr(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::MatrixXd> B,
                              Eigen::Ref<const Eigen::MatrixXd> Q, Eigen::Ref<const Eigen::MatrixXd> R,
                              Eigen::Ref<const Eigen::MatrixXd> N) {
-  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::discrete, "ctrlkit::dlqr", A, B, Q, R, N);
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::discrete, "ctrlkit::dlqr", A, B, Q, R,
+                                                   N);
 }
 
 /// dlqr without cross term (N = 0).
@@ -527,8 +539,10 @@ template <class CompiledOnUse = void>
 template <class CompiledOnUse = void>
 [[nodiscard]] LqrResult dlqr(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::MatrixXd> B,
                              Eigen::Ref<const Eigen::MatrixXd> Q, Eigen::Ref<const Eigen::MatrixXd> R) {
-  const detail::RiccatiMatrix<CompiledOnUse> N = detail::RiccatiMatrix<CompiledOnUse>::Zero(A.rows(), B.cols());
-  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::discrete, "ctrlkit::dlqr", A, B, Q, R, N);
+  const detail::RiccatiMatrix<CompiledOnUse> N =
+      detail::RiccatiMatrix<CompiledOnUse>::Zero(A.rows(), B.cols());
+  return detail::solve_riccati_impl<CompiledOnUse>(detail::RiccatiKind::discrete, "ctrlkit::dlqr", A, B, Q, R,
+                                                   N);
 }
 
 }  // namespace ctrlkit::analysis

@@ -53,7 +53,8 @@ SchurBlocks schur_blocks(const LyapunovMatrix<CompiledOnUse>& T) {
 /// Eigenvalues of T read off its diagonal blocks (a 2x2 block [[a, b], [c, d]] has
 /// (a + d)/2 ± sqrt(((a - d)/2)² + b c)).
 template <class CompiledOnUse = void>
-std::vector<std::complex<double>> schur_eigenvalues(const LyapunovMatrix<CompiledOnUse>& T, const SchurBlocks& b) {
+std::vector<std::complex<double>> schur_eigenvalues(const LyapunovMatrix<CompiledOnUse>& T,
+                                                    const SchurBlocks& b) {
   std::vector<std::complex<double>> ev;
   ev.reserve(static_cast<std::size_t>(T.rows()));
   for (std::size_t k = 0; k < b.start.size(); ++k) {
@@ -134,8 +135,9 @@ inline void solve_block_sylvester(LyapunovKind kind, const BlockK& Tkk, const Bl
 /// and below it from the block equation with every known term moved to the right-hand side.
 /// O(n³) flops; the caller has checked that the equation is nonsingular.
 template <class CompiledOnUse = void>
-LyapunovMatrix<CompiledOnUse> solve_schur_lyapunov(LyapunovKind kind, const LyapunovMatrix<CompiledOnUse>& T, const SchurBlocks& b,
-                                     const LyapunovMatrix<CompiledOnUse>& C) {
+LyapunovMatrix<CompiledOnUse> solve_schur_lyapunov(LyapunovKind kind, const LyapunovMatrix<CompiledOnUse>& T,
+                                                   const SchurBlocks& b,
+                                                   const LyapunovMatrix<CompiledOnUse>& C) {
   const Eigen::Index n = T.rows();
   LyapunovMatrix<CompiledOnUse> Y = LyapunovMatrix<CompiledOnUse>::Zero(n, n);
   LyapunovMatrix<CompiledOnUse> G(n, 2);

@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/types.hpp>
 
 namespace ctrlkit::identification::sindy {
@@ -157,7 +158,8 @@ class FeatureLibrary {
   /// Theta for a block of samples: `theta(i, j)` = feature j at sample row `z.row(i)`.
   /// \param z samples x inputs. \param theta samples x size(), written (no allocation).
   template <class CompiledOnUse = void>
-  void evaluate(const Eigen::Ref<const Eigen::MatrixXd>& z, Eigen::Ref<Eigen::MatrixXd> theta) const {
+  void evaluate(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& z,
+                Eigen::Ref<on_use_t<Eigen::MatrixXd, CompiledOnUse>> theta) const {
     CTRLKIT_ASSERT(z.cols() == inputs_ && theta.rows() == z.rows() && theta.cols() == size(),
                    "FeatureLibrary::evaluate: shape mismatch");
     for (int j = 0; j < size(); ++j) {
@@ -206,10 +208,11 @@ class FeatureLibrary {
   /// Theta for all samples (allocates samples x size()). \throws ctrlkit::invalid_argument on a column
   /// mismatch.
   template <class CompiledOnUse = void>
-  [[nodiscard]] Eigen::MatrixXd evaluate(const Eigen::Ref<const Eigen::MatrixXd>& z) const {
+  [[nodiscard]] on_use_t<Eigen::MatrixXd, CompiledOnUse> evaluate(
+      const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& z) const {
     CTRLKIT_REQUIRE(z.cols() == inputs_, "ctrlkit::sindy::FeatureLibrary::evaluate", "data: expected ",
                     inputs_, " columns, got ", z.cols());
-    Eigen::MatrixXd theta(z.rows(), size());
+    on_use_t<Eigen::MatrixXd, CompiledOnUse> theta(z.rows(), size());
     evaluate(z, theta);
     return theta;
   }

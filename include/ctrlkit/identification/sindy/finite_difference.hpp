@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/identification/sindy/detail/check.hpp>
 
 namespace ctrlkit::identification::sindy {
@@ -53,10 +54,10 @@ std::array<double, M> derivative_weights(const std::array<double, M>& nodes, dou
   return w;
 }
 
-template <int M>
-void stencil_derivative(const Eigen::Ref<const Eigen::MatrixXd>& x,
-                        const Eigen::Ref<const Eigen::VectorXd>& t, Eigen::Index i, Eigen::Index first,
-                        Eigen::MatrixXd& dx) {
+template <int M, class CompiledOnUse = void>
+void stencil_derivative(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& x,
+                        const Eigen::Ref<const on_use_t<Eigen::VectorXd, CompiledOnUse>>& t, Eigen::Index i,
+                        Eigen::Index first, on_use_t<Eigen::MatrixXd, CompiledOnUse>& dx) {
   std::array<double, M> nodes{};
   for (int j = 0; j < M; ++j) nodes[std::size_t(j)] = t(first + j) - t(i);  // relative: better rounding
   const std::array<double, M> w = derivative_weights<M>(nodes, 0.0);
@@ -73,15 +74,15 @@ void stencil_derivative(const Eigen::Ref<const Eigen::MatrixXd>& x,
 /// \throws ctrlkit::invalid_argument if `dt <= 0`, `order` is not 2 or 4, there are fewer than
 /// order + 1 samples, or `x` is not finite.
 template <class CompiledOnUse = void>
-[[nodiscard]] Eigen::MatrixXd finite_difference(const Eigen::Ref<const Eigen::MatrixXd>& x, double dt,
-                                                int order = 2) {
+[[nodiscard]] on_use_t<Eigen::MatrixXd, CompiledOnUse> finite_difference(
+    const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& x, double dt, int order = 2) {
   constexpr const char* fn = "ctrlkit::sindy::finite_difference";
   CTRLKIT_REQUIRE(dt > 0.0 && std::isfinite(dt), fn, "dt must be positive, got ", dt);
   CTRLKIT_REQUIRE(order == 2 || order == 4, fn, "order must be 2 or 4, got ", order);
   const Eigen::Index n = x.rows();
   CTRLKIT_REQUIRE(n >= order + 1, fn, "need at least ", order + 1, " samples, got ", n);
   ctrlkit::detail::require_finite(x, fn, "x");
-  Eigen::MatrixXd dx(n, x.cols());
+  on_use_t<Eigen::MatrixXd, CompiledOnUse> dx(n, x.cols());
   if (order == 2) {
     dx.middleRows(1, n - 2) = (x.bottomRows(n - 2) - x.topRows(n - 2)) / (2.0 * dt);
     dx.row(0) = (-1.5 * x.row(0) + 2.0 * x.row(1) - 0.5 * x.row(2)) / dt;
@@ -108,15 +109,16 @@ template <class CompiledOnUse = void>
 /// \throws ctrlkit::invalid_argument if `t` has not one entry per row of `x`, is not strictly
 /// increasing, `order` is not 2 or 4, or there are too few samples.
 template <class CompiledOnUse = void>
-[[nodiscard]] Eigen::MatrixXd finite_difference(const Eigen::Ref<const Eigen::MatrixXd>& x,
-                                                const Eigen::Ref<const Eigen::VectorXd>& t, int order = 2) {
+[[nodiscard]] on_use_t<Eigen::MatrixXd, CompiledOnUse> finite_difference(
+    const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& x,
+    const Eigen::Ref<const on_use_t<Eigen::VectorXd, CompiledOnUse>>& t, int order = 2) {
   constexpr const char* fn = "ctrlkit::sindy::finite_difference";
   CTRLKIT_REQUIRE(order == 2 || order == 4, fn, "order must be 2 or 4, got ", order);
   const Eigen::Index n = x.rows();
   CTRLKIT_REQUIRE(n >= order + 1, fn, "need at least ", order + 1, " samples, got ", n);
   ctrlkit::detail::require_time(t, n, fn);
   ctrlkit::detail::require_finite(x, fn, "x");
-  Eigen::MatrixXd dx(n, x.cols());
+  on_use_t<Eigen::MatrixXd, CompiledOnUse> dx(n, x.cols());
   const Eigen::Index half = order / 2;
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Index first = std::clamp<Eigen::Index>(i - half, 0, n - 1 - order);

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/status.hpp>
 #include <ctrlkit/identification/sindy/detail/subset_solve.hpp>
 #include <ctrlkit/identification/sindy/normal_equations.hpp>
@@ -47,24 +48,24 @@ struct Sr3 {
     CTRLKIT_REQUIRE(nu > 0.0, fn, "nu must be > 0, got ", nu);
     CTRLKIT_REQUIRE(max_iter >= 1 && tol > 0.0, fn, "need max_iter >= 1 and tol > 0, got ", max_iter, ", ",
                     tol);
-    const Eigen::MatrixXd g = ne.gram();
-    const Eigen::MatrixXd& b = ne.moment();
+    const on_use_t<Eigen::MatrixXd, CompiledOnUse> g = ne.gram();
+    const on_use_t<Eigen::MatrixXd, CompiledOnUse>& b = ne.moment();
     const int p = int(g.rows()), m = int(b.cols());
     std::vector<int> all(static_cast<std::size_t>(p));
     for (int j = 0; j < p; ++j) all[std::size_t(j)] = j;
-    OptimizerResult r;
-    Eigen::MatrixXd w(p, m);
+    on_use_t<OptimizerResult, CompiledOnUse> r;
+    on_use_t<Eigen::MatrixXd, CompiledOnUse> w(p, m);
     for (int t = 0; t < m; ++t) {
       const ctrlkit::detail::SubsetSolve s = ctrlkit::detail::solve_subset(g, b.col(t), all, 0.0);
       w.col(t) = s.w;
     }
-    Eigen::MatrixXd a = g;
+    on_use_t<Eigen::MatrixXd, CompiledOnUse> a = g;
     a.diagonal().array() += 1.0 / nu;
-    const Eigen::LLT<Eigen::MatrixXd> llt(a);  // G + I/nu is positive definite
+    const Eigen::LLT<on_use_t<Eigen::MatrixXd, CompiledOnUse>> llt(a);  // G + I/nu is positive definite
     bool converged = false;
     for (int k = 0; k < max_iter; ++k) {
-      const Eigen::MatrixXd xi = llt.solve(b + w / nu);
-      Eigen::MatrixXd w_new = xi;
+      const on_use_t<Eigen::MatrixXd, CompiledOnUse> xi = llt.solve(b + w / nu);
+      on_use_t<Eigen::MatrixXd, CompiledOnUse> w_new = xi;
       if (penalty == Penalty::l0) {
         w_new = (xi.array().abs() > threshold).select(xi, 0.0);
       } else {

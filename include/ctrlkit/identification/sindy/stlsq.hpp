@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/status.hpp>
 #include <ctrlkit/identification/sindy/detail/subset_solve.hpp>
 #include <ctrlkit/identification/sindy/normal_equations.hpp>
@@ -23,7 +24,8 @@ namespace detail {
 
 /// Least-squares refit (alpha = 0) of every target on its support (`unbias`); updates `r`.
 template <class CompiledOnUse = void>
-void unbias(const Eigen::MatrixXd& g, const Eigen::MatrixXd& b, OptimizerResult& r) {
+void unbias(const on_use_t<Eigen::MatrixXd, CompiledOnUse>& g,
+            const on_use_t<Eigen::MatrixXd, CompiledOnUse>& b, on_use_t<OptimizerResult, CompiledOnUse>& r) {
   for (int t = 0; t < int(b.cols()); ++t) {
     const std::vector<int> idx = ctrlkit::detail::support_indices(r.support.col(t));
     r.coefficients.col(t).setZero();
@@ -37,8 +39,9 @@ void unbias(const Eigen::MatrixXd& g, const Eigen::MatrixXd& b, OptimizerResult&
 
 /// Column norms ||Theta_j|| from the Gram diagonal; throws on a zero column (normalize_columns).
 template <class CompiledOnUse = void>
-Eigen::VectorXd column_norms(const Eigen::MatrixXd& g, const char* fn) {
-  Eigen::VectorXd n = g.diagonal().cwiseMax(0.0).cwiseSqrt();
+on_use_t<Eigen::VectorXd, CompiledOnUse> column_norms(const on_use_t<Eigen::MatrixXd, CompiledOnUse>& g,
+                                                      const char* fn) {
+  on_use_t<Eigen::VectorXd, CompiledOnUse> n = g.diagonal().cwiseMax(0.0).cwiseSqrt();
   for (Eigen::Index j = 0; j < n.size(); ++j)
     CTRLKIT_REQUIRE(n(j) > 0.0, fn, "normalize_columns: feature ", j, " is identically zero");
   return n;
@@ -75,19 +78,20 @@ struct Stlsq {
                     threshold);
     CTRLKIT_REQUIRE(alpha >= 0.0 && std::isfinite(alpha), fn, "alpha must be >= 0, got ", alpha);
     CTRLKIT_REQUIRE(max_iter >= 1, fn, "max_iter must be >= 1, got ", max_iter);
-    Eigen::MatrixXd g = ne.gram();
-    Eigen::MatrixXd b = ne.moment();
-    Eigen::VectorXd scale = Eigen::VectorXd::Ones(g.rows());
+    on_use_t<Eigen::MatrixXd, CompiledOnUse> g = ne.gram();
+    on_use_t<Eigen::MatrixXd, CompiledOnUse> b = ne.moment();
+    on_use_t<Eigen::VectorXd, CompiledOnUse> scale = on_use_t<Eigen::VectorXd, CompiledOnUse>::Ones(g.rows());
     if (normalize_columns) {
       scale = detail::column_norms(g, fn).cwiseInverse();
       g = scale.asDiagonal() * g * scale.asDiagonal();
       b = scale.asDiagonal() * b;
     }
     const int p = int(g.rows()), m = int(b.cols());
-    OptimizerResult r;
-    r.coefficients = Eigen::MatrixXd::Zero(p, m);
-    SupportMask ind = SupportMask::Constant(p, m, true);
-    SupportMask previous = ind;  // PySINDy: pattern of the initial least-squares guess
+    on_use_t<OptimizerResult, CompiledOnUse> r;
+    r.coefficients = on_use_t<Eigen::MatrixXd, CompiledOnUse>::Zero(p, m);
+    on_use_t<SupportMask, CompiledOnUse> ind = on_use_t<SupportMask, CompiledOnUse>::Constant(p, m, true);
+    on_use_t<SupportMask, CompiledOnUse> previous =
+        ind;  // PySINDy: pattern of the initial least-squares guess
     bool converged = false;
     for (int k = 0; k < max_iter; ++k) {
       r.coefficients.setZero();
@@ -104,7 +108,7 @@ struct Stlsq {
         r.coefficients.col(t) = ind.col(t).select(r.coefficients.col(t), 0.0);
       }
       ++r.iterations;
-      const SupportMask pattern = r.coefficients.array() != 0.0;
+      const on_use_t<SupportMask, CompiledOnUse> pattern = r.coefficients.array() != 0.0;
       if (ind.count() == p * m || (pattern == previous).all()) {
         converged = true;
         break;
