@@ -13,6 +13,7 @@
 #include <Eigen/QR>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/status.hpp>
 #include <ctrlkit/identification/sindy/normal_equations.hpp>
 #include <ctrlkit/identification/sindy/optimizer_result.hpp>
@@ -40,20 +41,21 @@ struct ConstrainedLstsq {
     CTRLKIT_REQUIRE_SIZE(lhs, rhs.size(), nv, fn, "constraint lhs");
     CTRLKIT_REQUIRE(threshold >= 0.0 && max_iter >= 1, fn, "need threshold >= 0 and max_iter >= 1, got ",
                     threshold, ", ", max_iter);
-    const Eigen::MatrixXd g = ne.gram();
-    Eigen::VectorXd d(p);
+    const on_use_t<Eigen::MatrixXd, CompiledOnUse> g = ne.gram();
+    on_use_t<Eigen::VectorXd, CompiledOnUse> d(p);
     for (int j = 0; j < p; ++j) d(j) = g(j, j) > 0.0 ? 1.0 / std::sqrt(g(j, j)) : 1.0;
     std::vector<bool> active(std::size_t(nv), true), constrained(std::size_t(nv), false);
     for (int v = 0; v < nv; ++v) constrained[std::size_t(v)] = (lhs.col(v).array() != 0.0).any();
-    OptimizerResult r;
-    r.coefficients = Eigen::MatrixXd::Zero(p, m);
+    on_use_t<OptimizerResult, CompiledOnUse> r;
+    r.coefficients = on_use_t<Eigen::MatrixXd, CompiledOnUse>::Zero(p, m);
     for (int k = 0; k < max_iter; ++k) {
       std::vector<int> vars;
       for (int v = 0; v < nv; ++v)
         if (active[std::size_t(v)]) vars.push_back(v);
       const int na = int(vars.size()), nc = int(rhs.size());
-      Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(na + nc, na + nc);
-      Eigen::VectorXd f(na + nc);
+      on_use_t<Eigen::MatrixXd, CompiledOnUse> kkt =
+          on_use_t<Eigen::MatrixXd, CompiledOnUse>::Zero(na + nc, na + nc);
+      on_use_t<Eigen::VectorXd, CompiledOnUse> f(na + nc);
       for (int i = 0; i < na; ++i) {
         const int ti = vars[std::size_t(i)] / p, ji = vars[std::size_t(i)] % p;
         f(i) = d(ji) * ne.moment()(ji, ti);
@@ -64,8 +66,8 @@ struct ConstrainedLstsq {
         for (int c = 0; c < nc; ++c) kkt(na + c, i) = kkt(i, na + c) = lhs(c, vars[std::size_t(i)]) * d(ji);
       }
       f.tail(nc) = rhs;
-      const Eigen::FullPivLU<Eigen::MatrixXd> lu(kkt);
-      Eigen::VectorXd sol;
+      const Eigen::FullPivLU<on_use_t<Eigen::MatrixXd, CompiledOnUse>> lu(kkt);
+      on_use_t<Eigen::VectorXd, CompiledOnUse> sol;
       if (lu.isInvertible()) {
         sol = lu.solve(f);
         r.status = Status::success;

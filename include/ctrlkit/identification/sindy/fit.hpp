@@ -15,6 +15,7 @@
 #include <Eigen/QR>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/status.hpp>
 #include <ctrlkit/identification/sindy/detail/check.hpp>
 #include <ctrlkit/identification/sindy/detail/subset_solve.hpp>
@@ -55,10 +56,11 @@ namespace detail {
 
 /// Adds Theta(z) and y to `ne` in chunks.
 template <class CompiledOnUse = void>
-void accumulate(NormalEquations& ne, const FeatureLibrary& lib, const Eigen::Ref<const Eigen::MatrixXd>& z,
-                const Eigen::Ref<const Eigen::MatrixXd>& y, Eigen::Index chunk) {
+void accumulate(NormalEquations& ne, const FeatureLibrary& lib,
+                const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& z,
+                const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& y, Eigen::Index chunk) {
   chunk = std::max<Eigen::Index>(1, std::min(chunk, z.rows()));
-  Eigen::MatrixXd theta(chunk, lib.size());
+  on_use_t<Eigen::MatrixXd, CompiledOnUse> theta(chunk, lib.size());
   for (Eigen::Index r = 0; r < z.rows(); r += chunk) {
     const Eigen::Index n = std::min(chunk, z.rows() - r);
     lib.evaluate(z.middleRows(r, n), theta.topRows(n));
@@ -72,11 +74,11 @@ void accumulate(NormalEquations& ne, const FeatureLibrary& lib, const Eigen::Ref
 /// samples are in cache. Requires z.rows() >= 3.
 template <class CompiledOnUse = void>
 void accumulate_differences(NormalEquations& ne, const FeatureLibrary& lib,
-                            const Eigen::Ref<const Eigen::MatrixXd>& z, int n, double dt,
-                            Eigen::Index chunk) {
+                            const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& z, int n,
+                            double dt, Eigen::Index chunk) {
   const Eigen::Index rows = z.rows();
   chunk = std::max<Eigen::Index>(1, std::min(chunk, rows));
-  Eigen::MatrixXd theta(chunk, lib.size()), dx(chunk, n);
+  on_use_t<Eigen::MatrixXd, CompiledOnUse> theta(chunk, lib.size()), dx(chunk, n);
   for (Eigen::Index r = 0; r < rows; r += chunk) {
     const Eigen::Index k = std::min(chunk, rows - r);
     lib.evaluate(z.middleRows(r, k), theta.topRows(k));
@@ -97,9 +99,10 @@ void accumulate_differences(NormalEquations& ne, const FeatureLibrary& lib,
 
 /// Whether some target's final support is conditioned badly enough for `qr_refit`.
 template <class CompiledOnUse = void>
-bool refit_needed(const OptimizerResult& r, const NormalEquations& ne, double rcond_limit) {
+bool refit_needed(const on_use_t<OptimizerResult, CompiledOnUse>& r, const NormalEquations& ne,
+                  double rcond_limit) {
   if (rcond_limit <= 0.0) return false;
-  const Eigen::MatrixXd g = ne.gram();
+  const on_use_t<Eigen::MatrixXd, CompiledOnUse> g = ne.gram();
   for (int t = 0; t < int(r.coefficients.cols()); ++t) {
     const std::vector<int> idx = ctrlkit::detail::support_indices(r.support.col(t));
     if (!idx.empty() && ctrlkit::detail::solve_subset(g, ne.moment().col(t), idx, 0.0).rcond < rcond_limit)
@@ -128,29 +131,31 @@ void check_statistics(const NormalEquations& ne, const FeatureLibrary& lib, cons
 
 /// QR refit of ill-conditioned supports on the data (batch only).
 template <class CompiledOnUse = void>
-bool qr_refit(OptimizerResult& r, const NormalEquations& ne, const FeatureLibrary& lib,
-              const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& zs,
-              const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& ys, double rcond_limit) {
+bool qr_refit(on_use_t<OptimizerResult, CompiledOnUse>& r, const NormalEquations& ne,
+              const FeatureLibrary& lib,
+              const std::vector<const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>*>& zs,
+              const std::vector<const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>*>& ys,
+              double rcond_limit) {
   if (rcond_limit <= 0.0) return false;
-  const Eigen::MatrixXd g = ne.gram();
+  const on_use_t<Eigen::MatrixXd, CompiledOnUse> g = ne.gram();
   bool any = false;
   for (int t = 0; t < int(r.coefficients.cols()); ++t) {
     const std::vector<int> idx = ctrlkit::detail::support_indices(r.support.col(t));
     if (idx.empty()) continue;
     const ctrlkit::detail::SubsetSolve s = ctrlkit::detail::solve_subset(g, ne.moment().col(t), idx, 0.0);
     if (s.rcond >= rcond_limit) continue;
-    Eigen::MatrixXd a(ne.rows(), Eigen::Index(idx.size()));
-    Eigen::VectorXd y(ne.rows());
+    on_use_t<Eigen::MatrixXd, CompiledOnUse> a(ne.rows(), Eigen::Index(idx.size()));
+    on_use_t<Eigen::VectorXd, CompiledOnUse> y(ne.rows());
     Eigen::Index row = 0;
     for (std::size_t k = 0; k < zs.size(); ++k) {
-      const Eigen::MatrixXd theta = lib.evaluate(*zs[k]);
+      const on_use_t<Eigen::MatrixXd, CompiledOnUse> theta = lib.evaluate(*zs[k]);
       for (std::size_t i = 0; i < idx.size(); ++i)
         a.block(row, Eigen::Index(i), theta.rows(), 1) = theta.col(idx[i]);
       y.segment(row, theta.rows()) = ys[k]->col(t);
       row += theta.rows();
     }
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
-    const Eigen::VectorXd w = qr.solve(y);
+    Eigen::ColPivHouseholderQR<on_use_t<Eigen::MatrixXd, CompiledOnUse>> qr(a);
+    const on_use_t<Eigen::VectorXd, CompiledOnUse> w = qr.solve(y);
     r.coefficients.col(t).setZero();
     for (std::size_t i = 0; i < idx.size(); ++i) r.coefficients(idx[i], t) = w(Eigen::Index(i));
     if (qr.rank() < Eigen::Index(idx.size())) r.status = Status::rank_deficient;

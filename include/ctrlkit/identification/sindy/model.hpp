@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/types.hpp>
 #include <ctrlkit/identification/sindy/feature_library.hpp>
 
@@ -86,12 +87,13 @@ class SindyModel {
   /// Predicted derivatives (or next states) Theta(Z) Xi for samples Z = [X U] (rows = samples).
   /// Evaluated in chunks, so memory is O(chunk p). \throws ctrlkit::invalid_argument on a column mismatch.
   template <class CompiledOnUse = void>
-  [[nodiscard]] Eigen::MatrixXd predict(const Eigen::Ref<const Eigen::MatrixXd>& z) const {
+  [[nodiscard]] on_use_t<Eigen::MatrixXd, CompiledOnUse> predict(
+      const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& z) const {
     CTRLKIT_REQUIRE(z.cols() == library_.inputs(), "ctrlkit::sindy::SindyModel::predict", "data: expected ",
                     library_.inputs(), " columns (states and inputs), got ", z.cols());
     constexpr Eigen::Index chunk = 2048;
-    Eigen::MatrixXd out(z.rows(), state_dim_);
-    Eigen::MatrixXd theta(std::min(chunk, z.rows()), library_.size());
+    on_use_t<Eigen::MatrixXd, CompiledOnUse> out(z.rows(), state_dim_);
+    on_use_t<Eigen::MatrixXd, CompiledOnUse> theta(std::min(chunk, z.rows()), library_.size());
     for (Eigen::Index r = 0; r < z.rows(); r += chunk) {
       const Eigen::Index n = std::min(chunk, z.rows() - r);
       library_.evaluate(z.middleRows(r, n), theta.topRows(n));
@@ -104,10 +106,10 @@ class SindyModel {
   /// (scikit-learn's `r2_score`, multioutput "uniform_average", as PySINDy's `score`).
   /// \throws ctrlkit::invalid_argument on shape mismatch.
   template <class CompiledOnUse = void>
-  [[nodiscard]] double score(const Eigen::Ref<const Eigen::MatrixXd>& z,
-                             const Eigen::Ref<const Eigen::MatrixXd>& y) const {
+  [[nodiscard]] double score(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& z,
+                             const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& y) const {
     CTRLKIT_REQUIRE_SIZE(y, z.rows(), state_dim_, "ctrlkit::sindy::SindyModel::score", "targets");
-    const Eigen::MatrixXd e = predict(z) - y;
+    const on_use_t<Eigen::MatrixXd, CompiledOnUse> e = predict(z) - y;
     double r2 = 0.0;
     for (int t = 0; t < state_dim_; ++t) {
       const double ss_res = e.col(t).squaredNorm();

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/identification/sindy/detail/check.hpp>
 #include <ctrlkit/identification/sindy/feature_library.hpp>
 #include <ctrlkit/identification/sindy/fit.hpp>
@@ -42,7 +43,8 @@ class SindyStream {
   /// Adds samples `z` (rows = samples, library inputs) with their derivatives `dx` (rows x state_dim).
   /// \throws ctrlkit::invalid_argument on shape mismatch or non-finite data.
   template <class CompiledOnUse = void>
-  void add(const Eigen::Ref<const Eigen::MatrixXd>& z, const Eigen::Ref<const Eigen::MatrixXd>& dx) {
+  void add(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& z,
+           const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& dx) {
     constexpr const char* fn = "ctrlkit::sindy::SindyStream::add";
     CTRLKIT_REQUIRE(z.cols() == lib_.inputs(), fn, "data: expected ", lib_.inputs(), " columns, got ",
                     z.cols());
@@ -56,14 +58,14 @@ class SindyStream {
   /// columns come from second-order differences (one-sided at the trajectory's ends, central inside).
   /// \throws ctrlkit::invalid_argument if dt <= 0, after `finish`, or on bad data.
   template <class CompiledOnUse = void>
-  void add_samples(const Eigen::Ref<const Eigen::MatrixXd>& z) {
+  void add_samples(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& z) {
     constexpr const char* fn = "ctrlkit::sindy::SindyStream::add_samples";
     CTRLKIT_REQUIRE(dt_ > 0.0 && std::isfinite(dt_), fn, "needs dt > 0 (given at construction), got ", dt_);
     CTRLKIT_REQUIRE(!finished_, fn, "the stream is already finished");
     CTRLKIT_REQUIRE(z.cols() == lib_.inputs(), fn, "data: expected ", lib_.inputs(), " columns, got ",
                     z.cols());
     ctrlkit::detail::require_finite(z, fn, "data");
-    Eigen::MatrixXd buf(buf_.rows() + z.rows(), lib_.inputs());
+    on_use_t<Eigen::MatrixXd, CompiledOnUse> buf(buf_.rows() + z.rows(), lib_.inputs());
     buf.topRows(buf_.rows()) = buf_;
     buf.bottomRows(z.rows()) = z;
     const Eigen::Index w = buf.rows();
@@ -76,7 +78,7 @@ class SindyStream {
     if (started_) {
       const Eigen::Index m = w - 1 - pending_;  // rows pending_..w-2 have both neighbours
       if (m > 0) {
-        const Eigen::MatrixXd dx =
+        const on_use_t<Eigen::MatrixXd, CompiledOnUse> dx =
             (buf.middleRows(pending_ + 1, m).leftCols(n_) - buf.middleRows(pending_ - 1, m).leftCols(n_)) /
             (2.0 * dt_);
         emit(buf.middleRows(pending_, m), dx);
@@ -128,7 +130,8 @@ class SindyStream {
 
  private:
   template <class CompiledOnUse = void>
-  void emit(const Eigen::Ref<const Eigen::MatrixXd>& z, const Eigen::Ref<const Eigen::MatrixXd>& dx) {
+  void emit(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& z,
+            const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& dx) {
     detail::accumulate(ne_, lib_, z, dx, 4096);
   }
 
