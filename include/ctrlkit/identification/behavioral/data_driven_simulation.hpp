@@ -13,6 +13,7 @@
 #include <Eigen/SVD>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/status.hpp>
 #include <ctrlkit/identification/behavioral/hankel.hpp>
 #include <ctrlkit/identification/behavioral/persistency_of_excitation.hpp>
@@ -55,12 +56,12 @@ struct DataDrivenResult {
 /// \throws ctrlkit::invalid_argument on inconsistent dimensions, NaN/Inf, λ < 0, T_ini < 1, τ < 1, or data
 /// shorter than T_ini + τ.
 template <class CompiledOnUse = void>
-[[nodiscard]] DataDrivenResult simulate_data_driven(Eigen::Ref<const Eigen::MatrixXd> ud,
-                                                    Eigen::Ref<const Eigen::MatrixXd> yd,
-                                                    Eigen::Ref<const Eigen::MatrixXd> u_ini,
-                                                    Eigen::Ref<const Eigen::MatrixXd> y_ini,
-                                                    Eigen::Ref<const Eigen::MatrixXd> u,
-                                                    const DataDrivenOptions& options = {}) {
+[[nodiscard]] DataDrivenResult simulate_data_driven(
+    Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> ud,
+    Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> yd,
+    Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> u_ini,
+    Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> y_ini,
+    Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> u, const DataDrivenOptions& options = {}) {
   constexpr const char* fn = "ctrlkit::identification::simulate_data_driven";
   const Eigen::Index m = ud.cols(), p = yd.cols(), tini = u_ini.rows(), tau = u.rows();
   CTRLKIT_REQUIRE(m >= 1 && p >= 1, fn, "ud, yd: expected at least one input and one output, got ", m,
@@ -83,22 +84,23 @@ template <class CompiledOnUse = void>
 
   CTRLKIT_REQUIRE(!options.low_rank || options.order >= 0, fn,
                   "low_rank: needs a known order (options.order >= 0)");
-  Eigen::MatrixXd hu = block_hankel(ud, depth), hy = block_hankel(yd, depth);
+  on_use_t<Eigen::MatrixXd, CompiledOnUse> hu = block_hankel<CompiledOnUse>(ud, depth),
+                                           hy = block_hankel<CompiledOnUse>(yd, depth);
   const Eigen::Index cols = hu.cols();
   if (options.low_rank) {
     // Noisy data give a full-rank Hankel matrix; exact trajectories span a subspace of dimension L m + n.
-    Eigen::MatrixXd h(hu.rows() + hy.rows(), cols);
+    on_use_t<Eigen::MatrixXd, CompiledOnUse> h(hu.rows() + hy.rows(), cols);
     h << hu, hy;
-    Eigen::BDCSVD<Eigen::MatrixXd> svd(h, Eigen::ComputeThinU);
+    Eigen::BDCSVD<on_use_t<Eigen::MatrixXd, CompiledOnUse>> svd(h, Eigen::ComputeThinU);
     const Eigen::Index r = std::min<Eigen::Index>(depth * m + options.order, svd.matrixU().cols());
-    const Eigen::MatrixXd ur = svd.matrixU().leftCols(r);
+    const on_use_t<Eigen::MatrixXd, CompiledOnUse> ur = svd.matrixU().leftCols(r);
     h = ur * (ur.transpose() * h);
     hu = h.topRows(hu.rows());
     hy = h.bottomRows(hy.rows());
   }
-  Eigen::MatrixXd mtx(depth * m + tini * p, cols);
+  on_use_t<Eigen::MatrixXd, CompiledOnUse> mtx(depth * m + tini * p, cols);
   mtx << hu.topRows(tini * m), hy.topRows(tini * p), hu.bottomRows(tau * m);
-  Eigen::VectorXd b(mtx.rows());
+  on_use_t<Eigen::VectorXd, CompiledOnUse> b(mtx.rows());
   {
     Eigen::Index r = 0;
     for (Eigen::Index k = 0; k < tini; ++k, r += m) b.segment(r, m) = u_ini.row(k).transpose();
@@ -107,23 +109,24 @@ template <class CompiledOnUse = void>
   }
   DataDrivenResult res;
   if (options.regularization > 0.0) {
-    const Eigen::MatrixXd gram =
-        mtx * mtx.transpose() + options.regularization * Eigen::MatrixXd::Identity(mtx.rows(), mtx.rows());
+    const on_use_t<Eigen::MatrixXd, CompiledOnUse> gram =
+        mtx * mtx.transpose() +
+        options.regularization * on_use_t<Eigen::MatrixXd, CompiledOnUse>::Identity(mtx.rows(), mtx.rows());
     res.g = mtx.transpose() * gram.llt().solve(b);
   } else {
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
+    Eigen::CompleteOrthogonalDecomposition<on_use_t<Eigen::MatrixXd, CompiledOnUse>> cod;
     cod.setThreshold(rtol);
     cod.compute(mtx);
     res.g = cod.solve(b);
   }
   res.residual = (mtx * res.g - b).norm();
-  const Eigen::VectorXd yf = hy.bottomRows(tau * p) * res.g;
-  res.y = Eigen::Map<const Eigen::MatrixXd>(yf.data(), p, tau).transpose();
+  const on_use_t<Eigen::VectorXd, CompiledOnUse> yf = hy.bottomRows(tau * p) * res.g;
+  res.y = Eigen::Map<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>(yf.data(), p, tau).transpose();
 
   // Diagnostics from ranks of the data Hankel matrices.
   std::vector<Eigen::Index> ranks(static_cast<std::size_t>(depth + 2), 0);
   for (Eigen::Index k = 1; k <= depth + 1 && k <= ud.rows(); ++k)
-    ranks[std::size_t(k)] = numerical_rank(trajectory_hankel(ud, yd, k), rtol);
+    ranks[std::size_t(k)] = numerical_rank<CompiledOnUse>(trajectory_hankel<CompiledOnUse>(ud, yd, k), rtol);
   res.hankel_rank = ranks[std::size_t(depth)];
   const bool full = res.hankel_rank == std::min(depth * (m + p), cols);
   if (!full) {
@@ -135,7 +138,8 @@ template <class CompiledOnUse = void>
       }
   }
   const Eigen::Index n = options.order >= 0 ? options.order : std::max<Eigen::Index>(res.estimated_order, 0);
-  res.persistently_exciting = ud.rows() >= depth + n && is_persistently_exciting(ud, depth + n, rtol);
+  res.persistently_exciting =
+      ud.rows() >= depth + n && is_persistently_exciting<CompiledOnUse>(ud, depth + n, rtol);
   res.tini_below_lag = res.estimated_lag >= 0 && tini < res.estimated_lag;
   if (!res.persistently_exciting || res.tini_below_lag) res.status = Status::rank_deficient;
   return res;

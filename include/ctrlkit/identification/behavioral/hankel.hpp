@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/identification/subspace/hankel.hpp>
 
 namespace ctrlkit::identification {
@@ -15,13 +16,14 @@ namespace ctrlkit::identification {
 /// w_{i+k}. \param u N x m, \param y N x p (samples as rows), \param depth L >= 1. \throws
 /// ctrlkit::invalid_argument on mismatched lengths or N < L.
 template <class CompiledOnUse = void>
-[[nodiscard]] Eigen::MatrixXd trajectory_hankel(Eigen::Ref<const Eigen::MatrixXd> u,
-                                                Eigen::Ref<const Eigen::MatrixXd> y, Eigen::Index depth) {
+[[nodiscard]] on_use_t<Eigen::MatrixXd, CompiledOnUse> trajectory_hankel(
+    Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> u,
+    Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> y, Eigen::Index depth) {
   CTRLKIT_REQUIRE(u.rows() == y.rows(), "ctrlkit::identification::trajectory_hankel",
                   "u and y: expected the same number of samples, got ", u.rows(), " and ", y.rows());
-  Eigen::MatrixXd w(u.rows(), u.cols() + y.cols());
+  on_use_t<Eigen::MatrixXd, CompiledOnUse> w(u.rows(), u.cols() + y.cols());
   w << u, y;
-  return block_hankel(w, depth);
+  return block_hankel<CompiledOnUse>(w, depth);
 }
 
 }  // namespace ctrlkit::identification

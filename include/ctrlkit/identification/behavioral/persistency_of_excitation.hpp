@@ -9,6 +9,7 @@
 #include <Eigen/QR>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/identification/subspace/hankel.hpp>
 
 namespace ctrlkit::identification {
@@ -16,8 +17,9 @@ namespace ctrlkit::identification {
 /// Numerical rank of a matrix: pivots of a column-pivoted QR of its transpose above `rtol * max pivot`.
 /// \param a any matrix, \param rtol relative threshold in (0, 1).
 template <class CompiledOnUse = void>
-[[nodiscard]] Eigen::Index numerical_rank(Eigen::Ref<const Eigen::MatrixXd> a, double rtol = 1e-10) {
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a.transpose());
+[[nodiscard]] Eigen::Index numerical_rank(Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> a,
+                                          double rtol = 1e-10) {
+  Eigen::ColPivHouseholderQR<on_use_t<Eigen::MatrixXd, CompiledOnUse>> qr(a.transpose());
   qr.setThreshold(rtol);
   return qr.rank();
 }
@@ -25,29 +27,29 @@ template <class CompiledOnUse = void>
 /// Whether `u` (N x m, samples as rows) is persistently exciting of order `order`: rank H_order(u) = order m.
 /// \throws ctrlkit::invalid_argument if order < 1 or N < order.
 template <class CompiledOnUse = void>
-[[nodiscard]] bool is_persistently_exciting(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Index order,
-                                            double rtol = 1e-10) {
+[[nodiscard]] bool is_persistently_exciting(Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> u,
+                                            Eigen::Index order, double rtol = 1e-10) {
   constexpr const char* fn = "ctrlkit::identification::is_persistently_exciting";
   CTRLKIT_REQUIRE(order >= 1, fn, "order: expected >= 1, got ", order);
   CTRLKIT_REQUIRE(u.rows() >= order, fn, "u: expected at least ", order, " samples, got ", u.rows());
   CTRLKIT_REQUIRE(u.allFinite(), fn, "u: contains NaN or Inf");
   const Eigen::Index cols = u.rows() - order + 1;
   if (cols < order * u.cols()) return false;  // too few columns for full row rank
-  return numerical_rank(block_hankel(u, order), rtol) == order * u.cols();
+  return numerical_rank<CompiledOnUse>(block_hankel<CompiledOnUse>(u, order), rtol) == order * u.cols();
 }
 
 /// The largest L <= max_order for which `u` is persistently exciting of order L (0 if not even of order 1).
 /// \param u N x m (samples as rows), \param max_order upper limit of the search (>= 1).
 template <class CompiledOnUse = void>
-[[nodiscard]] Eigen::Index excitation_order(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Index max_order,
-                                            double rtol = 1e-10) {
+[[nodiscard]] Eigen::Index excitation_order(Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> u,
+                                            Eigen::Index max_order, double rtol = 1e-10) {
   CTRLKIT_REQUIRE(max_order >= 1, "ctrlkit::identification::excitation_order",
                   "max_order: expected >= 1, got ", max_order);
   Eigen::Index lo = 0, hi = std::min<Eigen::Index>(max_order, u.rows());
   // Excitation of order L implies order L - 1: bisect.
   while (lo < hi) {
     const Eigen::Index mid = (lo + hi + 1) / 2;
-    if (is_persistently_exciting(u, mid, rtol))
+    if (is_persistently_exciting<CompiledOnUse>(u, mid, rtol))
       lo = mid;
     else
       hi = mid - 1;

@@ -16,6 +16,7 @@
 #include <unsupported/Eigen/FFT>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 
 namespace ctrlkit::identification::pde {
 
@@ -59,9 +60,10 @@ namespace detail {
 /// Fornberg's weights: c(j, k) is the weight of f(nodes_j) in the k-th derivative at z, k = 0..m,
 /// exact for polynomials of degree < nodes.size() (B. Fornberg, Math. Comp. 51, 1988).
 template <class CompiledOnUse = void>
-Eigen::MatrixXd fornberg_weights(const Eigen::Ref<const Eigen::VectorXd>& nodes, double z, int m) {
+on_use_t<Eigen::MatrixXd, CompiledOnUse> fornberg_weights(
+    const Eigen::Ref<const on_use_t<Eigen::VectorXd, CompiledOnUse>>& nodes, double z, int m) {
   const Eigen::Index n = nodes.size();
-  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, m + 1);
+  on_use_t<Eigen::MatrixXd, CompiledOnUse> c = on_use_t<Eigen::MatrixXd, CompiledOnUse>::Zero(n, m + 1);
   double c1 = 1.0, c4 = nodes(0) - z;
   c(0, 0) = 1.0;
   for (Eigen::Index i = 1; i < n; ++i) {
@@ -87,13 +89,14 @@ Eigen::MatrixXd fornberg_weights(const Eigen::Ref<const Eigen::VectorXd>& nodes,
 /// Weights w_{-h..h} of the polynomial derivative at the centre of a 2h+1 window: the order-th
 /// derivative at 0 of the degree-p least-squares fit, for unit spacing (divide by step^order).
 template <class CompiledOnUse = void>
-Eigen::VectorXd polynomial_weights(int half, int degree, int order) {
+on_use_t<Eigen::VectorXd, CompiledOnUse> polynomial_weights(int half, int degree, int order) {
   const int n = 2 * half + 1;
   // Offsets scaled to [-1, 1] keep the Vandermonde matrix well conditioned.
-  Eigen::MatrixXd a(n, degree + 1);
+  on_use_t<Eigen::MatrixXd, CompiledOnUse> a(n, degree + 1);
   for (int i = 0; i < n; ++i)
     for (int k = 0; k <= degree; ++k) a(i, k) = std::pow(double(i - half) / double(half), k);
-  const Eigen::MatrixXd pinv = a.colPivHouseholderQr().solve(Eigen::MatrixXd::Identity(n, n));
+  const on_use_t<Eigen::MatrixXd, CompiledOnUse> pinv =
+      a.colPivHouseholderQr().solve(on_use_t<Eigen::MatrixXd, CompiledOnUse>::Identity(n, n));
   double factorial = 1.0;
   for (int k = 2; k <= order; ++k) factorial *= double(k);
   return pinv.row(order).transpose() * (factorial / std::pow(double(half), order));
@@ -101,42 +104,49 @@ Eigen::VectorXd polynomial_weights(int half, int degree, int order) {
 
 /// out += w_j f.middleRows(first + j, out.rows()) for j = 0..w.size()-1.
 template <class CompiledOnUse = void>
-void apply_stencil(const Eigen::Ref<const Eigen::MatrixXd>& f, const Eigen::Ref<const Eigen::VectorXd>& w,
-                   Eigen::Index first, Eigen::Ref<Eigen::MatrixXd> out) {
+void apply_stencil(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& f,
+                   const Eigen::Ref<const on_use_t<Eigen::VectorXd, CompiledOnUse>>& w, Eigen::Index first,
+                   Eigen::Ref<on_use_t<Eigen::MatrixXd, CompiledOnUse>> out) {
   for (Eigen::Index j = 0; j < w.size(); ++j) out += w(j) * f.middleRows(first + j, out.rows());
 }
 
 /// The order-th derivative along the rows of f (spacing h) at rows [begin, end), all columns.
 template <class CompiledOnUse = void>
-Eigen::MatrixXd derivative_rows(const Eigen::Ref<const Eigen::MatrixXd>& f, int order, double h,
-                                const Differentiation& d, Eigen::Index begin, Eigen::Index end) {
+on_use_t<Eigen::MatrixXd, CompiledOnUse> derivative_rows(
+    const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& f, int order, double h,
+    const Differentiation& d, Eigen::Index begin, Eigen::Index end) {
   const Eigen::Index n = f.rows(), len = end - begin;
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(len, f.cols());
+  on_use_t<Eigen::MatrixXd, CompiledOnUse> out =
+      on_use_t<Eigen::MatrixXd, CompiledOnUse>::Zero(len, f.cols());
   if (len == 0) return out;
   const double scale = std::pow(h, -order);
   switch (d.method) {
     case DerivativeMethod::finite_difference: {
       const Eigen::Index half = (order + 1) / 2;
-      const Eigen::VectorXd central_nodes =
-          Eigen::VectorXd::LinSpaced(2 * half + 1, double(-half), double(half));
-      const Eigen::VectorXd wc = fornberg_weights(central_nodes, 0.0, order).col(order) * scale;
+      const on_use_t<Eigen::VectorXd, CompiledOnUse> central_nodes =
+          on_use_t<Eigen::VectorXd, CompiledOnUse>::LinSpaced(2 * half + 1, double(-half), double(half));
+      const on_use_t<Eigen::VectorXd, CompiledOnUse> wc =
+          fornberg_weights<CompiledOnUse>(central_nodes, 0.0, order).col(order) * scale;
       const Eigen::Index lo = std::max(begin, half), hi = std::min(end, n - half);
-      if (hi > lo) apply_stencil(f, wc, lo - half, out.middleRows(lo - begin, hi - lo));
+      if (hi > lo) apply_stencil<CompiledOnUse>(f, wc, lo - half, out.middleRows(lo - begin, hi - lo));
       // Edge rows: the order + 2 nodes nearest to the grid's end (2nd-order accurate).
       const Eigen::Index m = order + 2;
       for (Eigen::Index i = begin; i < end; ++i) {
         if (i >= lo && i < hi) continue;
         const Eigen::Index first = i < half ? 0 : n - m;
-        const Eigen::VectorXd nodes =
-            Eigen::VectorXd::LinSpaced(m, double(first - i), double(first - i + m - 1));
-        const Eigen::VectorXd w = fornberg_weights(nodes, 0.0, order).col(order) * scale;
-        apply_stencil(f, w, first, out.middleRows(i - begin, 1));
+        const on_use_t<Eigen::VectorXd, CompiledOnUse> nodes =
+            on_use_t<Eigen::VectorXd, CompiledOnUse>::LinSpaced(m, double(first - i),
+                                                                double(first - i + m - 1));
+        const on_use_t<Eigen::VectorXd, CompiledOnUse> w =
+            fornberg_weights<CompiledOnUse>(nodes, 0.0, order).col(order) * scale;
+        apply_stencil<CompiledOnUse>(f, w, first, out.middleRows(i - begin, 1));
       }
       break;
     }
     case DerivativeMethod::polynomial: {
-      const Eigen::VectorXd w = polynomial_weights(d.half_width, d.degree, order) * scale;
-      apply_stencil(f, w, begin - d.half_width, out);
+      const on_use_t<Eigen::VectorXd, CompiledOnUse> w =
+          polynomial_weights<CompiledOnUse>(d.half_width, d.degree, order) * scale;
+      apply_stencil<CompiledOnUse>(f, w, begin - d.half_width, out);
       break;
     }
     case DerivativeMethod::spectral: {
@@ -183,9 +193,9 @@ Eigen::MatrixXd derivative_rows(const Eigen::Ref<const Eigen::MatrixXd>& f, int 
 /// points the method can compute (margin), too few points for the stencil, window or FFT, a
 /// polynomial degree outside [order, 2w], or non-finite data.
 template <class CompiledOnUse = void>
-[[nodiscard]] Eigen::MatrixXd derivative(const Eigen::Ref<const Eigen::MatrixXd>& f, Axis axis, int order,
-                                         double step, const Differentiation& d, Eigen::Index begin,
-                                         Eigen::Index end) {
+[[nodiscard]] on_use_t<Eigen::MatrixXd, CompiledOnUse> derivative(
+    const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& f, Axis axis, int order, double step,
+    const Differentiation& d, Eigen::Index begin, Eigen::Index end) {
   constexpr const char* fn = "ctrlkit::pde::derivative";
   const char* name = axis == Axis::x ? "x" : "t";
   const Eigen::Index n = axis == Axis::x ? f.rows() : f.cols();
@@ -214,18 +224,19 @@ template <class CompiledOnUse = void>
   CTRLKIT_REQUIRE(begin >= margin && end <= n - margin && begin <= end, fn, "range [", begin, ", ", end,
                   ") along ", name, " outside the computable points [", margin, ", ", n - margin, ")");
   CTRLKIT_REQUIRE(f.allFinite(), fn, "non-finite value in the data");
-  if (axis == Axis::x) return detail::derivative_rows(f, order, step, d, begin, end);
-  const Eigen::MatrixXd ft = f.transpose();
-  return detail::derivative_rows(ft, order, step, d, begin, end).transpose();
+  if (axis == Axis::x) return detail::derivative_rows<CompiledOnUse>(f, order, step, d, begin, end);
+  const on_use_t<Eigen::MatrixXd, CompiledOnUse> ft = f.transpose();
+  return detail::derivative_rows<CompiledOnUse>(ft, order, step, d, begin, end).transpose();
 }
 
 /// The derivative at every point the method can compute: [margin, n - margin) along `axis`.
 template <class CompiledOnUse = void>
-[[nodiscard]] Eigen::MatrixXd derivative(const Eigen::Ref<const Eigen::MatrixXd>& f, Axis axis, int order,
-                                         double step, const Differentiation& d = {}) {
+[[nodiscard]] on_use_t<Eigen::MatrixXd, CompiledOnUse> derivative(
+    const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& f, Axis axis, int order, double step,
+    const Differentiation& d = {}) {
   const Eigen::Index n = axis == Axis::x ? f.rows() : f.cols();
   const Eigen::Index margin = std::min(d.margin(order), n / 2);
-  return derivative(f, axis, order, step, d, margin, n - margin);
+  return derivative<CompiledOnUse>(f, axis, order, step, d, margin, n - margin);
 }
 
 }  // namespace ctrlkit::identification::pde

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 
 namespace ctrlkit::identification::pde {
 
@@ -28,8 +29,9 @@ struct UniformGrid {
 /// every node within `rtol` * step of start + i step, with step = (s_last - s_0) / (size - 1).
 /// \throws ctrlkit::invalid_argument naming `func` and `what` (e.g. "x") otherwise.
 template <class CompiledOnUse = void>
-[[nodiscard]] UniformGrid make_uniform_grid(const Eigen::Ref<const Eigen::VectorXd>& s, const char* func,
-                                            const char* what, double rtol = 1e-6) {
+[[nodiscard]] UniformGrid make_uniform_grid(
+    const Eigen::Ref<const on_use_t<Eigen::VectorXd, CompiledOnUse>>& s, const char* func, const char* what,
+    double rtol = 1e-6) {
   const Eigen::Index n = s.size();
   CTRLKIT_REQUIRE(n >= 2, func, what, ": a grid needs at least 2 nodes, got ", n);
   for (Eigen::Index i = 0; i < n; ++i)

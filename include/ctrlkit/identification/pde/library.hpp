@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/identification/pde/field.hpp>
 
 namespace ctrlkit::identification::pde {

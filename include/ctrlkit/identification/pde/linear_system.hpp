@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/identification/pde/derivative.hpp>
 #include <ctrlkit/identification/pde/field.hpp>
 #include <ctrlkit/identification/pde/library.hpp>
@@ -66,8 +67,8 @@ void fill_system(const FieldData& u, const LibrarySpec& spec, const SystemOption
   const int c = u.components(), d = spec.derivative_order, p = s.features();
   const Eigen::Index n = s.points();
   // The values at the points of a matrix whose node (xb, tb) of the region sits at (r0, c0).
-  const auto gather_part = [&](const Eigen::MatrixXd& m, Eigen::Index r0, Eigen::Index c0) {
-    Eigen::ArrayXd v(n);
+  const auto gather_part = [&](const on_use_t<Eigen::MatrixXd, S>& m, Eigen::Index r0, Eigen::Index c0) {
+    on_use_t<Eigen::ArrayXd, S> v(n);
     for (Eigen::Index k = 0; k < n; ++k)
       v(k) = m(r0 + s.x_index[std::size_t(k)] - xb, c0 + s.t_index[std::size_t(k)] - tb);
     return v;
@@ -87,19 +88,20 @@ void fill_system(const FieldData& u, const LibrarySpec& spec, const SystemOption
   std::vector<std::vector<Values>> dx(static_cast<std::size_t>(c));
   for (int i = 0; i < c; ++i) {
     factor.push_back(gather(
-        i, [](const Eigen::MatrixXd& f) -> const Eigen::MatrixXd& { return f; }, xb, tb));
+        i, [](const on_use_t<Eigen::MatrixXd, S>& f) -> const on_use_t<Eigen::MatrixXd, S>& { return f; }, xb,
+        tb));
     dt.push_back(gather(
         i,
-        [&](const Eigen::MatrixXd& f) {
-          return derivative(f, Axis::t, 1, u.t().step, opt.time, tb, tb + lt);
+        [&](const on_use_t<Eigen::MatrixXd, S>& f) {
+          return derivative<on_use_t<void, S>>(f, Axis::t, 1, u.t().step, opt.time, tb, tb + lt);
         },
         xb, 0));
     dx[std::size_t(i)].resize(static_cast<std::size_t>(d + 1));
     for (int order = 1; order <= d; ++order)
       dx[std::size_t(i)][std::size_t(order)] = gather(
           i,
-          [&](const Eigen::MatrixXd& f) {
-            return derivative(f, Axis::x, order, u.x().step, opt.space, xb, xb + lx);
+          [&](const on_use_t<Eigen::MatrixXd, S>& f) {
+            return derivative<on_use_t<void, S>>(f, Axis::x, order, u.x().step, opt.space, xb, xb + lx);
           },
           0, tb);
   }
@@ -156,7 +158,7 @@ template <class CompiledOnUse = void>
                                                const SystemOptions& opt = {}) {
   constexpr const char* fn = "ctrlkit::pde::build_linear_system";
   LinearSystem s;
-  s.terms = library_terms(u, spec);
+  s.terms = library_terms<CompiledOnUse>(u, spec);
   s.is_complex = u.is_complex();
   const int d = spec.derivative_order, p = int(s.terms.size());
   const Eigen::Index nx = u.x().size, nt = u.t().size;
@@ -214,7 +216,7 @@ template <class CompiledOnUse = void>
   }
   // Unit weights on the subset's rows, zero elsewhere: no copy of Theta.
   const Eigen::Index n = s.points();
-  Eigen::VectorXd w = Eigen::VectorXd::Zero(s.theta.rows());
+  on_use_t<Eigen::VectorXd, CompiledOnUse> w = on_use_t<Eigen::VectorXd, CompiledOnUse>::Zero(s.theta.rows());
   for (const Eigen::Index q : *subset) {
     CTRLKIT_ASSERT(q >= 0 && q < n, "pde::normal_equations: point index out of range");
     w(q) = 1.0;

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/status.hpp>
 #include <ctrlkit/identification/pde/library.hpp>
 #include <ctrlkit/identification/pde/linear_system.hpp>
@@ -113,7 +114,7 @@ template <class CompiledOnUse = void>
 /// separately. \throws ctrlkit::invalid_argument as `sindy::Stlsq` does.
 template <class CompiledOnUse = void>
 [[nodiscard]] PdeModel identify(const LinearSystem& s, const sindy::Stlsq& optimizer) {
-  return make_model(s, optimizer(normal_equations(s)));
+  return make_model<CompiledOnUse>(s, optimizer(normal_equations<CompiledOnUse>(s)));
 }
 
 /// Relative errors |xi_k - xi_k*| / |xi_k*| of the coefficients of the given terms (name, true value)

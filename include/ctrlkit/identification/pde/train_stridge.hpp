@@ -17,6 +17,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/identification/pde/linear_system.hpp>
 #include <ctrlkit/identification/pde/model.hpp>
 #include <ctrlkit/identification/sindy/normal_equations.hpp>
@@ -80,15 +81,18 @@ struct TrainStRidge {
         test(perm.begin() + ntrain, perm.end());
     std::sort(train.begin(), train.end());
     std::sort(test.begin(), test.end());
-    const sindy::NormalEquations ne_train = normal_equations(s, &train), ne_test = normal_equations(s, &test);
+    const sindy::NormalEquations ne_train = normal_equations<CompiledOnUse>(s, &train),
+                                 ne_test = normal_equations<CompiledOnUse>(s, &test);
 
     Result best;
     best.l0_penalty = l0_penalty;
     if (l0_penalty < 0.0) {
       sindy::NormalEquations all = ne_train;
       all.merge(ne_test);
-      const Eigen::VectorXd ev =
-          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(all.gram(), Eigen::EigenvaluesOnly).eigenvalues();
+      const on_use_t<Eigen::VectorXd, CompiledOnUse> ev =
+          Eigen::SelfAdjointEigenSolver<on_use_t<Eigen::MatrixXd, CompiledOnUse>>(all.gram(),
+                                                                                  Eigen::EigenvaluesOnly)
+              .eigenvalues();
       const double lo = ev.minCoeff(), hi = ev.maxCoeff();
       const double cond = lo > 0.0 ? std::sqrt(hi / lo) : 1.0 / std::numeric_limits<double>::epsilon();
       best.l0_penalty = 1e-3 * cond;
@@ -133,7 +137,7 @@ struct TrainStRidge {
 /// Identifies the PDE by `TrainStRidge`. \throws as `TrainStRidge::operator()` does.
 template <class CompiledOnUse = void>
 [[nodiscard]] PdeModel identify(const LinearSystem& s, const TrainStRidge& optimizer) {
-  return make_model(s, optimizer(s).fit);
+  return make_model<CompiledOnUse>(s, optimizer(s).fit);
 }
 
 }  // namespace ctrlkit::identification::pde

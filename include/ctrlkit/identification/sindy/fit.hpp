@@ -92,7 +92,7 @@ void accumulate_differences(NormalEquations& ne, const FeatureLibrary& lib,
       dx.row(k - 1) =
           (1.5 * z.row(rows - 1).head(n) - 2.0 * z.row(rows - 2).head(n) + 0.5 * z.row(rows - 3).head(n)) /
           dt;
-    ctrlkit::detail::require_finite(dx.topRows(k), "ctrlkit::sindy::fit", "derivatives");
+    ctrlkit::detail::require_finite<CompiledOnUse>(dx.topRows(k), "ctrlkit::sindy::fit", "derivatives");
     ne.add(theta.topRows(k), dx.topRows(k));
   }
 }
@@ -104,8 +104,9 @@ bool refit_needed(const on_use_t<OptimizerResult, CompiledOnUse>& r, const Norma
   if (rcond_limit <= 0.0) return false;
   const on_use_t<Eigen::MatrixXd, CompiledOnUse> g = ne.gram();
   for (int t = 0; t < int(r.coefficients.cols()); ++t) {
-    const std::vector<int> idx = ctrlkit::detail::support_indices(r.support.col(t));
-    if (!idx.empty() && ctrlkit::detail::solve_subset(g, ne.moment().col(t), idx, 0.0).rcond < rcond_limit)
+    const std::vector<int> idx = ctrlkit::detail::support_indices<CompiledOnUse>(r.support.col(t));
+    if (!idx.empty() &&
+        ctrlkit::detail::solve_subset<CompiledOnUse>(g, ne.moment().col(t), idx, 0.0).rcond < rcond_limit)
       return true;
   }
   return false;
@@ -140,9 +141,10 @@ bool qr_refit(on_use_t<OptimizerResult, CompiledOnUse>& r, const NormalEquations
   const on_use_t<Eigen::MatrixXd, CompiledOnUse> g = ne.gram();
   bool any = false;
   for (int t = 0; t < int(r.coefficients.cols()); ++t) {
-    const std::vector<int> idx = ctrlkit::detail::support_indices(r.support.col(t));
+    const std::vector<int> idx = ctrlkit::detail::support_indices<CompiledOnUse>(r.support.col(t));
     if (idx.empty()) continue;
-    const ctrlkit::detail::SubsetSolve s = ctrlkit::detail::solve_subset(g, ne.moment().col(t), idx, 0.0);
+    const ctrlkit::detail::SubsetSolve s =
+        ctrlkit::detail::solve_subset<CompiledOnUse>(g, ne.moment().col(t), idx, 0.0);
     if (s.rcond >= rcond_limit) continue;
     on_use_t<Eigen::MatrixXd, CompiledOnUse> a(ne.rows(), Eigen::Index(idx.size()));
     on_use_t<Eigen::VectorXd, CompiledOnUse> y(ne.rows());
@@ -170,9 +172,10 @@ namespace detail {
 
 /// The batch fit over trajectories given by reference (no copies of the data).
 template <class Optimizer>
-SindyFit fit_refs(const FeatureLibrary& lib, const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& zs,
-                  const std::vector<const Eigen::Ref<const Eigen::MatrixXd>*>& ys, const Optimizer& opt,
-                  const FitOptions& options) {
+SindyFit fit_refs(const FeatureLibrary& lib,
+                  const std::vector<const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Optimizer>>*>& zs,
+                  const std::vector<const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Optimizer>>*>& ys,
+                  const Optimizer& opt, const FitOptions& options) {
   constexpr const char* fn = "ctrlkit::sindy::fit";
   CTRLKIT_REQUIRE(!zs.empty() && zs.size() == ys.size(), fn,
                   "expected as many derivative blocks as trajectories (", zs.size(), "), got ", ys.size());
@@ -181,18 +184,18 @@ SindyFit fit_refs(const FeatureLibrary& lib, const std::vector<const Eigen::Ref<
                   " columns, got ", n);
   NormalEquations ne(lib.size(), n);
   for (std::size_t k = 0; k < zs.size(); ++k) {
-    const Eigen::Ref<const Eigen::MatrixXd>& z = *zs[k];
-    const Eigen::Ref<const Eigen::MatrixXd>& dx = *ys[k];
+    const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Optimizer>>& z = *zs[k];
+    const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Optimizer>>& dx = *ys[k];
     CTRLKIT_REQUIRE(z.cols() == lib.inputs(), fn, "trajectory ", k, ": expected ", lib.inputs(),
                     " columns (states and inputs), got ", z.cols());
     CTRLKIT_REQUIRE_SIZE(dx, z.rows(), n, fn, "derivatives");
-    ctrlkit::detail::require_finite(z, fn, "data");
-    ctrlkit::detail::require_finite(dx, fn, "derivatives");
-    accumulate(ne, lib, z, dx, options.chunk_rows);
+    ctrlkit::detail::require_finite<on_use_t<void, Optimizer>>(z, fn, "data");
+    ctrlkit::detail::require_finite<on_use_t<void, Optimizer>>(dx, fn, "derivatives");
+    accumulate<on_use_t<void, Optimizer>>(ne, lib, z, dx, options.chunk_rows);
   }
-  check_statistics(ne, lib, fn);
-  OptimizerResult r = opt(ne);
-  const bool refit = qr_refit(r, ne, lib, zs, ys, options.qr_refit_rcond);
+  check_statistics<on_use_t<void, Optimizer>>(ne, lib, fn);
+  on_use_t<OptimizerResult, Optimizer> r = opt(ne);
+  const bool refit = qr_refit<on_use_t<void, Optimizer>>(r, ne, lib, zs, ys, options.qr_refit_rcond);
   r.support = r.coefficients.array() != 0.0;
   SindyModel model(lib, r.coefficients, n);
   return {std::move(model), std::move(r), refit};
@@ -207,11 +210,13 @@ SindyFit fit_refs(const FeatureLibrary& lib, const std::vector<const Eigen::Ref<
 /// \throws ctrlkit::invalid_argument on shape mismatch, non-finite data, fewer samples than features
 /// or a constant feature duplicating the bias.
 template <GramOptimizer Optimizer = Stlsq>
-[[nodiscard]] SindyFit fit_trajectories(const FeatureLibrary& lib, const std::vector<Eigen::MatrixXd>& z,
-                                        const std::vector<Eigen::MatrixXd>& dx, const Optimizer& opt = {},
-                                        const FitOptions& options = {}) {
-  std::vector<Eigen::Ref<const Eigen::MatrixXd>> zr(z.begin(), z.end()), yr(dx.begin(), dx.end());
-  std::vector<const Eigen::Ref<const Eigen::MatrixXd>*> zs, ys;
+[[nodiscard]] SindyFit fit_trajectories(const FeatureLibrary& lib,
+                                        const std::vector<on_use_t<Eigen::MatrixXd, Optimizer>>& z,
+                                        const std::vector<on_use_t<Eigen::MatrixXd, Optimizer>>& dx,
+                                        const Optimizer& opt = {}, const FitOptions& options = {}) {
+  std::vector<Eigen::Ref<const on_use_t<Eigen::MatrixXd, Optimizer>>> zr(z.begin(), z.end()),
+      yr(dx.begin(), dx.end());
+  std::vector<const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Optimizer>>*> zs, ys;
   for (const auto& r : zr) zs.push_back(&r);
   for (const auto& r : yr) ys.push_back(&r);
   return detail::fit_refs(lib, zs, ys, opt, options);
@@ -220,9 +225,10 @@ template <GramOptimizer Optimizer = Stlsq>
 /// Fits x' = Xi^T Theta(z) to one trajectory with given derivatives `dx` (user-supplied, or from
 /// `finite_difference`, `smoothed_finite_difference`, `spectral_derivative`). See `fit_trajectories`.
 template <GramOptimizer Optimizer = Stlsq>
-[[nodiscard]] SindyFit fit(const FeatureLibrary& lib, const Eigen::Ref<const Eigen::MatrixXd>& z,
-                           const Eigen::Ref<const Eigen::MatrixXd>& dx, const Optimizer& opt = {},
-                           const FitOptions& options = {}) {
+[[nodiscard]] SindyFit fit(const FeatureLibrary& lib,
+                           const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Optimizer>>& z,
+                           const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Optimizer>>& dx,
+                           const Optimizer& opt = {}, const FitOptions& options = {}) {
   return detail::fit_refs(lib, {&z}, {&dx}, opt, options);
 }
 
@@ -231,30 +237,32 @@ template <GramOptimizer Optimizer = Stlsq>
 /// differences are fused into the Gram pass (no N x state_dim derivative matrix is formed).
 /// \throws ctrlkit::invalid_argument as `finite_difference` and `fit` do.
 template <GramOptimizer Optimizer = Stlsq>
-[[nodiscard]] SindyFit fit(const FeatureLibrary& lib, const Eigen::Ref<const Eigen::MatrixXd>& z,
-                           int state_dim, double dt, const Optimizer& opt = {},
-                           const FitOptions& options = {}) {
+[[nodiscard]] SindyFit fit(const FeatureLibrary& lib,
+                           const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Optimizer>>& z, int state_dim,
+                           double dt, const Optimizer& opt = {}, const FitOptions& options = {}) {
   constexpr const char* fn = "ctrlkit::sindy::fit";
   CTRLKIT_REQUIRE(state_dim >= 1 && state_dim <= z.cols(), fn, "state_dim must be in [1, ", z.cols(),
                   "], got ", state_dim);
-  // The checks of finite_difference(z.leftCols(state_dim), dt) and of fit(lib, z, dx), in that order;
-  // the differences themselves are formed chunk by chunk inside the Gram pass.
+  // The checks of finite_difference<on_use_t<void, Optimizer>>(z.leftCols(state_dim), dt) and of fit(lib, z,
+  // dx), in that order; the differences themselves are formed chunk by chunk inside the Gram pass.
   constexpr const char* fd = "ctrlkit::sindy::finite_difference";
   CTRLKIT_REQUIRE(dt > 0.0 && std::isfinite(dt), fd, "dt must be positive, got ", dt);
   CTRLKIT_REQUIRE(z.rows() >= 3, fd, "need at least 3 samples, got ", z.rows());
-  ctrlkit::detail::require_finite(z.leftCols(state_dim), fd, "x");
+  ctrlkit::detail::require_finite<on_use_t<void, Optimizer>>(z.leftCols(state_dim), fd, "x");
   CTRLKIT_REQUIRE(z.cols() == lib.inputs(), fn, "trajectory 0: expected ", lib.inputs(),
                   " columns (states and inputs), got ", z.cols());
-  ctrlkit::detail::require_finite(z, fn, "data");
+  ctrlkit::detail::require_finite<on_use_t<void, Optimizer>>(z, fn, "data");
   NormalEquations ne(lib.size(), state_dim);
-  detail::accumulate_differences(ne, lib, z, state_dim, dt, options.chunk_rows);
-  detail::check_statistics(ne, lib, fn);
-  OptimizerResult r = opt(ne);
+  detail::accumulate_differences<on_use_t<void, Optimizer>>(ne, lib, z, state_dim, dt, options.chunk_rows);
+  detail::check_statistics<on_use_t<void, Optimizer>>(ne, lib, fn);
+  on_use_t<OptimizerResult, Optimizer> r = opt(ne);
   bool refit = false;
-  if (detail::refit_needed(r, ne, options.qr_refit_rcond)) {  // rare: only then form the derivatives
-    const Eigen::MatrixXd dx = finite_difference(z.leftCols(state_dim), dt);
-    const Eigen::Ref<const Eigen::MatrixXd> dxr(dx);
-    refit = detail::qr_refit(r, ne, lib, {&z}, {&dxr}, options.qr_refit_rcond);
+  if (detail::refit_needed<on_use_t<void, Optimizer>>(
+          r, ne, options.qr_refit_rcond)) {  // rare: only then form the derivatives
+    const on_use_t<Eigen::MatrixXd, Optimizer> dx =
+        finite_difference<on_use_t<void, Optimizer>>(z.leftCols(state_dim), dt);
+    const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Optimizer>> dxr(dx);
+    refit = detail::qr_refit<on_use_t<void, Optimizer>>(r, ne, lib, {&z}, {&dxr}, options.qr_refit_rcond);
   }
   r.support = r.coefficients.array() != 0.0;
   SindyModel model(lib, r.coefficients, state_dim);
@@ -275,21 +283,25 @@ struct Smoothing {
 /// docs/sindy.md, "Noisy data", for choosing the window and the threshold.
 /// \throws ctrlkit::invalid_argument as `savitzky_golay_smooth` and `fit` do.
 template <GramOptimizer Optimizer = Stlsq>
-[[nodiscard]] SindyFit fit_smoothed(const FeatureLibrary& lib, const Eigen::Ref<const Eigen::MatrixXd>& z,
+[[nodiscard]] SindyFit fit_smoothed(const FeatureLibrary& lib,
+                                    const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Optimizer>>& z,
                                     int state_dim, double dt, const Optimizer& opt = {},
                                     const Smoothing& s = {}, const FitOptions& options = {}) {
   CTRLKIT_REQUIRE(state_dim >= 1 && state_dim <= z.cols(), "ctrlkit::sindy::fit_smoothed",
                   "state_dim must be in [1, ", z.cols(), "], got ", state_dim);
-  Eigen::MatrixXd zs = z;
-  zs.leftCols(state_dim) = savitzky_golay_smooth(z.leftCols(state_dim), s.window, s.polyorder);
-  const Eigen::MatrixXd dx = finite_difference(zs.leftCols(state_dim), dt);
+  on_use_t<Eigen::MatrixXd, Optimizer> zs = z;
+  zs.leftCols(state_dim) =
+      savitzky_golay_smooth<on_use_t<void, Optimizer>>(z.leftCols(state_dim), s.window, s.polyorder);
+  const on_use_t<Eigen::MatrixXd, Optimizer> dx =
+      finite_difference<on_use_t<void, Optimizer>>(zs.leftCols(state_dim), dt);
   return fit(lib, zs, dx, opt, options);
 }
 
 /// Discrete-time SINDy, x_{k+1} = Xi^T Theta(x_k, u_k): regresses rows 1..N-1 of the first
 /// `state_dim` columns of `z` on Theta of rows 0..N-2.
 template <GramOptimizer Optimizer = Stlsq>
-[[nodiscard]] SindyFit fit_discrete(const FeatureLibrary& lib, const Eigen::Ref<const Eigen::MatrixXd>& z,
+[[nodiscard]] SindyFit fit_discrete(const FeatureLibrary& lib,
+                                    const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Optimizer>>& z,
                                     int state_dim, const Optimizer& opt = {},
                                     const FitOptions& options = {}) {
   CTRLKIT_REQUIRE(state_dim >= 1 && state_dim <= z.cols() && z.rows() >= 2, "ctrlkit::sindy::fit_discrete",
