@@ -28,11 +28,13 @@ class numerical_error : public std::runtime_error {
 
 namespace detail {
 
-/// Concatenates the streamable arguments into one string.
+/// Concatenates the streamable arguments into one string. By value, so that string literals decay to
+/// `const char*`: by reference, each literal length would be another instantiation (it runs only on
+/// the error path, where the copies cost nothing that matters).
 template <class... Parts>
-[[nodiscard]] std::string concat(Parts&&... parts) {
+[[nodiscard]] std::string concat(Parts... parts) {
   std::ostringstream os;
-  (os << ... << std::forward<Parts>(parts));
+  (os << ... << parts);
   return os.str();
 }
 
@@ -57,16 +59,16 @@ template <class... Parts>
 
 /// Always-on precondition check: throws `ctrlkit::invalid_argument` whose message is
 /// `"<func>: "` followed by the remaining streamable arguments.
-#define CTRLKIT_REQUIRE(cond, func, ...)                                          \
-  do {                                                                            \
+#define CTRLKIT_REQUIRE(cond, func, ...)                                                                \
+  do {                                                                                                  \
     if (!(cond)) throw ::ctrlkit::invalid_argument(::ctrlkit::detail::concat(func, ": ", __VA_ARGS__)); \
   } while (false)
 
 /// Always-on size check: `"<func>: <what>: expected RxC, got rxc"`.
-#define CTRLKIT_REQUIRE_SIZE(mat, expected_rows, expected_cols, func, what)                                \
-  do {                                                                                                     \
-    if ((mat).rows() != (expected_rows) || (mat).cols() != (expected_cols))                                \
-      throw ::ctrlkit::invalid_argument(::ctrlkit::detail::concat(func, ": ", what, ": expected ",          \
-                                                                  (expected_rows), "x", (expected_cols),   \
-                                                                  ", got ", (mat).rows(), "x", (mat).cols())); \
+#define CTRLKIT_REQUIRE_SIZE(mat, expected_rows, expected_cols, func, what)                                 \
+  do {                                                                                                      \
+    if ((mat).rows() != (expected_rows) || (mat).cols() != (expected_cols))                                 \
+      throw ::ctrlkit::invalid_argument(                                                                    \
+          ::ctrlkit::detail::concat(func, ": ", what, ": expected ", (expected_rows), "x", (expected_cols), \
+                                    ", got ", (mat).rows(), "x", (mat).cols()));                            \
   } while (false)
