@@ -10,6 +10,9 @@
 # --from BUILD takes every figure from a build configured with CTRLKIT_EXAMPLE_COMPILE_COST=ON (the dev
 #   preset), which compiled the programs and the examples at -O2 through measure_compile.sh, and whose
 #   tests compile_cost.<program> ran the programs' checks, instead of compiling everything a second time.
+#   That build compiled them beside other jobs, which inflates CPU time (by up to 1.5x in CI): a row
+#   over its budget there is compiled again once the build is done, as many at a time as there are
+#   cores, and the budget applies to that figure (the table shows both).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 report_only=0
@@ -43,21 +46,6 @@ for src in "$root"/examples/*/*.cpp; do
   examples+=("example_$(basename "$src" .cpp)|${src#"$root"/}|60|2000")
 done
 rows=("${programs[@]}" "${examples[@]}")
-to_compile=()
-if [ -n "$from" ]; then
-  for row in "${rows[@]}"; do
-    IFS='|' read -r name src _ <<<"$row"
-    # The object of <dir>/<f>.cpp is <dir>/CMakeFiles/<target>.dir/<f>.cpp.o (a target may have
-    # several sources).
-    pattern="$from/$(dirname "$src")/CMakeFiles/*.dir/$(basename "$src").o.cost"
-    cost=$(compgen -G "$pattern" | head -n 1 || true)
-    [ -n "$cost" ] || { echo "compile_cost: no $pattern: build $from with CTRLKIT_EXAMPLE_COMPILE_COST=ON" >&2; exit 1; }
-    tail -n 1 "$cost" >"$out/$name.time"
-  done
-else
-  to_compile=("${rows[@]}")
-fi
-
 measure() {  # name source: compiles source to $out/name.o, CPU and memory in $out/name.time
   /usr/bin/time -f "%U %S %M" -o "$out/$1.time" "$cxx" -std=c++20 -O2 -I"$root/include" \
     -I"$root/examples" -I/usr/include/eigen3 -DCTRLKIT_DATA_DIR='""' -DCTRLKIT_SOURCE_DIR="\"$root\"" \
@@ -65,11 +53,35 @@ measure() {  # name source: compiles source to $out/name.o, CPU and memory in $o
 }
 export -f measure
 export cxx root out
+figure_of() { awk '{ printf "%.1f s, %d MB", $1 + $2, $3 / 1024 }' "$out/$1.time"; }  # name
+over_budget() {  # name cpu_budget mem_budget: is its figure over either budget?
+  awk -v cb="$2" -v mb="$3" '{ exit !($1 + $2 > cb || $3 / 1024 > mb) }' "$out/$1.time"
+}
+
+to_compile=()
+loaded=()  # "name|figure under the build's load" of the rows that --from compiles again
+if [ -n "$from" ]; then
+  for row in "${rows[@]}"; do
+    IFS='|' read -r name src cpu_budget mem_budget <<<"$row"
+    # The object of <dir>/<f>.cpp is <dir>/CMakeFiles/<target>.dir/<f>.cpp.o (a target may have
+    # several sources).
+    pattern="$from/$(dirname "$src")/CMakeFiles/*.dir/$(basename "$src").o.cost"
+    cost=$(compgen -G "$pattern" | head -n 1 || true)
+    [ -n "$cost" ] || { echo "compile_cost: no $pattern: build $from with CTRLKIT_EXAMPLE_COMPILE_COST=ON" >&2; exit 1; }
+    tail -n 1 "$cost" >"$out/$name.time"
+    if over_budget "$name" "$cpu_budget" "$mem_budget"; then
+      loaded+=("$name|$(figure_of "$name")")
+      to_compile+=("$row")
+    fi
+  done
+else
+  to_compile=("${rows[@]}")
+fi
 [ ${#to_compile[@]} -eq 0 ] || printf '%s\n' "${to_compile[@]}" | cut -d'|' -f1,2 | tr '|' '\n' | xargs -d '\n' -n 2 -P "$(nproc)" bash -c 'measure "$0" "$1"'
 
 status=0
-echo "| program | CPU [s] | budget [s] | peak memory [MB] | budget [MB] | |"
-echo "|---|---|---|---|---|---|"
+echo "| program | CPU [s] | budget [s] | peak memory [MB] | budget [MB] | | under the build's load |"
+echo "|---|---|---|---|---|---|---|"
 for row in "${rows[@]}"; do
   IFS='|' read -r name src cpu_budget mem_budget <<<"$row"
   read -r user sys kb <"$out/$name.time"
@@ -77,7 +89,9 @@ for row in "${rows[@]}"; do
     cpu = u + s; mem = int(kb / 1024)
     v = (cpu > 1.5 * cb || mem > 1.5 * mb) ? "FAILS (over 1.5x budget)" : (cpu > cb || mem > mb) ? "over budget" : "met"
     printf "%.1f | %s | %d | %s | %s", cpu, cb, mem, mb, v }')
-  echo "| $name | $verdict |"
+  under_load=
+  for l in "${loaded[@]}"; do [ "${l%%|*}" = "$name" ] && under_load=${l#*|}; done
+  echo "| $name | $verdict | $under_load |"
   case "$verdict" in *FAILS*) [ "$report_only" -eq 1 ] || status=1 ;; esac
 done
 
