@@ -29,6 +29,7 @@
 #include <ctrlkit/analysis/lyapunov.hpp>
 #include <ctrlkit/analysis/stability.hpp>
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/status.hpp>
 
 namespace ctrlkit::analysis {
@@ -267,7 +268,9 @@ template <class CompiledOnUse = void>
                     "with zero_dynamics set");
   }
 
-  ConvergenceCertificate c;
+  // Deferred types (core/on_use.hpp): nothing below is compiled unless certify_convergence is called.
+  using Matrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+  on_use_t<ConvergenceCertificate, CompiledOnUse> c;
   c.eps = eps;
   c.k = k;
   c.theorem = design.zero_dynamics ? 1 : 2;
@@ -277,15 +280,15 @@ template <class CompiledOnUse = void>
   c.lambda_max_star = 0.0;
   c.lambda_min_star = inf;
   for (std::size_t i = 0; i < m; ++i) {
-    const Eigen::MatrixXd AL = companion_matrix(design.gains[i]);
-    if (!check_hurwitz(AL).stable) {
+    const Matrix AL = companion_matrix<CompiledOnUse>(design.gains[i]);
+    if (!check_hurwitz<CompiledOnUse>(AL).stable) {
       c.status = Status::not_hurwitz;
       c.lambda_min_star = 0.0;
       c.radius = c.ultimate_bound = inf;
       return c;
     }
     const Eigen::Index r = AL.rows();
-    LyapunovResult ly = solve_lyapunov(AL, Eigen::MatrixXd::Identity(r, r));  // (113)
+    LyapunovResult ly = solve_lyapunov<CompiledOnUse>(AL, Matrix::Identity(r, r));  // (113)
     if (ly.status != Status::success) {
       c.status = ly.status;
       c.lambda_min_star = 0.0;
@@ -293,7 +296,7 @@ template <class CompiledOnUse = void>
       return c;
     }
     const Eigen::VectorXd ev =
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(ly.X, Eigen::EigenvaluesOnly).eigenvalues();
+        Eigen::SelfAdjointEigenSolver<Matrix>(ly.X, Eigen::EigenvaluesOnly).eigenvalues();
     const double lmin = stated_eigenvalue ? stated.lambda_min : ev(0);
     c.lambda_min.push_back(lmin);
     c.lambda_max.push_back(ev(r - 1));
@@ -309,10 +312,10 @@ template <class CompiledOnUse = void>
   for (std::size_t i = 0; i < m; ++i) {
     double phi = 0.0;
     if (!design.disturbance_gains.empty() && design.disturbance_gains[i].size() > 0) {
-      Eigen::MatrixXd F = design.disturbance_gains[i];
+      Matrix F = design.disturbance_gains[i];
       double scale = eps;
       for (Eigen::Index j = 0; j < F.rows(); ++j, scale *= eps) F.row(j) *= scale;
-      phi = Eigen::JacobiSVD<Eigen::MatrixXd>(F).singularValues()(0);
+      phi = Eigen::JacobiSVD<Matrix>(F).singularValues()(0);
     }
     const double e_norm = c.lambda_max[i];  // ‖E‖₂ of a symmetric positive definite E
     const double lmin = c.lambda_min[i];
@@ -379,7 +382,8 @@ template <class CompiledOnUse = void>
   CTRLKIT_REQUIRE(static_cast<bool>(k_of_eps), "ctrlkit::sweep_convergence", "k_of_eps: expected a callable");
   std::vector<ConvergenceCertificate> out;
   out.reserve(eps.size());
-  for (const double e : eps) out.push_back(certify_convergence(design, e, k_of_eps(e), reading, stated));
+  for (const double e : eps)
+    out.push_back(certify_convergence<CompiledOnUse>(design, e, k_of_eps(e), reading, stated));
   return out;
 }
 
@@ -388,7 +392,7 @@ template <class CompiledOnUse = void>
 /// \return the report (ends with a newline).
 template <class CompiledOnUse = void>
 [[nodiscard]] std::string to_string(const ConvergenceCertificate& c) {
-  std::ostringstream os;
+  on_use_t<std::ostringstream, CompiledOnUse> os;
   os.precision(6);
   // "computed", not "success": whether the theorem's condition holds is reported below.
   const std::string outcome = c.status == Status::success
@@ -424,7 +428,7 @@ template <class CompiledOnUse = void>
 /// Streams to_string(c).
 template <class CompiledOnUse = void>
 std::ostream& operator<<(std::ostream& os, const ConvergenceCertificate& c) {
-  return os << to_string(c);
+  return os << to_string<CompiledOnUse>(c);
 }
 
 }  // namespace ctrlkit::analysis

@@ -22,6 +22,7 @@
 #include <ctrlkit/analysis/convergence_certificate.hpp>
 #include <ctrlkit/autodiff/lie_derivative.hpp>
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/types.hpp>
 #include <ctrlkit/models/concepts.hpp>
 
@@ -63,14 +64,16 @@ requires DisturbedModelFor<M, double>
   for (int i = 0; i < p; ++i)
     CTRLKIT_REQUIRE(r(i) >= 1 && r(i) <= K, func, "r(", i, ") = ", r(i), " is outside [1, K = ", K, "]");
 
-  DisturbanceGains out;
-  std::vector<Eigen::MatrixXd> lo, hi;  // signed extremes, for the state-dependence test
+  // Deferred types (core/on_use.hpp): the Eigen code below is compiled only where this is called.
+  using Matrix = on_use_t<Eigen::MatrixXd, M>;
+  on_use_t<DisturbanceGains, M> out;
+  std::vector<Matrix> lo, hi;  // signed extremes, for the state-dependence test
   for (const Vector<double, M::state_dim>& x : samples) {
     const auto d = ad::disturbance_lie_derivatives<K - 1>(model, x);
     for (int i = 0; i < p; ++i) {
       const std::size_t si = static_cast<std::size_t>(i);
       const Eigen::Index w = d.along[0].cols();
-      Eigen::MatrixXd F(r(i), w);
+      Matrix F(r(i), w);
       for (int j = 0; j < r(i); ++j) F.row(j) = d.along[static_cast<std::size_t>(j)].row(i);  // L_q L_f^j h_i
       if (out.samples == 0) {
         out.Phi.push_back(F.cwiseAbs());
@@ -85,7 +88,7 @@ requires DisturbedModelFor<M, double>
     ++out.samples;
   }
   for (std::size_t i = 0; i < out.Phi.size(); ++i) {
-    const Eigen::MatrixXd spread = hi[i] - lo[i];
+    const Matrix spread = hi[i] - lo[i];
     if (spread.size() == 0) continue;
     out.max_spread = std::max(out.max_spread, spread.maxCoeff());
     if (((spread.array() - tol * (1.0 + out.Phi[i].array())) > 0.0).any()) out.state_dependent = true;

@@ -14,6 +14,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/status.hpp>
 
 namespace ctrlkit::analysis {
@@ -45,7 +46,7 @@ bool eigenvalues_of(const Eigen::Ref<const Eigen::MatrixXd>& A, Eigen::VectorXcd
                   A.cols());
   CTRLKIT_REQUIRE_SIZE(A, A.rows(), A.rows(), func, "A");
   CTRLKIT_REQUIRE(A.allFinite(), func, "A: expected finite entries");
-  Eigen::EigenSolver<Eigen::MatrixXd> es(A, /*computeEigenvectors=*/false);
+  Eigen::EigenSolver<on_use_t<Eigen::MatrixXd, CompiledOnUse>> es(A, /*computeEigenvectors=*/false);
   if (es.info() != Eigen::Success) return false;
   ev = es.eigenvalues();
   return true;
@@ -67,8 +68,8 @@ template <class CompiledOnUse = void>
   constexpr const char* func = "ctrlkit::check_hurwitz";
   CTRLKIT_REQUIRE(std::isfinite(required_margin) && required_margin >= 0.0, func,
                   "required_margin: expected finite and >= 0, got ", required_margin);
-  StabilityReport r;
-  if (!detail::eigenvalues_of(A, r.eigenvalues, func)) {
+  on_use_t<StabilityReport, CompiledOnUse> r;
+  if (!detail::eigenvalues_of<CompiledOnUse>(A, r.eigenvalues, func)) {
     r.status = Status::no_convergence;
     r.eigenvalues.resize(0);
     return r;
@@ -92,8 +93,8 @@ template <class CompiledOnUse = void>
   constexpr const char* func = "ctrlkit::check_schur";
   CTRLKIT_REQUIRE(std::isfinite(required_margin) && required_margin >= 0.0 && required_margin < 1.0, func,
                   "required_margin: expected in [0, 1), got ", required_margin);
-  StabilityReport r;
-  if (!detail::eigenvalues_of(A, r.eigenvalues, func)) {
+  on_use_t<StabilityReport, CompiledOnUse> r;
+  if (!detail::eigenvalues_of<CompiledOnUse>(A, r.eigenvalues, func)) {
     r.status = Status::no_convergence;
     r.eigenvalues.resize(0);
     return r;
@@ -119,7 +120,8 @@ template <class CompiledOnUse = void>
   CTRLKIT_REQUIRE(alpha.size() >= 1, func, "alpha: expected at least one gain, got 0");
   CTRLKIT_REQUIRE(alpha.allFinite(), func, "alpha: expected finite entries");
   const Eigen::Index r = alpha.size();
-  Eigen::MatrixXd AL = Eigen::MatrixXd::Zero(r, r);
+  using Matrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+  Matrix AL = Matrix::Zero(r, r);
   for (Eigen::Index i = 0; i + 1 < r; ++i) AL(i, i + 1) = 1.0;
   AL.row(r - 1) = -alpha.transpose();
   return AL;
@@ -133,9 +135,9 @@ template <class CompiledOnUse = void>
 ///         ctrlkit::numerical_error if the eigenvalue iteration fails (it has no status to carry).
 template <class CompiledOnUse = void>
 [[nodiscard]] Eigen::VectorXcd poles_from_gains(Eigen::Ref<const Eigen::VectorXd> alpha) {
-  const Eigen::MatrixXd AL = companion_matrix(alpha);
-  Eigen::VectorXcd ev;
-  if (!detail::eigenvalues_of(AL, ev, "ctrlkit::poles_from_gains"))
+  const on_use_t<Eigen::MatrixXd, CompiledOnUse> AL = companion_matrix<CompiledOnUse>(alpha);
+  on_use_t<Eigen::VectorXcd, CompiledOnUse> ev;
+  if (!detail::eigenvalues_of<CompiledOnUse>(AL, ev, "ctrlkit::poles_from_gains"))
     throw numerical_error("ctrlkit::poles_from_gains: the eigenvalue iteration did not converge");
   std::sort(ev.data(), ev.data() + ev.size(),
             [](const std::complex<double>& a, const std::complex<double>& b) {
@@ -164,7 +166,8 @@ template <class CompiledOnUse = void>
                     "i");
   }
   // c holds the coefficients of the monic product, lowest degree first: c[r] = 1.
-  Eigen::VectorXcd c = Eigen::VectorXcd::Zero(r + 1);
+  using Coefficients = on_use_t<Eigen::VectorXcd, CompiledOnUse>;
+  Coefficients c = Coefficients::Zero(r + 1);
   c(0) = 1.0;
   for (Eigen::Index i = 0; i < r; ++i) {
     for (Eigen::Index k = i + 1; k >= 1; --k) c(k) = c(k - 1) - poles(i) * c(k);

@@ -22,6 +22,7 @@
 #include <ctrlkit/autodiff/dual.hpp>
 #include <ctrlkit/autodiff/lie_derivative.hpp>
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/status.hpp>
 #include <ctrlkit/core/types.hpp>
 
@@ -130,36 +131,39 @@ template <class Distribution, int N>
   constexpr const char* func = "ctrlkit::ad::involutivity";
   CTRLKIT_REQUIRE(rank_tol > 0 && rank_tol < 1, func, "rank_tol = ", rank_tol, " is not in (0, 1)");
   CTRLKIT_REQUIRE(x.allFinite(), func, "x is not finite");
-  const Eigen::MatrixXd V0 = V(x);
+  // Deferred types (core/on_use.hpp): the Eigen code below is compiled only where this is called.
+  using Matrix = on_use_t<Eigen::MatrixXd, Distribution>;
+  using Column = on_use_t<Eigen::VectorXd, Distribution>;
+  const Matrix V0 = V(x);
   const Eigen::Index n = V0.rows(), d = V0.cols();
   CTRLKIT_REQUIRE(n == x.size(), func, "V(x): expected ", x.size(), " rows, got ", n);
   // J[k].col(j) = J_{v_j} v_k: the derivative of V along v_k.
-  std::vector<Eigen::MatrixXd> J(static_cast<std::size_t>(d));
+  std::vector<Matrix> J(static_cast<std::size_t>(d));
   for (Eigen::Index k = 0; k < d; ++k) {
     const Vector<double, N> vk = V0.col(k);
     const auto Vd = V(ctrlkit::detail::seed_directions<1>(x, vk));
-    Eigen::MatrixXd Jk(n, d);
+    Matrix Jk(n, d);
     for (Eigen::Index j = 0; j < d; ++j)
       for (Eigen::Index i = 0; i < n; ++i) Jk(i, j) = Vd(i, j).derivative(0);
     J[static_cast<std::size_t>(k)] = Jk;
   }
-  InvolutivityResult out;
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(V0, Eigen::ComputeFullU);
-  const Eigen::VectorXd sv = svd.singularValues();
+  on_use_t<InvolutivityResult, Distribution> out;
+  const Eigen::JacobiSVD<Matrix> svd(V0, Eigen::ComputeFullU);
+  const Column sv = svd.singularValues();
   const double smax = sv.size() ? sv(0) : 0.0;
   int rank = 0;
   for (Eigen::Index k = 0; k < sv.size(); ++k)
     if (sv(k) > rank_tol * smax) ++rank;
   out.rank = rank;
   if (rank < d) out.status = Status::rank_deficient;
-  const Eigen::MatrixXd Q = svd.matrixU().leftCols(rank);
+  const Matrix Q = svd.matrixU().leftCols(rank);
   double worst = 0.0;
   for (Eigen::Index i = 0; i < d; ++i)
     for (Eigen::Index j = i + 1; j < d; ++j) {
       // [v_i, v_j] = J_{v_j} v_i - J_{v_i} v_j
-      const Eigen::VectorXd br =
+      const Column br =
           J[static_cast<std::size_t>(i)].col(j) - J[static_cast<std::size_t>(j)].col(i);
-      const Eigen::VectorXd res = br - Q * (Q.transpose() * br);
+      const Column res = br - Q * (Q.transpose() * br);
       const double scale = std::max(br.norm(), smax);
       if (scale > 0) worst = std::max(worst, res.norm() / scale);
     }
