@@ -94,9 +94,10 @@ class HankelCorrelation {
     for (Eigen::Index b = 0; b < r; ++b) phi.block(0, b * d, d, d) = first.middleCols(b * d, d);
     for (Eigen::Index a = 1; a < r; ++a)
       for (Eigen::Index b = a; b < r; ++b)
-        phi.block(a * d, b * d, d, d) = phi.block((a - 1) * d, (b - 1) * d, d, d) +
-                                        tail.col(a - 1) * tail.col(b - 1).transpose() -
-                                        head_.col(a - 1) * head_.col(b - 1).transpose();
+        for (Eigen::Index k = 0; k < d; ++k)
+          for (Eigen::Index i = 0; i < d; ++i)
+            phi(a * d + i, b * d + k) = phi((a - 1) * d + i, (b - 1) * d + k) +
+                                        tail(i, a - 1) * tail(k, b - 1) - head_(i, a - 1) * head_(k, b - 1);
     for (Eigen::Index a = 0; a < r; ++a)
       for (Eigen::Index b = 0; b < a; ++b)
         phi.block(a * d, b * d, d, d) = phi.block(b * d, a * d, d, d).transpose();

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/QR>
 
@@ -62,10 +61,8 @@ std::vector<Eigen::Index> factor_row_order(Eigen::Index m, Eigen::Index p, Eigen
 /// a normalised pivot L_ii² / R_ii falls below `tol`.
 template <class CompiledOnUse = void>
 bool cholesky_factor(const Eigen::MatrixXd& r, double tol, Eigen::MatrixXd& l, double& min_pivot) {
-  const Eigen::LLT<Eigen::MatrixXd> llt(r);
   min_pivot = 0.0;
-  if (llt.info() != Eigen::Success) return false;
-  l = llt.matrixL();
+  if (!::ctrlkit::detail::cholesky(r, l)) return false;
   min_pivot = 1.0;
   for (Eigen::Index i = 0; i < r.rows(); ++i)
     min_pivot = std::min(min_pivot, r(i, i) > 0.0 ? l(i, i) * l(i, i) / r(i, i) : 0.0);
@@ -77,8 +74,9 @@ template <class CompiledOnUse = void>
 Eigen::MatrixXd psd_triangular_factor(const Eigen::MatrixXd& r) {
   const ::ctrlkit::detail::Svd d =
       ::ctrlkit::detail::symmetric_abs(r);  // R is a correlation matrix: |R| = R up to rounding
-  const Eigen::MatrixXd f = d.V * d.values.cwiseSqrt().asDiagonal();
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(f.transpose());
+  const Eigen::MatrixXd ft =
+      ::ctrlkit::detail::transposed(::ctrlkit::detail::scale_columns(d.V, d.values.cwiseSqrt()));
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(ft);
   return qr.matrixQR().triangularView<Eigen::Upper>().toDenseMatrix().transpose();
 }
 

@@ -91,8 +91,9 @@ Eigen::MatrixXd state_coefficients(const HankelFactor& f, const Eigen::MatrixXd&
   const Eigen::MatrixXd theta = ::ctrlkit::detail::right_divide_lower(
       f.L.block(r, 0, t - r, r), f.L.topLeftCorner(r, r), !f.used_qr, rtol);
   // Oblique projection: the part of the regression on the past rows [0, skip) and [s m, r).
-  Eigen::MatrixXd oblique = theta.rightCols(r - s * m) * f.L.middleRows(s * m, r - s * m);
-  if (skip > 0) oblique.noalias() += theta.leftCols(skip) * f.L.topRows(skip);
+  namespace cd = ::ctrlkit::detail;
+  Eigen::MatrixXd oblique = cd::multiply(theta.rightCols(r - s * m), f.L.middleRows(s * m, r - s * m));
+  if (skip > 0) oblique += cd::multiply(theta.leftCols(skip), f.L.topRows(skip));
   return ::ctrlkit::detail::lstsq(gamma.topRows(nf * p), oblique, rtol);
 }
 
@@ -139,15 +140,15 @@ template <class CompiledOnUse = void>
   const Eigen::MatrixXd theta_w = theta.rightCols(kw);
   Eigen::MatrixXd g;
   Eigen::MatrixXd unweight;  // W1^{-1}, empty = identity
+  namespace cd = ::ctrlkit::detail;
   if (options.method == SubspaceMethod::n4sid) {
-    g = theta_w * f.L.block(ku, 0, kw, ku + kw);
+    g = cd::multiply(theta_w, f.L.block(ku, 0, kw, ku + kw));
   } else {
-    g = theta_w * f.L.block(ku, ku, kw, kw);
+    g = cd::multiply(theta_w, f.L.block(ku, ku, kw, kw));
     if (options.method == SubspaceMethod::cva) {
       const Eigen::MatrixXd yperp = f.L.bottomRightCorner(ky, kw + ky);
-      const ::ctrlkit::detail::SymmetricRoots roots =
-          ::ctrlkit::detail::symmetric_roots(yperp * yperp.transpose(), rtol);
-      g = roots.inv_sqrt * g;
+      const cd::SymmetricRoots roots = cd::symmetric_roots(cd::multiply_transposed(yperp, yperp), rtol);
+      g = cd::multiply(roots.inv_sqrt, g);
       unweight = roots.sqrt;
     }
   }
@@ -158,8 +159,8 @@ template <class CompiledOnUse = void>
   st.order =
       st.order_automatic ? ::ctrlkit::detail::choose_order(st.singular_values, n_max, rtol) : options.order;
   const Eigen::Index n = st.order;
-  st.gamma = svd.U.leftCols(n) * st.singular_values.head(n).cwiseSqrt().asDiagonal();
-  if (unweight.size() > 0) st.gamma = (unweight * st.gamma).eval();
+  st.gamma = cd::scale_columns(svd.U.leftCols(n), st.singular_values.head(n).cwiseSqrt());
+  if (unweight.size() > 0) st.gamma = cd::multiply(unweight, st.gamma);
   st.C = st.gamma.topRows(p);
   st.A = ::ctrlkit::detail::lstsq(st.gamma.topRows(p * (s - 1)), st.gamma.bottomRows(p * (s - 1)), rtol);
   if (options.enforce_stability) {
@@ -199,7 +200,7 @@ template <class CompiledOnUse = void>
   for (; k < u.rows(); ++k) {
     if (!(cak.cwiseAbs().maxCoeff() > cut)) break;  // the remaining rows are zero
     rows.middleRows(fill * p, p) << cak, e.row(k).transpose();
-    cak = (cak * model.A).eval();
+    cak = ::ctrlkit::detail::multiply(cak, model.A);
     if (++fill == chunk) {
       ls.add(rows);
       fill = 0;
@@ -265,14 +266,16 @@ void estimate_noise(const HankelFactor& f, const SubspaceStep& st, SubspaceResul
   Eigen::MatrixXd us(m, f.L.cols()), ys(p, f.L.cols());
   for (Eigen::Index c = 0; c < m; ++c) us.row(c) = f.L.row(idx.u(s, c));
   for (Eigen::Index c = 0; c < p; ++c) ys.row(c) = f.L.row(idx.y(s, c));
-  const Eigen::MatrixXd w = xs1 - mod.A * xs - mod.B * us;
-  const Eigen::MatrixXd v = ys - mod.C * xs - mod.D * us;
-  mod.Q = w * w.transpose();
-  mod.S = w * v.transpose();
-  mod.Rv = v * v.transpose();
-  const Eigen::LLT<Eigen::MatrixXd> rl(mod.Rv);
+  namespace cd = ::ctrlkit::detail;
+  const Eigen::MatrixXd w = xs1 - cd::multiply(mod.A, xs) - cd::multiply(mod.B, us);
+  const Eigen::MatrixXd v = ys - cd::multiply(mod.C, xs) - cd::multiply(mod.D, us);
+  mod.Q = cd::multiply_transposed(w, w);
+  mod.S = cd::multiply_transposed(w, v);
+  mod.Rv = cd::multiply_transposed(v, v);
+  Eigen::MatrixXd rl;
+  const bool positive = cd::cholesky(mod.Rv, rl);
   const double scale = std::max(ys.rowwise().squaredNorm().maxCoeff(), std::numeric_limits<double>::min());
-  if (rl.info() != Eigen::Success || mod.Rv.diagonal().minCoeff() <= 1e-12 * scale) {
+  if (!positive || mod.Rv.diagonal().minCoeff() <= 1e-12 * scale) {
     mod.K = Eigen::MatrixXd::Zero(n, p);
     mod.R = mod.Rv;
     res.noise_status = Status::singular;

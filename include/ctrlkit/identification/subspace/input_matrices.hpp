@@ -54,7 +54,7 @@ class StreamedLeastSquares {
     if (block.rows() == 0) return;
     work_.resize(q_ + 1 + block.rows(), q_ + 1);
     work_.topRows(q_ + 1) = tri_;
-    work_.bottomRows(block.rows()) = block * colscale_.asDiagonal();
+    for (Eigen::Index j = 0; j <= q_; ++j) work_.col(j).tail(block.rows()) = block.col(j) * colscale_(j);
     // Columns that grow without bound (an unstable A makes C A^k and the sensitivities grow like ρ^k)
     // would overflow in the squared norms of the QR: such a column is rescaled by a power of two (exact;
     // a column scaling of [Φ z] only reparametrises θ, undone in `solve`).
@@ -82,14 +82,15 @@ class StreamedLeastSquares {
     Eigen::VectorXd scale = rt.colwise().norm().transpose();
     for (Eigen::Index i = 0; i < q_; ++i) scale(i) = scale(i) > 0.0 ? 1.0 / scale(i) : 1.0;
     namespace cd = ::ctrlkit::detail;
-    const cd::Svd svd = cd::svd(rt * scale.asDiagonal(), cd::svd_u | cd::svd_v);
+    const cd::Svd svd = cd::svd(cd::scale_columns(rt, scale), cd::svd_u | cd::svd_v);
     singular_values = svd.values;
     rank = cd::numerical_rank(singular_values, rank_tolerance);
-    const Eigen::VectorXd c = svd.U.leftCols(rank).transpose() * tri_.col(q_).head(q_);
-    const Eigen::VectorXd theta =
-        scale.asDiagonal() *
-        (svd.V.leftCols(rank) * singular_values.head(rank).cwiseInverse().cwiseProduct(c));
-    return colscale_.head(q_).asDiagonal() * theta / colscale_(q_);
+    const Eigen::MatrixXd c = cd::multiply(cd::transposed(svd.U.leftCols(rank)), tri_.col(q_).head(q_));
+    const Eigen::MatrixXd theta =
+        cd::multiply(svd.V.leftCols(rank), cd::scale_rows(c, singular_values.head(rank).cwiseInverse()));
+    Eigen::VectorXd out(q_);
+    for (Eigen::Index i = 0; i < q_; ++i) out(i) = colscale_(i) * (scale(i) * theta(i, 0)) / colscale_(q_);
+    return out;
   }
 
  private:

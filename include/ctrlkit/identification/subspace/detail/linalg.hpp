@@ -8,7 +8,6 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/QR>
 #include <Eigen/SVD>
@@ -19,8 +18,16 @@ namespace ctrlkit::detail {
 
 // The order choice and the SVD are those of the realization tools (lti/detail/linalg.hpp): one SVD
 // type for both modules, compiled once in a program that uses both.
+using lti::detail::apply_householder_q;
+using lti::detail::cholesky;
+using lti::detail::cholesky_solve;
 using lti::detail::choose_order;
 using lti::detail::krylov_basis;
+using lti::detail::lu_solve;
+using lti::detail::multiply;
+using lti::detail::multiply_transposed;
+using lti::detail::scale_columns;
+using lti::detail::scale_rows;
 using lti::detail::Svd;
 using lti::detail::svd;
 using lti::detail::svd_full_u;
@@ -28,6 +35,7 @@ using lti::detail::svd_full_v;
 using lti::detail::svd_u;
 using lti::detail::svd_v;
 using lti::detail::svd_values;
+using lti::detail::transposed;
 
 /// Number of singular values above `rtol` times the largest (and above zero).
 template <class CompiledOnUse = void>
@@ -44,8 +52,8 @@ template <class CompiledOnUse = void>
 Eigen::MatrixXd lstsq(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double rtol) {
   const Svd d = svd(a, svd_u | svd_v);
   const Eigen::Index rank = numerical_rank(d.values, rtol);
-  return d.V.leftCols(rank) *
-         (d.values.head(rank).cwiseInverse().asDiagonal() * (d.U.leftCols(rank).transpose() * b));
+  const Eigen::VectorXd inv = d.values.head(rank).cwiseInverse();
+  return multiply(d.V.leftCols(rank), scale_rows(multiply(transposed(d.U.leftCols(rank)), b), inv));
 }
 
 /// X with `X T = B` for a square lower-triangular T: by substitution when T is known to be nonsingular
@@ -54,26 +62,35 @@ Eigen::MatrixXd lstsq(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double
 template <class CompiledOnUse = void>
 Eigen::MatrixXd right_divide_lower(const Eigen::MatrixXd& b, const Eigen::MatrixXd& t, bool nonsingular,
                                    double rtol) {
-  if (!nonsingular) return lstsq(t.transpose(), b.transpose(), rtol).transpose();
+  if (!nonsingular) return transposed(lstsq(transposed(t), transposed(b), rtol));
   Eigen::MatrixXd x = b;
   t.triangularView<Eigen::Lower>().solveInPlace<Eigen::OnTheRight>(x);
   return x;
+}
+
+/// `(S + Sᵀ)/2` of a square S.
+template <class CompiledOnUse = void>
+Eigen::MatrixXd symmetric_part(const Eigen::MatrixXd& s) {
+  Eigen::MatrixXd out(s.rows(), s.cols());
+  for (Eigen::Index j = 0; j < s.cols(); ++j)
+    for (Eigen::Index i = 0; i < s.rows(); ++i) out(i, j) = 0.5 * (s(i, j) + s(j, i));
+  return out;
 }
 
 /// Symmetric part `(S + Sᵀ)/2` decomposed as `V diag(σ) Vᵀ = |S|` (the SVD of a symmetric matrix; for a
 /// positive semidefinite S, |S| = S and this is its eigendecomposition).
 template <class CompiledOnUse = void>
 Svd symmetric_abs(const Eigen::MatrixXd& s) {
-  return svd(0.5 * (s + s.transpose()), svd_u | svd_v);
+  return svd(symmetric_part(s), svd_u | svd_v);
 }
 
 /// The positive semidefinite part `(S + |S|)/2` of a symmetric S (negative eigenvalues set to zero).
 template <class CompiledOnUse = void>
 Eigen::MatrixXd psd_part(const Eigen::MatrixXd& s) {
   const Svd d = symmetric_abs(s);
-  const Eigen::MatrixXd sym = 0.5 * (s + s.transpose());
-  Eigen::MatrixXd out = 0.5 * (sym + d.V * d.values.asDiagonal() * d.V.transpose());
-  return 0.5 * (out + out.transpose());
+  const Eigen::MatrixXd sym = symmetric_part(s);
+  const Eigen::MatrixXd out = 0.5 * (sym + multiply_transposed(scale_columns(d.V, d.values), d.V));
+  return symmetric_part(out);
 }
 
 /// `S^{1/2}` and the pseudo-inverse `S^{-1/2}` of a symmetric positive semidefinite matrix
@@ -88,7 +105,8 @@ SymmetricRoots symmetric_roots(const Eigen::MatrixXd& s, double rtol) {
   const Eigen::Index rank = numerical_rank(d.values, rtol);
   const Eigen::VectorXd r = d.values.head(rank).cwiseSqrt();
   const Eigen::MatrixXd v = d.V.leftCols(rank);
-  return {v * r.asDiagonal() * v.transpose(), v * r.cwiseInverse().asDiagonal() * v.transpose()};
+  return {multiply_transposed(scale_columns(v, r), v),
+          multiply_transposed(scale_columns(v, r.cwiseInverse()), v)};
 }
 
 /// Result of the filter Riccati equation.
@@ -108,27 +126,35 @@ FilterRiccati solve_filter_riccati(const Eigen::MatrixXd& a, const Eigen::Matrix
                                    const Eigen::MatrixXd& r) {
   const Eigen::Index n = a.rows();
   FilterRiccati out;
-  const Eigen::LLT<Eigen::MatrixXd> rl(r);
-  const Eigen::MatrixXd sri = rl.solve(s.transpose()).transpose();  // S R^{-1}
-  const Eigen::MatrixXd abar = a - sri * c;
+  Eigen::MatrixXd rl;
+  if (!cholesky(r, rl)) {  // R not positive definite: the caller's precondition; no solution
+    out.P = out.K = out.Re = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
+    out.residual = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  const Eigen::MatrixXd sri = transposed(cholesky_solve(rl, transposed(s)));  // S R^{-1}
+  const Eigen::MatrixXd abar = a - multiply(sri, c);
   // Q̄ kept positive semidefinite (estimated covariances can be slightly indefinite).
-  const Eigen::MatrixXd qbar = psd_part(q - sri * s.transpose());
-  Eigen::MatrixXd ak = abar.transpose();
-  Eigen::MatrixXd gk = c.transpose() * rl.solve(c);
+  const Eigen::MatrixXd qbar = psd_part(q - multiply_transposed(sri, s));
+  Eigen::MatrixXd ak = transposed(abar);
+  Eigen::MatrixXd gk = multiply(transposed(c), cholesky_solve(rl, c));
   Eigen::MatrixXd hk = qbar;
   const Eigen::MatrixXd eye = Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd rhs(n, 2 * n);
   for (int it = 0; it < 100; ++it) {
-    // W = I + G_k H_k is nonsingular (G_k, H_k are positive semidefinite); a Householder QR solves with it,
-    // the decomposition type the module's SVD already compiles (an LU would be one more).
-    const Eigen::MatrixXd wk = eye + gk * hk;
-    const Eigen::HouseholderQR<Eigen::MatrixXd> w(wk);
-    const Eigen::MatrixXd wa = w.solve(ak);  // W^{-1} A_k
-    const Eigen::MatrixXd wg = w.solve(gk);  // W^{-1} G_k
-    Eigen::MatrixXd hn = hk + ak.transpose() * hk * wa;
-    gk = gk + ak * wg * ak.transpose();
-    ak = ak * wa;
-    hn = 0.5 * (hn + hn.transpose()).eval();
-    gk = 0.5 * (gk + gk.transpose()).eval();
+    // W = I + G_k H_k is nonsingular (G_k, H_k are positive semidefinite, so the eigenvalues of G_k H_k
+    // are real and >= 0): one LU with partial pivoting solves for both right-hand sides.
+    const Eigen::MatrixXd wk = eye + multiply(gk, hk);
+    rhs.leftCols(n) = ak;
+    rhs.rightCols(n) = gk;
+    const Eigen::MatrixXd sol = lu_solve(wk, rhs);
+    const Eigen::MatrixXd wa = sol.leftCols(n);   // W^{-1} A_k
+    const Eigen::MatrixXd wg = sol.rightCols(n);  // W^{-1} G_k
+    Eigen::MatrixXd hn = hk + multiply(transposed(ak), multiply(hk, wa));
+    gk = gk + multiply_transposed(multiply(ak, wg), ak);
+    ak = multiply(ak, wa);
+    hn = symmetric_part(hn);
+    gk = symmetric_part(gk);
     const double change = (hn - hk).cwiseAbs().maxCoeff();
     hk = hn;
     if (!hk.allFinite()) break;
@@ -138,10 +164,19 @@ FilterRiccati solve_filter_riccati(const Eigen::MatrixXd& a, const Eigen::Matrix
     }
   }
   out.P = hk;
-  out.Re = c * hk * c.transpose() + r;
-  const Eigen::MatrixXd apc = a * hk * c.transpose() + s;
-  out.K = out.Re.llt().solve(apc.transpose()).transpose();
-  const Eigen::MatrixXd res = a * hk * a.transpose() + q - out.K * apc.transpose() - hk;
+  const Eigen::MatrixXd hct = multiply_transposed(hk, c);  // P Cᵀ
+  out.Re = multiply(c, hct) + r;
+  const Eigen::MatrixXd apc = multiply(a, hct) + s;
+  Eigen::MatrixXd rel;
+  if (!cholesky(out.Re, rel)) {
+    out.K = Eigen::MatrixXd::Constant(n, c.rows(), std::numeric_limits<double>::quiet_NaN());
+    out.residual = std::numeric_limits<double>::infinity();
+    out.converged = false;
+    return out;
+  }
+  out.K = transposed(cholesky_solve(rel, transposed(apc)));
+  const Eigen::MatrixXd res =
+      multiply_transposed(multiply(a, hk), a) + q - multiply_transposed(out.K, apc) - hk;
   out.residual = res.cwiseAbs().maxCoeff() / std::max(1.0, hk.cwiseAbs().maxCoeff());
   out.converged = out.converged && hk.allFinite();
   return out;
