@@ -61,6 +61,26 @@ void check_model(const StateSpaceModel& m, const char* fn) {
                   "sample_time: expected 0 (continuous) or a finite period > 0, got ", m.sample_time);
 }
 
+/// One step of the deterministic part at sample k, in coefficient loops (no Eigen product types):
+/// `y = C x + D u_k`, `x_next = A x + B u_k` (u_k = row k of u).
+template <class CompiledOnUse = void>
+void step(const StateSpaceModel& m, const Eigen::VectorXd& x, const Eigen::Ref<const Eigen::MatrixXd>& u,
+          Eigen::Index k, Eigen::VectorXd& y, Eigen::VectorXd& x_next) {
+  const Eigen::Index n = m.A.rows(), p = m.C.rows(), mu = m.B.cols();
+  y.setZero();
+  x_next.setZero();
+  for (Eigen::Index l = 0; l < n; ++l) {
+    const double xl = x(l);
+    for (Eigen::Index i = 0; i < p; ++i) y(i) += m.C(i, l) * xl;
+    for (Eigen::Index i = 0; i < n; ++i) x_next(i) += m.A(i, l) * xl;
+  }
+  for (Eigen::Index c = 0; c < mu; ++c) {
+    const double uc = u(k, c);
+    for (Eigen::Index i = 0; i < p; ++i) y(i) += m.D(i, c) * uc;
+    for (Eigen::Index i = 0; i < n; ++i) x_next(i) += m.B(i, c) * uc;
+  }
+}
+
 /// `check_model` and a discrete-time model (what simulation and prediction need).
 template <class CompiledOnUse = void>
 void check_discrete_model(const StateSpaceModel& m, const char* fn) {
@@ -100,10 +120,10 @@ template <class CompiledOnUse = void>
   CTRLKIT_REQUIRE(x0.allFinite(), fn, "x0: contains NaN or Inf");
   Eigen::VectorXd x = x0.size() == 0 ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd(x0);
   Eigen::MatrixXd y(u.rows(), p);
-  Eigen::VectorXd xn(n);
+  Eigen::VectorXd xn(n), yk(p);
   for (Eigen::Index k = 0; k < u.rows(); ++k) {
-    y.row(k).noalias() = (model.C * x + model.D * u.row(k).transpose()).transpose();
-    xn.noalias() = model.A * x + model.B * u.row(k).transpose();
+    detail::step(model, x, u, k, yk, xn);
+    for (Eigen::Index i = 0; i < p; ++i) y(k, i) = yk(i);
     x.swap(xn);
   }
   return y;
@@ -132,11 +152,14 @@ template <class CompiledOnUse = void>
   CTRLKIT_REQUIRE(x0.allFinite(), fn, "x0: contains NaN or Inf");
   Eigen::VectorXd x = x0.size() == 0 ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd(x0);
   Eigen::MatrixXd yhat(u.rows(), p);
-  Eigen::VectorXd xn(n), e(p);
+  Eigen::VectorXd xn(n), yk(p);
   for (Eigen::Index k = 0; k < u.rows(); ++k) {
-    yhat.row(k).noalias() = (model.C * x + model.D * u.row(k).transpose()).transpose();
-    e = y.row(k).transpose() - yhat.row(k).transpose();
-    xn.noalias() = model.A * x + model.B * u.row(k).transpose() + model.K * e;
+    detail::step(model, x, u, k, yk, xn);
+    for (Eigen::Index i = 0; i < p; ++i) {
+      yhat(k, i) = yk(i);
+      const double e = y(k, i) - yk(i);
+      for (Eigen::Index j = 0; j < n; ++j) xn(j) += model.K(j, i) * e;
+    }
     x.swap(xn);
   }
   return yhat;

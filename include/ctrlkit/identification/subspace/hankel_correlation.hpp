@@ -84,10 +84,7 @@ class HankelCorrelation {
     // Finish the first block row with the windows still in the buffer.
     Eigen::MatrixXd first = first_;
     const Eigen::Index pending = fill_ - (r - 1);  // complete windows starting in buf_
-    if (pending > 0)
-      for (Eigen::Index b = 0; b < r; ++b)
-        first.middleCols(b * d, d).noalias() +=
-            buf_.leftCols(pending) * buf_.middleCols(b, pending).transpose();
+    if (pending > 0) add_windows(buf_, pending, first);
     // Last 2s - 1 samples: w_{j}, ..., w_{N-1} are the last r - 1 columns of the buffer.
     const Eigen::MatrixXd tail = buf_.middleCols(fill_ - (r - 1), r - 1);
     Eigen::MatrixXd phi(r * d, r * d);
@@ -106,18 +103,23 @@ class HankelCorrelation {
 
  private:
   void accept() {
-    const Eigen::Index r = 2 * s_, d = m_ + p_;
+    const Eigen::Index r = 2 * s_;
     if (n_ < r) head_.col(n_) = buf_.col(fill_);
     ++n_;
     ++fill_;
     if (fill_ == buf_.cols()) {
-      // Windows starting at columns 0..chunk_-1 are complete.
-      for (Eigen::Index b = 0; b < r; ++b)
-        first_.middleCols(b * d, d).noalias() +=
-            buf_.leftCols(chunk_) * buf_.middleCols(b, chunk_).transpose();
+      add_windows(buf_, chunk_, first_);  // windows starting at columns 0..chunk_-1 are complete
       buf_.leftCols(r - 1) = buf_.rightCols(r - 1).eval();
       fill_ = r - 1;
     }
+  }
+
+  // first(:, b d + (0..d-1)) += Σ_{t < count} w_t w_{t+b}ᵀ (b < 2s), w_t = buf(:, t); one product type
+  // for the streaming pass and the final flush.
+  void add_windows(const Eigen::MatrixXd& buf, Eigen::Index count, Eigen::MatrixXd& first) const {
+    const Eigen::Index d = m_ + p_;
+    for (Eigen::Index b = 0; b < 2 * s_; ++b)
+      first.middleCols(b * d, d).noalias() += buf.leftCols(count) * buf.middleCols(b, count).transpose();
   }
 
   static constexpr Eigen::Index chunk_ = 256;
