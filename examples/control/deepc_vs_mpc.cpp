@@ -16,7 +16,7 @@
 //    cost Σ ‖y_k − r‖² + 0.1 ‖u_k‖² (true outputs) relative to the true-model controller without noise,
 //    the mean over the seeds.
 //
-// The model-based controller here is a small condensed QP (inputs only, box bounds) on QpSolver.
+// The model-based controller is ctrlkit::control::LinearMpc with the same cost (no terminal weight).
 //
 // Expected output: equivalence errors ~1e-13; with noise, the unregularised DeePC (λ_g = 0) never
 // moves (noisy data make every future consistent: it predicts y = r with u = 0, J/J* = 34); λ_g of 1
@@ -34,12 +34,12 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/QR>
 
 #include <ctrlkit/control/deepc.hpp>
+#include <ctrlkit/control/linear_mpc.hpp>
 #include <ctrlkit/identification/subspace/identify.hpp>
-#include <ctrlkit/optimization/qp_solver.hpp>
 
 #include "common/cli.hpp"
 #include "common/example_support.hpp"
@@ -104,43 +104,46 @@ Plant plant() {
   return s;
 }
 
-// Model-based predictive controller (condensed: inputs only): Y = O x + T U over N samples, cost
-// ‖Y − r‖²_Q̄ + ‖U‖²_R̄, |u_k| ≤ u_limit; the state from the latest T_ini samples by least squares,
-// y_ini = O_ini x_0 + T_ini u_ini, then propagated to the present.
+// Model-based predictive controller: ctrlkit's LinearMpc on (A, B, C, D) with the cost of DeePC,
+// Σ_{k<N} ‖y_k − r‖²_Q + ‖u_k‖²_R (no terminal cost: P = 0; R on u itself: no input target), |u_k| ≤
+// u_limit. The present state from the latest T_ini samples: x_0 by least squares from y_ini = O_ini x_0
+// + T_ini u_ini (normal equations, factorised once), then propagated through the window.
 class ModelPredictive {
  public:
-  ModelPredictive(const Plant& s, double r_weight) : s_(s) {
-    const Eigen::Index n = s.A.rows(), m = s.B.cols(), p = s.C.rows();
-    O_ = observability(horizon);
-    Oini_ = observability(t_ini);
-    T_ = toeplitz(horizon);
+  ModelPredictive(const Plant& s, double r_weight) : s_(s), mpc_(make_mpc(s, r_weight)) {
+    const Eigen::MatrixXd O = observability(t_ini);
     Tini_ = toeplitz(t_ini);
-    Eigen::MatrixXd P = 2.0 * (T_.transpose() * T_);
-    P.diagonal().array() += 2.0 * r_weight;
-    optimization::QpSettings set;
-    set.method = optimization::QpMethod::active_set;
-    const Eigen::Index nu = horizon * m;
-    solver_.setup(P, Eigen::VectorXd::Zero(nu), Eigen::MatrixXd::Identity(nu, nu),
-                  Eigen::VectorXd::Constant(nu, -u_limit), Eigen::VectorXd::Constant(nu, u_limit), set);
-    qr_ = Oini_.colPivHouseholderQr();
-    (void)n;
-    (void)p;
+    Ot_ = O.transpose();
+    gram_ = Eigen::LLT<Eigen::MatrixXd>(Ot_ * O);
   }
   // First input for the initial trajectory (stacked samples) and the constant reference r.
   Eigen::VectorXd input(const Eigen::VectorXd& u_ini, const Eigen::VectorXd& y_ini,
                         const Eigen::VectorXd& r) {
     const Eigen::Index m = s_.B.cols();
-    Eigen::VectorXd x = qr_.solve(y_ini - Tini_ * u_ini);
+    const Eigen::VectorXd e = y_ini - Tini_ * u_ini;
+    Eigen::VectorXd x = gram_.solve(Ot_ * e);
     for (Eigen::Index j = 0; j < t_ini; ++j) x = s_.A * x + s_.B * u_ini.segment(j * m, m);
-    const Eigen::VectorXd e = O_ * x - r.replicate(horizon, 1);
-    solver_.update_q(2.0 * T_.transpose() * e);
-    const optimization::QpResult& res = solver_.solve();
-    ok_ = ok_ && res.status == optimization::QpStatus::solved;
-    return res.x.head(m);
+    const control::MpcResult& res = mpc_.step(x, r);
+    ok_ = ok_ && res.status == control::MpcStatus::solved;
+    return res.u;
   }
   [[nodiscard]] bool ok() const { return ok_; }
 
  private:
+  static control::LinearMpc make_mpc(const Plant& s, double r_weight) {
+    const Eigen::Index n = s.A.rows(), m = s.B.cols(), p = s.C.rows();
+    control::MpcWeights w;
+    w.Q = Eigen::MatrixXd::Identity(p, p);
+    w.R = r_weight * Eigen::MatrixXd::Identity(m, m);
+    w.P = Eigen::MatrixXd::Zero(n, n);
+    control::MpcConstraints c;
+    c.u_min = Eigen::VectorXd::Constant(m, -u_limit);
+    c.u_max = Eigen::VectorXd::Constant(m, u_limit);
+    control::MpcSettings set;
+    set.horizon = int(horizon);
+    set.input_target = false;
+    return control::LinearMpc(s.A, s.B, s.C, s.D, w, c, set);
+  }
   Eigen::MatrixXd observability(Eigen::Index L) const {
     const Eigen::Index n = s_.A.rows(), p = s_.C.rows();
     Eigen::MatrixXd O(L * p, n), Ak = Eigen::MatrixXd::Identity(n, n);
@@ -157,9 +160,9 @@ class ModelPredictive {
     return T;
   }
   Plant s_;
-  Eigen::MatrixXd O_, Oini_, T_, Tini_;
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;
-  optimization::QpSolver solver_;
+  control::LinearMpc mpc_;
+  Eigen::MatrixXd Tini_, Ot_;
+  Eigen::LLT<Eigen::MatrixXd> gram_;
   bool ok_ = true;
 };
 
