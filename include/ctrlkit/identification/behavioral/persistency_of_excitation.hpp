@@ -6,10 +6,10 @@
 /// matrix has full row rank L m.
 
 #include <Eigen/Core>
-#include <Eigen/QR>
 
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/on_use.hpp>
+#include <ctrlkit/identification/behavioral/detail/pivoted_qr.hpp>
 #include <ctrlkit/identification/subspace/hankel.hpp>
 
 namespace ctrlkit::identification {
@@ -19,9 +19,8 @@ namespace ctrlkit::identification {
 template <class CompiledOnUse = void>
 [[nodiscard]] Eigen::Index numerical_rank(Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> a,
                                           double rtol = 1e-10) {
-  Eigen::ColPivHouseholderQR<on_use_t<Eigen::MatrixXd, CompiledOnUse>> qr(a.transpose());
-  qr.setThreshold(rtol);
-  return qr.rank();
+  const on_use_t<Eigen::MatrixXd, CompiledOnUse> at = a.transpose();
+  return ctrlkit::detail::pivoted_qr_rank<CompiledOnUse>(at, rtol);
 }
 
 /// Whether `u` (N x m, samples as rows) is persistently exciting of order `order`: rank H_order(u) = order m.
