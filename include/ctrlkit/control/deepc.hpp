@@ -23,11 +23,12 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/QR>
 
+#include <ctrlkit/control/detail/mpc_terminal_weight.hpp>
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/core/status.hpp>
+#include <ctrlkit/identification/behavioral/detail/pivoted_qr.hpp>
 #include <ctrlkit/identification/behavioral/hankel.hpp>
 #include <ctrlkit/identification/behavioral/persistency_of_excitation.hpp>
 #include <ctrlkit/optimization/qp_solver.hpp>
@@ -199,10 +200,9 @@ class BasicDeepc {
     const double asym = (W - W.transpose()).cwiseAbs().maxCoeff();
     CTRLKIT_REQUIRE(asym <= 1e-12 * std::max(1.0, W.cwiseAbs().maxCoeff()), fn, name,
                     ": expected symmetric, got max |W - W^T| = ", asym);
-    Eigen::LDLT<Matrix> ldlt(W);
-    const double dmin = ldlt.vectorD().minCoeff();
-    CTRLKIT_REQUIRE(dmin >= -1e-12 * std::max(1.0, W.cwiseAbs().maxCoeff()), fn, name,
-                    ": expected positive semidefinite, got a negative pivot ", dmin);
+    // Cholesky of W + 1e-10 max|W| I (the decomposition the QP solver compiles anyway).
+    CTRLKIT_REQUIRE(ctrlkit::detail::cholesky_definite<CompiledOnUse>(W, false), fn, name,
+                    ": expected positive semidefinite");
   }
 
   static void check_bounds(Vector& lo, Vector& hi, Eigen::Index n, const char* fn, const char* name) {
@@ -265,8 +265,8 @@ class BasicDeepc {
     H << hu.topRows(tini_ * m_), hy.topRows(tini_ * p_), hu.bottomRows(N_ * m_), hy.bottomRows(N_ * p_);
 
     // Diagnostics: rank of H_L and persistency of excitation of order T_ini + N + n.
-    Eigen::ColPivHouseholderQR<Matrix> qr(H.transpose());
-    qr.setThreshold(s.rank_tolerance);
+    const Matrix Ht = H.transpose();
+    const ctrlkit::detail::BasicPivotedQr<CompiledOnUse> qr(Ht, s.rank_tolerance);
     const Eigen::Index rank = qr.rank();
     diag_ = {};
     diag_.columns = ng;
@@ -283,20 +283,27 @@ class BasicDeepc {
         identification::is_persistently_exciting(ud, diag_.required_order, s.rank_tolerance);
     diag_.status = diag_.persistently_exciting ? Status::success : Status::rank_deficient;
 
-    // Parametrisation of g by the QP variables z_g: g = W z_g.
-    Matrix W;
+    // Parametrisation of g by the QP variables z_g: g = W z_g, and H_L W.
+    Matrix HW;
     if (s.regularization == DeepcRegularization::l2_squared) {
       // The constraints and the tracking cost depend on g only through H_L g, and ‖g‖² = ‖V α‖² + ‖g⊥‖²:
-      // the optimal g lies in the row space of H_L, g = V α with V an orthonormal basis of it.
+      // the optimal g lies in the row space of H_L, g = V α with V an orthonormal basis of it: the
+      // first r columns of Q in H_Lᵀ P = Q R. Then H_L V = P Rᵀ Qᵀ V = P R_rᵀ (R_r the first r rows of
+      // R): row perm(j) of H_L V is column j of R_r, without a product.
       const Eigen::Index r = std::max<Eigen::Index>(rank, 1);
-      W = qr.householderQ() * Matrix::Identity(ng, r);
+      W_ = qr.householder_q() * Matrix::Identity(ng, r);
+      HW = Matrix::Zero(H.rows(), r);
+      const Matrix& f = qr.matrix_qr();
+      for (Eigen::Index j = 0; j < H.rows(); ++j) {
+        const Eigen::Index len = std::min(j + 1, r);
+        HW.row(qr.permutation()[static_cast<std::size_t>(j)]).head(len) = f.col(j).head(len).transpose();
+      }
     } else {
-      W.resize(ng, 2 * ng);
-      W << Matrix::Identity(ng, ng), -Matrix::Identity(ng, ng);
+      W_.resize(0, 0);  // g = z⁺ − z⁻
+      HW.resize(H.rows(), 2 * ng);
+      HW << H, -H;
     }
-    W_ = W;
-    const Matrix HW = H * W;
-    const Eigen::Index nzg = W.cols();
+    const Eigen::Index nzg = HW.cols();
     const Eigen::Index nsy = tini_ * p_;
     const Eigen::Index nzs = s.slack == DeepcSlack::none         ? 0
                              : s.slack == DeepcSlack::l2_squared ? nsy
@@ -375,7 +382,13 @@ class BasicDeepc {
       Rbar.block(k * m_, k * m_, m_, m_) = set_.R;
     }
     Matrix P = Matrix::Zero(nz, nz);
-    P.topLeftCorner(nzg, nzg) = 2.0 * (Yf.transpose() * Qbar * Yf + Uf.transpose() * Rbar * Uf);
+    // Every product through the one dense multiply of the MPC set-up (compile cost).
+    const Matrix YtQ =
+                     ctrlkit::detail::mpc_mul<CompiledOnUse>(ctrlkit::detail::mpc_t<CompiledOnUse>(Yf), Qbar),
+                 UtR =
+                     ctrlkit::detail::mpc_mul<CompiledOnUse>(ctrlkit::detail::mpc_t<CompiledOnUse>(Uf), Rbar);
+    P.topLeftCorner(nzg, nzg) = 2.0 * (ctrlkit::detail::mpc_mul<CompiledOnUse>(YtQ, Yf) +
+                                       ctrlkit::detail::mpc_mul<CompiledOnUse>(UtR, Uf));
     q0_ = Vector::Zero(nz);
     if (s.regularization == DeepcRegularization::l2_squared)
       P.topLeftCorner(nzg, nzg).diagonal().array() += 2.0 * s.lambda_g;
@@ -389,7 +402,7 @@ class BasicDeepc {
       P.bottomRightCorner(nsoft, nsoft).diagonal().setConstant(s.y_soft_quadratic);
       q0_.tail(nsoft).setConstant(s.y_soft_linear);
     }
-    Fr_ = -2.0 * Yf.transpose() * Qbar;  // q_g += F_r r
+    Fr_ = -2.0 * YtQ;  // q_g += F_r r
     Qbar_ = Qbar;
     Rbar_ = Rbar;
     // Augmented Lagrangian term ½ρ‖E z − b‖² of the equality rows: zero on the feasible set, so the
@@ -398,12 +411,13 @@ class BasicDeepc {
     const Matrix E = A.topRows(ne);
     const double pscale = P.diagonal().cwiseAbs().maxCoeff();
     const double rho = std::max(1.0, pscale);
-    P.noalias() += rho * E.transpose() * E;
+    P += rho * ctrlkit::detail::mpc_mul<CompiledOnUse>(ctrlkit::detail::mpc_t<CompiledOnUse>(E), E);
     P = 0.5 * (P + P.transpose()).eval();
     Fb_ = -rho * E.transpose();  // q += F_b b, b = [u_ini; y_ini]
 
     q_ = q0_;
     rstack_ = Vector::Zero(N_ * p_);
+    zg_ = Vector::Zero(nzg);
     b_ = Vector::Zero(ne);
     solver_.setup(P, q_, A, l_, u_, s.qp);
     diag_.qp_variables = nz;
@@ -436,7 +450,8 @@ class BasicDeepc {
     b_.head(tini_ * m_) = u_ini;
     b_.tail(nsy) = y_ini;
     q_ = q0_;
-    q_.head(nzg_).noalias() += Fr_ * rstack_;
+    zg_.noalias() = Fr_ * rstack_;  // matrix-vector products into plain vectors: one product type
+    q_.head(nzg_) += zg_;
     q_.noalias() += Fb_ * b_;
     l_.head(ne) = b_;
     u_.head(ne) = b_;
@@ -448,9 +463,13 @@ class BasicDeepc {
     r.iterations = qr.iterations;
     r.fallback = qr.status != optimization::QpStatus::solved;
     if (!r.fallback) {
-      r.g.noalias() = W_ * qr.x.head(nzg_);
-      r.u_plan.noalias() = Uf_ * qr.x.head(nzg_);
-      r.y_plan.noalias() = Yf_ * qr.x.head(nzg_);
+      zg_ = qr.x.head(nzg_);
+      if (set_.regularization == DeepcRegularization::l2_squared)
+        r.g.noalias() = W_ * zg_;
+      else
+        r.g = zg_.head(nzg_ / 2) - zg_.tail(nzg_ / 2);
+      r.u_plan.noalias() = Uf_ * zg_;
+      r.y_plan.noalias() = Yf_ * zg_;
       if (set_.slack == DeepcSlack::l2_squared)
         r.sigma_y = qr.x.segment(nzg_, nsy);
       else if (set_.slack == DeepcSlack::l1)
@@ -496,7 +515,7 @@ class BasicDeepc {
   optimization::BasicQpSolver<CompiledOnUse> solver_;
   Eigen::Index m_ = 0, p_ = 0, tini_ = 0, N_ = 0, nzg_ = 0, nzs_ = 0, nsoft_ = 0;
   Matrix W_, Uf_, Yf_, Fr_, Fb_, Qbar_, Rbar_;
-  Vector q0_, q_, l_, u_, rstack_, b_, buf_u_, buf_y_, plan_, ey_, wy_, wu_;
+  Vector q0_, q_, l_, u_, rstack_, zg_, b_, buf_u_, buf_y_, plan_, ey_, wy_, wu_;
   Eigen::Index observed_ = 0, plan_age_ = 0;
   bool has_plan_ = false;
 };
