@@ -596,9 +596,11 @@ class BasicQpSolver {
   bool admm_factor() {
     K_ = Ps_;
     K_.diagonal().array() += settings_.sigma;
-    As_rho_ =
-        rho_vec_.cwiseSqrt().asDiagonal() * As_;  // preallocated: refactorising in the loop does not allocate
-    K_.noalias() += As_rho_.transpose() * As_rho_;
+    // Preallocated: refactorising in the loop does not allocate. The transpose is stored so that the
+    // product is column-major by column-major, the one matrix product the callers compile as well.
+    As_rho_ = rho_vec_.cwiseSqrt().asDiagonal() * As_;
+    As_rho_t_ = As_rho_.transpose();
+    K_.noalias() += As_rho_t_ * As_rho_;
     llt_K_.compute(K_);
     return llt_K_.info() == Eigen::Success;
   }
@@ -945,7 +947,7 @@ class BasicQpSolver {
   bool admm_ready_ = false;
   double rho_ = 0.1, c_ = 1.0;
   Vector D_, E_, rho_vec_, rho_now_, qs_, ls_, us_;
-  Matrix Ps_, As_, As_rho_, K_;
+  Matrix Ps_, As_, As_rho_, As_rho_t_, K_;
   Eigen::LLT<Matrix> llt_K_{Matrix()};  // as llt_P_
   Vector xs_, zs_, ys_, x_prev_, y_prev_, xt_, zt_, rhs_, tmp_m_, tmp_n_;
   Matrix polish_K_, polish_K0_;
