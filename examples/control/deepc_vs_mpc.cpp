@@ -88,6 +88,20 @@ plot datafile using 1:2 skip 1 with steps lw 2 title "u1 DeePC", '' using 1:4 sk
 unset multiplot
 )gp";
 
+// Every product of this program through these two (the operand types the library's QP and MPC code
+// already multiplies): each product expression of Eigen with other operand types compiles its own
+// kernels, about a second each at -O2.
+Eigen::MatrixXd mul(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  Eigen::MatrixXd c(a.rows(), b.cols());
+  c.noalias() = a * b;
+  return c;
+}
+Eigen::VectorXd mul(const Eigen::MatrixXd& a, const Eigen::VectorXd& x) {
+  Eigen::VectorXd y(a.rows());
+  y.noalias() = a * x;
+  return y;
+}
+
 struct Plant {
   Eigen::MatrixXd A, B, C, D;
 };
@@ -114,15 +128,17 @@ class ModelPredictive {
     const Eigen::MatrixXd O = observability(t_ini);
     Tini_ = toeplitz(t_ini);
     Ot_ = O.transpose();
-    gram_ = Eigen::LLT<Eigen::MatrixXd>(Ot_ * O);
+    gram_ = Eigen::LLT<Eigen::MatrixXd>(mul(Ot_, O));
   }
   // First input for the initial trajectory (stacked samples) and the constant reference r.
   Eigen::VectorXd input(const Eigen::VectorXd& u_ini, const Eigen::VectorXd& y_ini,
                         const Eigen::VectorXd& r) {
     const Eigen::Index m = s_.B.cols();
-    const Eigen::VectorXd e = y_ini - Tini_ * u_ini;
-    Eigen::VectorXd x = gram_.solve(Ot_ * e);
-    for (Eigen::Index j = 0; j < t_ini; ++j) x = s_.A * x + s_.B * u_ini.segment(j * m, m);
+    const Eigen::VectorXd e = y_ini - mul(Tini_, u_ini);
+    Eigen::VectorXd x = mul(Ot_, e);
+    gram_.solveInPlace(x);
+    for (Eigen::Index j = 0; j < t_ini; ++j)
+      x = mul(s_.A, x) + mul(s_.B, Eigen::VectorXd(u_ini.segment(j * m, m)));
     const control::MpcResult& res = mpc_.step(x, r);
     ok_ = ok_ && res.status == control::MpcStatus::solved;
     return res.u;
@@ -147,15 +163,15 @@ class ModelPredictive {
   Eigen::MatrixXd observability(Eigen::Index L) const {
     const Eigen::Index n = s_.A.rows(), p = s_.C.rows();
     Eigen::MatrixXd O(L * p, n), Ak = Eigen::MatrixXd::Identity(n, n);
-    for (Eigen::Index k = 0; k < L; ++k, Ak = s_.A * Ak) O.middleRows(k * p, p) = s_.C * Ak;
+    for (Eigen::Index k = 0; k < L; ++k, Ak = mul(s_.A, Ak)) O.middleRows(k * p, p) = mul(s_.C, Ak);
     return O;
   }
   Eigen::MatrixXd toeplitz(Eigen::Index L) const {  // block (k, j) = C A^(k−1−j) B (j < k), D (j = k)
     const Eigen::Index m = s_.B.cols(), p = s_.C.rows();
     Eigen::MatrixXd T = Eigen::MatrixXd::Zero(L * p, L * m);
     Eigen::MatrixXd AkB = s_.B;
-    for (Eigen::Index d = 1; d < L; ++d, AkB = s_.A * AkB)
-      for (Eigen::Index j = 0; j + d < L; ++j) T.block((j + d) * p, j * m, p, m) = s_.C * AkB;
+    for (Eigen::Index d = 1; d < L; ++d, AkB = mul(s_.A, AkB))
+      for (Eigen::Index j = 0; j + d < L; ++j) T.block((j + d) * p, j * m, p, m) = mul(s_.C, AkB);
     for (Eigen::Index k = 0; k < L; ++k) T.block(k * p, k * m, p, m) = s_.D;
     return T;
   }
@@ -215,7 +231,7 @@ Loop closed_loop(const Plant& s, const Eigen::VectorXd& r, int steps, double noi
   Eigen::VectorXd x = Eigen::VectorXd::Zero(4), uini = Eigen::VectorXd::Zero(2 * t_ini), yini = uini;
   for (int k = 0; k < steps; ++k) {
     const Eigen::VectorXd u = controller(uini, yini);
-    const Eigen::VectorXd y = s.C * x + s.D * u;
+    const Eigen::VectorXd y = mul(s.C, x) + mul(s.D, u);
     L.u.row(k) = u.transpose();
     L.y.row(k) = y.transpose();
     L.cost += (y - r).squaredNorm() + 0.1 * u.squaredNorm();
@@ -225,7 +241,7 @@ Loop closed_loop(const Plant& s, const Eigen::VectorXd& r, int steps, double noi
     yini.head(2 * (t_ini - 1)) = yini.tail(2 * (t_ini - 1)).eval();
     yini.tail(2) = y;
     for (Eigen::Index i = 0; i < 2; ++i) yini(2 * (t_ini - 1) + i) += noise * n01(rng);
-    x = s.A * x + s.B * u;
+    x = mul(s.A, x) + mul(s.B, u);
   }
   return L;
 }
