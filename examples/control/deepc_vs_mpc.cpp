@@ -16,7 +16,7 @@
 //    cost Σ ‖y_k − r‖² + 0.1 ‖u_k‖² (true outputs) relative to the true-model controller without noise,
 //    the mean over the seeds.
 //
-// The model-based controller here is a small condensed QP (inputs only, box bounds) on QpSolver.
+// The model-based controller is ctrlkit::control::LinearMpc with the same cost (no terminal weight).
 //
 // Expected output: equivalence errors ~1e-13; with noise, the unregularised DeePC (λ_g = 0) never
 // moves (noisy data make every future consistent: it predicts y = r with u = 0, J/J* = 34); λ_g of 1
@@ -34,12 +34,12 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/QR>
 
 #include <ctrlkit/control/deepc.hpp>
+#include <ctrlkit/control/linear_mpc.hpp>
 #include <ctrlkit/identification/subspace/identify.hpp>
-#include <ctrlkit/optimization/qp_solver.hpp>
 
 #include "common/cli.hpp"
 #include "common/example_support.hpp"
@@ -88,6 +88,20 @@ plot datafile using 1:2 skip 1 with steps lw 2 title "u1 DeePC", '' using 1:4 sk
 unset multiplot
 )gp";
 
+// Every product of this program through these two (the operand types the library's QP and MPC code
+// already multiplies): each product expression of Eigen with other operand types compiles its own
+// kernels, about a second each at -O2.
+Eigen::MatrixXd mul(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  Eigen::MatrixXd c(a.rows(), b.cols());
+  c.noalias() = a * b;
+  return c;
+}
+Eigen::VectorXd mul(const Eigen::MatrixXd& a, const Eigen::VectorXd& x) {
+  Eigen::VectorXd y(a.rows());
+  y.noalias() = a * x;
+  return y;
+}
+
 struct Plant {
   Eigen::MatrixXd A, B, C, D;
 };
@@ -104,62 +118,67 @@ Plant plant() {
   return s;
 }
 
-// Model-based predictive controller (condensed: inputs only): Y = O x + T U over N samples, cost
-// ‖Y − r‖²_Q̄ + ‖U‖²_R̄, |u_k| ≤ u_limit; the state from the latest T_ini samples by least squares,
-// y_ini = O_ini x_0 + T_ini u_ini, then propagated to the present.
+// Model-based predictive controller: ctrlkit's LinearMpc on (A, B, C, D) with the cost of DeePC,
+// Σ_{k<N} ‖y_k − r‖²_Q + ‖u_k‖²_R (no terminal cost: P = 0; R on u itself: no input target), |u_k| ≤
+// u_limit. The present state from the latest T_ini samples: x_0 by least squares from y_ini = O_ini x_0
+// + T_ini u_ini (normal equations, factorised once), then propagated through the window.
 class ModelPredictive {
  public:
-  ModelPredictive(const Plant& s, double r_weight) : s_(s) {
-    const Eigen::Index n = s.A.rows(), m = s.B.cols(), p = s.C.rows();
-    O_ = observability(horizon);
-    Oini_ = observability(t_ini);
-    T_ = toeplitz(horizon);
+  ModelPredictive(const Plant& s, double r_weight) : s_(s), mpc_(make_mpc(s, r_weight)) {
+    const Eigen::MatrixXd O = observability(t_ini);
     Tini_ = toeplitz(t_ini);
-    Eigen::MatrixXd P = 2.0 * (T_.transpose() * T_);
-    P.diagonal().array() += 2.0 * r_weight;
-    optimization::QpSettings set;
-    set.method = optimization::QpMethod::active_set;
-    const Eigen::Index nu = horizon * m;
-    solver_.setup(P, Eigen::VectorXd::Zero(nu), Eigen::MatrixXd::Identity(nu, nu),
-                  Eigen::VectorXd::Constant(nu, -u_limit), Eigen::VectorXd::Constant(nu, u_limit), set);
-    qr_ = Oini_.colPivHouseholderQr();
-    (void)n;
-    (void)p;
+    Ot_ = O.transpose();
+    gram_ = Eigen::LLT<Eigen::MatrixXd>(mul(Ot_, O));
   }
   // First input for the initial trajectory (stacked samples) and the constant reference r.
   Eigen::VectorXd input(const Eigen::VectorXd& u_ini, const Eigen::VectorXd& y_ini,
                         const Eigen::VectorXd& r) {
     const Eigen::Index m = s_.B.cols();
-    Eigen::VectorXd x = qr_.solve(y_ini - Tini_ * u_ini);
-    for (Eigen::Index j = 0; j < t_ini; ++j) x = s_.A * x + s_.B * u_ini.segment(j * m, m);
-    const Eigen::VectorXd e = O_ * x - r.replicate(horizon, 1);
-    solver_.update_q(2.0 * T_.transpose() * e);
-    const optimization::QpResult& res = solver_.solve();
-    ok_ = ok_ && res.status == optimization::QpStatus::solved;
-    return res.x.head(m);
+    const Eigen::VectorXd e = y_ini - mul(Tini_, u_ini);
+    Eigen::VectorXd x = mul(Ot_, e);
+    gram_.solveInPlace(x);
+    for (Eigen::Index j = 0; j < t_ini; ++j)
+      x = mul(s_.A, x) + mul(s_.B, Eigen::VectorXd(u_ini.segment(j * m, m)));
+    const control::MpcResult& res = mpc_.step(x, r);
+    ok_ = ok_ && res.status == control::MpcStatus::solved;
+    return res.u;
   }
   [[nodiscard]] bool ok() const { return ok_; }
 
  private:
+  static control::LinearMpc make_mpc(const Plant& s, double r_weight) {
+    const Eigen::Index n = s.A.rows(), m = s.B.cols(), p = s.C.rows();
+    control::MpcWeights w;
+    w.Q = Eigen::MatrixXd::Identity(p, p);
+    w.R = r_weight * Eigen::MatrixXd::Identity(m, m);
+    w.P = Eigen::MatrixXd::Zero(n, n);
+    control::MpcConstraints c;
+    c.u_min = Eigen::VectorXd::Constant(m, -u_limit);
+    c.u_max = Eigen::VectorXd::Constant(m, u_limit);
+    control::MpcSettings set;
+    set.horizon = int(horizon);
+    set.input_target = false;
+    return control::LinearMpc(s.A, s.B, s.C, s.D, w, c, set);
+  }
   Eigen::MatrixXd observability(Eigen::Index L) const {
     const Eigen::Index n = s_.A.rows(), p = s_.C.rows();
     Eigen::MatrixXd O(L * p, n), Ak = Eigen::MatrixXd::Identity(n, n);
-    for (Eigen::Index k = 0; k < L; ++k, Ak = s_.A * Ak) O.middleRows(k * p, p) = s_.C * Ak;
+    for (Eigen::Index k = 0; k < L; ++k, Ak = mul(s_.A, Ak)) O.middleRows(k * p, p) = mul(s_.C, Ak);
     return O;
   }
   Eigen::MatrixXd toeplitz(Eigen::Index L) const {  // block (k, j) = C A^(k−1−j) B (j < k), D (j = k)
     const Eigen::Index m = s_.B.cols(), p = s_.C.rows();
     Eigen::MatrixXd T = Eigen::MatrixXd::Zero(L * p, L * m);
     Eigen::MatrixXd AkB = s_.B;
-    for (Eigen::Index d = 1; d < L; ++d, AkB = s_.A * AkB)
-      for (Eigen::Index j = 0; j + d < L; ++j) T.block((j + d) * p, j * m, p, m) = s_.C * AkB;
+    for (Eigen::Index d = 1; d < L; ++d, AkB = mul(s_.A, AkB))
+      for (Eigen::Index j = 0; j + d < L; ++j) T.block((j + d) * p, j * m, p, m) = mul(s_.C, AkB);
     for (Eigen::Index k = 0; k < L; ++k) T.block(k * p, k * m, p, m) = s_.D;
     return T;
   }
   Plant s_;
-  Eigen::MatrixXd O_, Oini_, T_, Tini_;
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;
-  optimization::QpSolver solver_;
+  control::LinearMpc mpc_;
+  Eigen::MatrixXd Tini_, Ot_;
+  Eigen::LLT<Eigen::MatrixXd> gram_;
   bool ok_ = true;
 };
 
@@ -212,7 +231,7 @@ Loop closed_loop(const Plant& s, const Eigen::VectorXd& r, int steps, double noi
   Eigen::VectorXd x = Eigen::VectorXd::Zero(4), uini = Eigen::VectorXd::Zero(2 * t_ini), yini = uini;
   for (int k = 0; k < steps; ++k) {
     const Eigen::VectorXd u = controller(uini, yini);
-    const Eigen::VectorXd y = s.C * x + s.D * u;
+    const Eigen::VectorXd y = mul(s.C, x) + mul(s.D, u);
     L.u.row(k) = u.transpose();
     L.y.row(k) = y.transpose();
     L.cost += (y - r).squaredNorm() + 0.1 * u.squaredNorm();
@@ -222,7 +241,7 @@ Loop closed_loop(const Plant& s, const Eigen::VectorXd& r, int steps, double noi
     yini.head(2 * (t_ini - 1)) = yini.tail(2 * (t_ini - 1)).eval();
     yini.tail(2) = y;
     for (Eigen::Index i = 0; i < 2; ++i) yini(2 * (t_ini - 1) + i) += noise * n01(rng);
-    x = s.A * x + s.B * u;
+    x = mul(s.A, x) + mul(s.B, u);
   }
   return L;
 }
