@@ -10,10 +10,11 @@ if(NOT CLI11_FOUND OR NOT nlohmann_json_FOUND OR NOT fmt_FOUND)
                       "(Debian: apt-get install libcli11-dev nlohmann-json3-dev libfmt-dev); "
                       "or configure with -DCTRLKIT_BUILD_EXAMPLES=OFF")
 endif()
-# CLI11 is compiled once, in common/cli.cpp; the headers need only fmt and nlohmann/json.
-add_library(ctrlkit_example_toolkit STATIC common/cli.cpp)
-target_link_libraries(ctrlkit_example_toolkit PUBLIC ctrlkit::ctrlkit nlohmann_json::nlohmann_json fmt::fmt
-                                              PRIVATE CLI11::CLI11)
+# CLI11 and nlohmann/json are compiled once, in common/cli.cpp and common/json.cpp; the headers need
+# only fmt.
+add_library(ctrlkit_example_toolkit STATIC common/cli.cpp common/json.cpp)
+target_link_libraries(ctrlkit_example_toolkit PUBLIC ctrlkit::ctrlkit fmt::fmt
+                                              PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(ctrlkit_example_toolkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(ctrlkit_example_toolkit PRIVATE ${CTRLKIT_WARNINGS})
 

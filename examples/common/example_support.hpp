@@ -66,46 +66,6 @@ inline std::optional<std::vector<double>> parse_list(const std::string& text) {
   return out;
 }
 
-/// A JSON value built incrementally (objects keep insertion order); nlohmann/json underneath, so
-/// numbers are written in their shortest round-trip form and non-finite numbers as null.
-class Json {
- public:
-  Json() = default;
-  Json(double x) : value_(x) {}                      // NOLINT: implicit by design
-  Json(int x) : value_(x) {}                         // NOLINT
-  Json(long x) : value_(x) {}                        // NOLINT
-  Json(bool b) : value_(b) {}                        // NOLINT
-  Json(const char* s) : value_(std::string(s)) {}    // NOLINT
-  Json(const std::string& s) : value_(s) {}          // NOLINT
-  Json(const std::vector<double>& v) : value_(v) {}  // NOLINT
-
-  /// An empty object.
-  static Json object() {
-    Json j;
-    j.value_ = JsonValue::object();
-    return j;
-  }
-  /// An array of values.
-  static Json array(const std::vector<Json>& items) {
-    Json j;
-    j.value_ = JsonValue::array();
-    for (const Json& item : items) j.value_.push_back(item.value_);
-    return j;
-  }
-  /// Adds a member to an object.
-  Json& set(const std::string& key, const Json& value) {
-    value_[key] = value.value_;
-    return *this;
-  }
-  /// The serialised value.
-  [[nodiscard]] std::string str() const { return value_.dump(); }
-  /// The value as nlohmann/json holds it.
-  [[nodiscard]] const JsonValue& value() const { return value_; }
-
- private:
-  JsonValue value_;
-};
-
 /// Wall-clock seconds of `f()`, the median of `repeats` runs.
 template <class F>
 double median_seconds(int repeats, F&& f) {

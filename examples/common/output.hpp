@@ -23,14 +23,11 @@
 
 #include <fmt/format.h>
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 #include "common/cli.hpp"
+#include "common/json.hpp"
 
 namespace example {
-
-/// JSON value of the examples' --json output; objects keep their members in insertion order.
-using JsonValue = nlohmann::ordered_json;
 
 /// Prints `value` as the one JSON object of --json. nlohmann/json writes the shortest text that reads
 /// back to the same double (0.1, not 0.10000000000000001) and null for NaN and infinities.
