@@ -12,7 +12,6 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/QR>
 
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/on_use.hpp>
@@ -146,21 +145,19 @@ bool qr_refit(on_use_t<OptimizerResult, CompiledOnUse>& r, const NormalEquations
     const ctrlkit::detail::SubsetSolve s =
         ctrlkit::detail::solve_subset<CompiledOnUse>(g, ne.moment().col(t), idx, 0.0);
     if (s.rcond >= rcond_limit) continue;
-    on_use_t<Eigen::MatrixXd, CompiledOnUse> a(ne.rows(), Eigen::Index(idx.size()));
-    on_use_t<Eigen::VectorXd, CompiledOnUse> y(ne.rows());
+    on_use_t<Eigen::MatrixXd, CompiledOnUse> a(ne.rows(), Eigen::Index(idx.size())), y(ne.rows(), 1);
     Eigen::Index row = 0;
     for (std::size_t k = 0; k < zs.size(); ++k) {
       const on_use_t<Eigen::MatrixXd, CompiledOnUse> theta = lib.evaluate(*zs[k]);
       for (std::size_t i = 0; i < idx.size(); ++i)
         a.block(row, Eigen::Index(i), theta.rows(), 1) = theta.col(idx[i]);
-      y.segment(row, theta.rows()) = ys[k]->col(t);
+      y.block(row, 0, theta.rows(), 1) = ys[k]->col(t);
       row += theta.rows();
     }
-    Eigen::ColPivHouseholderQR<on_use_t<Eigen::MatrixXd, CompiledOnUse>> qr(a);
-    const on_use_t<Eigen::VectorXd, CompiledOnUse> w = qr.solve(y);
+    const ctrlkit::detail::MinNormSolve w = ctrlkit::detail::min_norm_solve<CompiledOnUse>(a, y);
     r.coefficients.col(t).setZero();
-    for (std::size_t i = 0; i < idx.size(); ++i) r.coefficients(idx[i], t) = w(Eigen::Index(i));
-    if (qr.rank() < Eigen::Index(idx.size())) r.status = Status::rank_deficient;
+    for (std::size_t i = 0; i < idx.size(); ++i) r.coefficients(idx[i], t) = w.x(Eigen::Index(i), 0);
+    if (w.rank < Eigen::Index(idx.size())) r.status = Status::rank_deficient;
     any = true;
   }
   return any;

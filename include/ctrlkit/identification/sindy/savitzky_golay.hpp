@@ -7,11 +7,11 @@
 #include <cmath>
 
 #include <Eigen/Core>
-#include <Eigen/QR>
 
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/identification/sindy/detail/check.hpp>
+#include <ctrlkit/identification/sindy/detail/subset_solve.hpp>
 #include <ctrlkit/identification/sindy/finite_difference.hpp>
 
 namespace ctrlkit::identification::sindy {
@@ -34,16 +34,32 @@ template <class CompiledOnUse = void>
   on_use_t<Eigen::MatrixXd, CompiledOnUse> a(window, polyorder + 1);  // Vandermonde on offsets -h..h
   for (int i = 0; i < window; ++i)
     for (int k = 0; k <= polyorder; ++k) a(i, k) = std::pow(double(i - h), k);
-  // pinv(A): polynomial coefficients from window values; A pinv(A): fitted values at the offsets.
+  // pinv(A): polynomial coefficients from window values; A pinv(A): fitted values at the offsets. Plain
+  // loops (the weights are window x window, the data pass is a short dot product per entry).
   const on_use_t<Eigen::MatrixXd, CompiledOnUse> pinv =
-      a.colPivHouseholderQr().solve(on_use_t<Eigen::MatrixXd, CompiledOnUse>::Identity(window, window));
-  const on_use_t<Eigen::MatrixXd, CompiledOnUse> fitted = a * pinv;  // window x window
-  const on_use_t<Eigen::RowVectorXd, CompiledOnUse> centre = fitted.row(h);
+      ctrlkit::detail::min_norm_solve<CompiledOnUse>(
+          a, on_use_t<Eigen::MatrixXd, CompiledOnUse>::Identity(window, window))
+          .x;
+  on_use_t<Eigen::MatrixXd, CompiledOnUse> fitted =
+      on_use_t<Eigen::MatrixXd, CompiledOnUse>::Zero(window, window);
+  for (int j = 0; j < window; ++j)
+    for (int k = 0; k <= polyorder; ++k)
+      for (int i = 0; i < window; ++i) fitted(i, j) += a(i, k) * pinv(k, j);
   const Eigen::Index n = x.rows();
   on_use_t<Eigen::MatrixXd, CompiledOnUse> y(n, x.cols());
-  for (Eigen::Index i = h; i < n - h; ++i) y.row(i) = centre * x.middleRows(i - h, window);
-  y.topRows(h) = fitted.topRows(h) * x.topRows(window);
-  y.bottomRows(h) = fitted.bottomRows(h) * x.bottomRows(window);
+  // Sample i of the output from the window starting at sample s with the weights of row `row` of fitted.
+  const auto smooth = [&](Eigen::Index i, Eigen::Index s, int row) {
+    for (Eigen::Index c = 0; c < x.cols(); ++c) {
+      double v = 0.0;
+      for (int w = 0; w < window; ++w) v += fitted(row, w) * x(s + w, c);
+      y(i, c) = v;
+    }
+  };
+  for (Eigen::Index i = h; i < n - h; ++i) smooth(i, i - h, h);
+  for (int i = 0; i < h; ++i) {
+    smooth(i, 0, i);                                // the first full window's fit
+    smooth(n - h + i, n - window, window - h + i);  // the last full window's fit
+  }
   return y;
 }
 
