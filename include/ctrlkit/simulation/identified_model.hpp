@@ -70,6 +70,48 @@ void validate_sindy_simulation(const SindyModel& model, const Vector<double, dyn
   validate_grid(grid, func);
 }
 
+// The library inputs z = (x, u) of an identified model at one point: the state `x` (n entries in the
+// scalar S) followed by the input `u` (double, a constant for AD; none without inputs).
+template <class S>
+struct SindyPoint {
+  const S* x;
+  const double* u;
+  int n;
+  S operator()(int i) const { return i < n ? x[i] : S(u[i - n]); }
+};
+
+// The right-hand side CVODE integrates for an identified model, x' = Xi^T Theta(x, u(t)), for a state of
+// any size N (fixed or dynamic). The model is evaluated through `SindyModel::rhs_into` on a
+// `SindyPoint<S>`, so its code is compiled once per scalar type S, not once per N: S = double, and
+// ad::Dual<double, 1> for the Newton Jacobian (declared below: one direction per evaluation, n
+// evaluations per Jacobian, the same values as one evaluation in n directions). Without that, each of
+// the nine state sizes of `simulate_sindy` compiled its own AD model and feature evaluation.
+// `U` is the input signal (`NoSindyInput`: none).
+struct NoSindyInput {};
+
+template <class U>
+struct SindyRhs {
+  static constexpr int jacobian_directions = 1;
+  const SindyModel* model;
+  const U* u;
+
+  template <class X>
+  Vector<typename X::Scalar, X::RowsAtCompileTime> operator()(double t, const X& x) const {
+    using S = typename X::Scalar;
+    Vector<S, X::RowsAtCompileTime> f(x.size());
+    if constexpr (std::is_same_v<U, NoSindyInput>) {
+      (void)t;
+      model->rhs_into<S>(SindyPoint<S>{x.data(), nullptr, int(x.size())}, f.data());
+    } else {
+      const Vector<double, dynamic> ut = (*u)(t);
+      CTRLKIT_REQUIRE(ut.size() == model->input_dim(), "ctrlkit::simulation::simulate_sindy",
+                      "u(t): expected ", model->input_dim(), " entries, got ", ut.size());
+      model->rhs_into<S>(SindyPoint<S>{x.data(), ut.data(), int(x.size())}, f.data());
+    }
+    return f;
+  }
+};
+
 // Identified models with up to this many states are integrated with fixed-size vectors (the CVODE
 // callbacks then allocate nothing); larger ones with dynamic size.
 inline constexpr int max_static_sindy_states = 8;
@@ -114,10 +156,10 @@ SindyTrajectory integrate_checked(const F& rhs, const Vector<double, dynamic>& x
 }  // namespace detail
 
 /// Integrates an identified continuous-time SINDy model x' = Xi^T Theta(x) with CVODE (the Newton
-/// Jacobian by forward-mode AD through `SindyModel::rhs<S>`), and stops cleanly when the model blows up:
-/// a non-finite state, max_i |x_i| > `options.state_bound` at an output time, or a CVODE failure
-/// (typically step-size underflow before a finite-time singularity). The samples up to the stop are
-/// kept (all finite), with `status`, `stop`, `t_reached` and `message` saying what happened.
+/// Jacobian by forward-mode AD through `SindyModel::rhs_into`, one direction per evaluation), and stops
+/// cleanly when the model blows up: a non-finite state, max_i |x_i| > `options.state_bound` at an output
+/// time, or a CVODE failure (typically step-size underflow before a finite-time singularity). The samples up
+/// to the stop are kept (all finite), with `status`, `stop`, `t_reached` and `message` saying what happened.
 /// The output loop is that of `integrate` (CVODE's own steps, the output times interpolated inside
 /// them); a model with at most 8 states is integrated with a fixed-size state (`Vector<double, N>`,
 /// no allocation in CVODE's callbacks), a larger one with dynamic size.
@@ -138,10 +180,7 @@ template <std::same_as<identification::sindy::SindyModel> Model>
   detail::validate_sindy_simulation(model, x0, grid, options, func);
   CTRLKIT_REQUIRE(model.input_dim() == 0, func, "the model has ", model.input_dim(),
                   " inputs; pass an input signal u(t)");
-  const auto rhs = [&model](double /*t*/, const auto& x) {
-    using S = typename std::remove_cvref_t<decltype(x)>::Scalar;
-    return model.template rhs<S>(x);  // Vector<S, N> for the Vector<S, N> state CVODE's callbacks pass
-  };
+  const detail::SindyRhs<detail::NoSindyInput> rhs{&model, nullptr};
   return detail::with_static_dimension<detail::max_static_sindy_states>(model.state_dim(), [&](auto n) {
     return detail::integrate_checked<decltype(n)::value>(rhs, x0, grid, options, func);
   });
@@ -165,13 +204,7 @@ template <InputSignal U>
   constexpr const char* func = "ctrlkit::simulation::simulate_sindy";
   detail::validate_sindy_simulation(model, x0, grid, options, func);
   CTRLKIT_REQUIRE(model.input_dim() >= 1, func, "the model has no inputs; call simulate_sindy without u");
-  const auto rhs = [&model, &u](double t, const auto& x) {
-    using S = typename std::remove_cvref_t<decltype(x)>::Scalar;
-    const Vector<double, dynamic> ut = u(t);
-    CTRLKIT_REQUIRE(ut.size() == model.input_dim(), "ctrlkit::simulation::simulate_sindy", "u(t): expected ",
-                    model.input_dim(), " entries, got ", ut.size());
-    return model.rhs<S>(x, ut);  // u enters as data (a constant for AD)
-  };
+  const detail::SindyRhs<U> rhs{&model, &u};  // u enters as data (a constant for AD)
   return detail::with_static_dimension<detail::max_static_sindy_states>(model.state_dim(), [&](auto n) {
     return detail::integrate_checked<decltype(n)::value>(rhs, x0, grid, options, func);
   });

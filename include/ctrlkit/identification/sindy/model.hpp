@@ -84,6 +84,24 @@ class SindyModel {
     return combine<S, N>(z);
   }
 
+  /// The kernel of `rhs`: f = Xi^T Theta(z) written to `f[0]`..`f[state_dim() - 1]`, for the point z of
+  /// the library inputs given as `z(i)` (anything `evaluate_feature` accepts, e.g. a function of the
+  /// index). The sums are `rhs`'s, term by term; nothing is checked or allocated. For callers that
+  /// evaluate the model in a hot loop with their own storage (the CVODE bridge
+  /// `simulation::simulate_sindy` uses one instantiation per scalar type for every state size).
+  /// \param z the point (inputs() values). \param f output, state_dim() entries.
+  template <class S, class Z>
+  void rhs_into(const Z& z, S* f) const {
+    for (int t = 0; t < state_dim_; ++t) f[t] = S(0.0);
+    for (const int j : active_) {
+      const S v = library_.evaluate_feature<S>(j, z);
+      for (int t = 0; t < state_dim_; ++t) {
+        const double c = xi_(j, t);
+        if (c != 0.0) f[t] = f[t] + c * v;
+      }
+    }
+  }
+
   /// Predicted derivatives (or next states) Theta(Z) Xi for samples Z = [X U] (rows = samples).
   /// Evaluated in chunks, so memory is O(chunk p). \throws ctrlkit::invalid_argument on a column mismatch.
   template <class CompiledOnUse = void>
@@ -153,14 +171,7 @@ class SindyModel {
   Vector<S, N> combine(const Z& z) const {
     Vector<S, N> f;
     if constexpr (N == Eigen::Dynamic) f.resize(state_dim_);
-    for (int t = 0; t < state_dim_; ++t) f(t) = S(0.0);
-    for (const int j : active_) {
-      const S v = library_.evaluate_feature<S>(j, z);
-      for (int t = 0; t < state_dim_; ++t) {
-        const double c = xi_(j, t);
-        if (c != 0.0) f(t) = f(t) + c * v;
-      }
-    }
+    rhs_into<S>(z, f.data());
     return f;
   }
 
