@@ -78,24 +78,34 @@ struct Stlsq {
                     threshold);
     CTRLKIT_REQUIRE(alpha >= 0.0 && std::isfinite(alpha), fn, "alpha must be >= 0, got ", alpha);
     CTRLKIT_REQUIRE(max_iter >= 1, fn, "max_iter must be >= 1, got ", max_iter);
+    // Plain loops on MatrixXd and the mask (the same arithmetic as the diagonal products and selects
+    // they replace): each Eigen expression type would be compiled into every program calling a fit.
     on_use_t<Eigen::MatrixXd, CompiledOnUse> g = ne.gram();
     on_use_t<Eigen::MatrixXd, CompiledOnUse> b = ne.moment();
-    on_use_t<Eigen::VectorXd, CompiledOnUse> scale = on_use_t<Eigen::VectorXd, CompiledOnUse>::Ones(g.rows());
-    if (normalize_columns) {
-      scale = detail::column_norms(g, fn).cwiseInverse();
-      g = scale.asDiagonal() * g * scale.asDiagonal();
-      b = scale.asDiagonal() * b;
-    }
     const int p = int(g.rows()), m = int(b.cols());
+    on_use_t<Eigen::VectorXd, CompiledOnUse> scale = on_use_t<Eigen::VectorXd, CompiledOnUse>::Ones(p);
+    if (normalize_columns) {
+      const on_use_t<Eigen::VectorXd, CompiledOnUse> norms = detail::column_norms(g, fn);
+      for (int j = 0; j < p; ++j) scale(j) = 1.0 / norms(j);
+      for (int j = 0; j < p; ++j)
+        for (int i = 0; i < p; ++i) g(i, j) = scale(i) * g(i, j) * scale(j);
+      for (int t = 0; t < m; ++t)
+        for (int i = 0; i < p; ++i) b(i, t) = scale(i) * b(i, t);
+    }
     on_use_t<OptimizerResult, CompiledOnUse> r;
     r.coefficients = on_use_t<Eigen::MatrixXd, CompiledOnUse>::Zero(p, m);
     on_use_t<SupportMask, CompiledOnUse> ind = on_use_t<SupportMask, CompiledOnUse>::Constant(p, m, true);
     on_use_t<SupportMask, CompiledOnUse> previous =
         ind;  // PySINDy: pattern of the initial least-squares guess
+    const auto active = [&ind] {
+      Eigen::Index c = 0;
+      for (Eigen::Index i = 0; i < ind.size(); ++i) c += ind.data()[i] ? 1 : 0;
+      return c;
+    };
     bool converged = false;
     for (int k = 0; k < max_iter; ++k) {
       r.coefficients.setZero();
-      if (ind.count() == 0) {
+      if (active() == 0) {
         converged = true;
         break;
       }
@@ -104,22 +114,34 @@ struct Stlsq {
         if (idx.empty()) continue;
         const ctrlkit::detail::SubsetSolve s = ctrlkit::detail::solve_subset(g, b.col(t), idx, alpha);
         for (std::size_t i = 0; i < idx.size(); ++i) r.coefficients(idx[i], t) = s.w(Eigen::Index(i));
-        ind.col(t) = r.coefficients.col(t).array().abs() >= threshold;
-        r.coefficients.col(t) = ind.col(t).select(r.coefficients.col(t), 0.0);
+        for (int j = 0; j < p; ++j) {
+          ind(j, t) = std::abs(r.coefficients(j, t)) >= threshold;
+          if (!ind(j, t)) r.coefficients(j, t) = 0.0;
+        }
       }
       ++r.iterations;
-      const on_use_t<SupportMask, CompiledOnUse> pattern = r.coefficients.array() != 0.0;
-      if (ind.count() == p * m || (pattern == previous).all()) {
+      bool same = true;  // the pattern of nonzero coefficients equals the previous iteration's
+      for (int t = 0; t < m; ++t)
+        for (int j = 0; j < p; ++j) {
+          const bool nonzero = r.coefficients(j, t) != 0.0;
+          same = same && nonzero == previous(j, t);
+          previous(j, t) = nonzero;
+        }
+      if (active() == Eigen::Index(p) * m || same) {
         converged = true;
         break;
       }
-      previous = pattern;
     }
-    r.support = r.coefficients.array().abs() > 1e-14;
+    r.support.resize(p, m);
+    for (int t = 0; t < m; ++t)
+      for (int j = 0; j < p; ++j) r.support(j, t) = std::abs(r.coefficients(j, t)) > 1e-14;
     if (unbias) detail::unbias(g, b, r);
     if (!converged && r.status == Status::success) r.status = Status::no_convergence;
-    r.coefficients = scale.asDiagonal() * r.coefficients;
-    r.support = r.coefficients.array() != 0.0;
+    for (int t = 0; t < m; ++t)
+      for (int j = 0; j < p; ++j) {
+        r.coefficients(j, t) = scale(j) * r.coefficients(j, t);
+        r.support(j, t) = r.coefficients(j, t) != 0.0;
+      }
     return r;
   }
 };
