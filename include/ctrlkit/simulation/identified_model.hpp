@@ -113,8 +113,10 @@ struct SindyRhs {
 };
 
 // Identified models with up to this many states are integrated with fixed-size vectors (the CVODE
-// callbacks then allocate nothing); larger ones with dynamic size.
-inline constexpr int max_static_sindy_states = 8;
+// callbacks then allocate nothing); larger ones with dynamic size. Each fixed size compiles its own
+// integrator (~1 s of g++ -O2 per size in every program calling simulate_sindy), so the fixed sizes cover
+// the small models where an allocation per right-hand side is a noticeable share of a step.
+inline constexpr int max_static_sindy_states = 4;
 
 // Integrates `rhs` (N states) on `grid` with the shared output loop, checking each sample for a blow-up.
 template <int N, class F>
@@ -161,7 +163,7 @@ SindyTrajectory integrate_checked(const F& rhs, const Vector<double, dynamic>& x
 /// time, or a CVODE failure (typically step-size underflow before a finite-time singularity). The samples up
 /// to the stop are kept (all finite), with `status`, `stop`, `t_reached` and `message` saying what happened.
 /// The output loop is that of `integrate` (CVODE's own steps, the output times interpolated inside
-/// them); a model with at most 8 states is integrated with a fixed-size state (`Vector<double, N>`,
+/// them); a model with at most 4 states is integrated with a fixed-size state (`Vector<double, N>`,
 /// no allocation in CVODE's callbacks), a larger one with dynamic size.
 /// \param model identified model with `input_dim() == 0` and `discrete_time() == false`.
 /// \param x0 initial state (`model.state_dim()` entries, finite).
