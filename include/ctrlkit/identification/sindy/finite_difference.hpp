@@ -61,8 +61,11 @@ void stencil_derivative(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Compile
   std::array<double, M> nodes{};
   for (int j = 0; j < M; ++j) nodes[std::size_t(j)] = t(first + j) - t(i);  // relative: better rounding
   const std::array<double, M> w = derivative_weights<M>(nodes, 0.0);
-  dx.row(i).setZero();
-  for (int j = 0; j < M; ++j) dx.row(i) += w[std::size_t(j)] * x.row(first + j);
+  for (Eigen::Index c = 0; c < x.cols(); ++c) {
+    double v = 0.0;
+    for (int j = 0; j < M; ++j) v += w[std::size_t(j)] * x(first + j, c);
+    dx(i, c) = v;
+  }
 }
 
 }  // namespace detail
@@ -83,23 +86,24 @@ template <class CompiledOnUse = void>
   CTRLKIT_REQUIRE(n >= order + 1, fn, "need at least ", order + 1, " samples, got ", n);
   ctrlkit::detail::require_finite(x, fn, "x");
   on_use_t<Eigen::MatrixXd, CompiledOnUse> dx(n, x.cols());
-  if (order == 2) {
-    dx.middleRows(1, n - 2) = (x.bottomRows(n - 2) - x.topRows(n - 2)) / (2.0 * dt);
-    dx.row(0) = (-1.5 * x.row(0) + 2.0 * x.row(1) - 0.5 * x.row(2)) / dt;
-    dx.row(n - 1) = (1.5 * x.row(n - 1) - 2.0 * x.row(n - 2) + 0.5 * x.row(n - 3)) / dt;
-  } else {
-    const double h = 12.0 * dt;
-    dx.middleRows(2, n - 4) = (x.topRows(n - 4) - 8.0 * x.middleRows(1, n - 4) +
-                               8.0 * x.middleRows(3, n - 4) - x.bottomRows(n - 4)) /
-                              h;
-    dx.row(0) = (-25.0 * x.row(0) + 48.0 * x.row(1) - 36.0 * x.row(2) + 16.0 * x.row(3) - 3.0 * x.row(4)) / h;
-    dx.row(1) = (-3.0 * x.row(0) - 10.0 * x.row(1) + 18.0 * x.row(2) - 6.0 * x.row(3) + x.row(4)) / h;
-    dx.row(n - 2) =
-        (3.0 * x.row(n - 1) + 10.0 * x.row(n - 2) - 18.0 * x.row(n - 3) + 6.0 * x.row(n - 4) - x.row(n - 5)) /
-        h;
-    dx.row(n - 1) = (25.0 * x.row(n - 1) - 48.0 * x.row(n - 2) + 36.0 * x.row(n - 3) - 16.0 * x.row(n - 4) +
-                     3.0 * x.row(n - 5)) /
-                    h;
+  // Loops over the columns (the arithmetic of each entry as written; no expression types to compile).
+  for (Eigen::Index c = 0; c < x.cols(); ++c) {
+    if (order == 2) {
+      for (Eigen::Index i = 1; i < n - 1; ++i) dx(i, c) = (x(i + 1, c) - x(i - 1, c)) / (2.0 * dt);
+      dx(0, c) = (-1.5 * x(0, c) + 2.0 * x(1, c) - 0.5 * x(2, c)) / dt;
+      dx(n - 1, c) = (1.5 * x(n - 1, c) - 2.0 * x(n - 2, c) + 0.5 * x(n - 3, c)) / dt;
+    } else {
+      const double h = 12.0 * dt;
+      for (Eigen::Index i = 2; i < n - 2; ++i)
+        dx(i, c) = (x(i - 2, c) - 8.0 * x(i - 1, c) + 8.0 * x(i + 1, c) - x(i + 2, c)) / h;
+      dx(0, c) = (-25.0 * x(0, c) + 48.0 * x(1, c) - 36.0 * x(2, c) + 16.0 * x(3, c) - 3.0 * x(4, c)) / h;
+      dx(1, c) = (-3.0 * x(0, c) - 10.0 * x(1, c) + 18.0 * x(2, c) - 6.0 * x(3, c) + x(4, c)) / h;
+      dx(n - 2, c) =
+          (3.0 * x(n - 1, c) + 10.0 * x(n - 2, c) - 18.0 * x(n - 3, c) + 6.0 * x(n - 4, c) - x(n - 5, c)) / h;
+      dx(n - 1, c) = (25.0 * x(n - 1, c) - 48.0 * x(n - 2, c) + 36.0 * x(n - 3, c) - 16.0 * x(n - 4, c) +
+                      3.0 * x(n - 5, c)) /
+                     h;
+    }
   }
   return dx;
 }

@@ -82,15 +82,12 @@ void accumulate_differences(NormalEquations& ne, const FeatureLibrary& lib,
     const Eigen::Index k = std::min(chunk, rows - r);
     lib.evaluate(z.middleRows(r, k), theta.topRows(k));
     const Eigen::Index lo = std::max<Eigen::Index>(r, 1), hi = std::min(r + k, rows - 1);  // central rows
-    if (hi > lo)
-      dx.middleRows(lo - r, hi - lo) =
-          (z.middleRows(lo + 1, hi - lo).leftCols(n) - z.middleRows(lo - 1, hi - lo).leftCols(n)) /
-          (2.0 * dt);
-    if (r == 0) dx.row(0) = (-1.5 * z.row(0).head(n) + 2.0 * z.row(1).head(n) - 0.5 * z.row(2).head(n)) / dt;
-    if (r + k == rows)
-      dx.row(k - 1) =
-          (1.5 * z.row(rows - 1).head(n) - 2.0 * z.row(rows - 2).head(n) + 0.5 * z.row(rows - 3).head(n)) /
-          dt;
+    for (int c = 0; c < n; ++c) {  // loops: the arithmetic of finite_difference(., dt, 2), entry by entry
+      for (Eigen::Index i = lo; i < hi; ++i) dx(i - r, c) = (z(i + 1, c) - z(i - 1, c)) / (2.0 * dt);
+      if (r == 0) dx(0, c) = (-1.5 * z(0, c) + 2.0 * z(1, c) - 0.5 * z(2, c)) / dt;
+      if (r + k == rows)
+        dx(k - 1, c) = (1.5 * z(rows - 1, c) - 2.0 * z(rows - 2, c) + 0.5 * z(rows - 3, c)) / dt;
+    }
     ctrlkit::detail::require_finite<CompiledOnUse>(dx.topRows(k), "ctrlkit::sindy::fit", "derivatives");
     ne.add(theta.topRows(k), dx.topRows(k));
   }
