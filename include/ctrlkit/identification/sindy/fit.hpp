@@ -12,7 +12,6 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/QR>
 
 #include <ctrlkit/core/assert.hpp>
 #include <ctrlkit/core/on_use.hpp>
@@ -83,15 +82,12 @@ void accumulate_differences(NormalEquations& ne, const FeatureLibrary& lib,
     const Eigen::Index k = std::min(chunk, rows - r);
     lib.evaluate(z.middleRows(r, k), theta.topRows(k));
     const Eigen::Index lo = std::max<Eigen::Index>(r, 1), hi = std::min(r + k, rows - 1);  // central rows
-    if (hi > lo)
-      dx.middleRows(lo - r, hi - lo) =
-          (z.middleRows(lo + 1, hi - lo).leftCols(n) - z.middleRows(lo - 1, hi - lo).leftCols(n)) /
-          (2.0 * dt);
-    if (r == 0) dx.row(0) = (-1.5 * z.row(0).head(n) + 2.0 * z.row(1).head(n) - 0.5 * z.row(2).head(n)) / dt;
-    if (r + k == rows)
-      dx.row(k - 1) =
-          (1.5 * z.row(rows - 1).head(n) - 2.0 * z.row(rows - 2).head(n) + 0.5 * z.row(rows - 3).head(n)) /
-          dt;
+    for (int c = 0; c < n; ++c) {  // loops: the arithmetic of finite_difference(., dt, 2), entry by entry
+      for (Eigen::Index i = lo; i < hi; ++i) dx(i - r, c) = (z(i + 1, c) - z(i - 1, c)) / (2.0 * dt);
+      if (r == 0) dx(0, c) = (-1.5 * z(0, c) + 2.0 * z(1, c) - 0.5 * z(2, c)) / dt;
+      if (r + k == rows)
+        dx(k - 1, c) = (1.5 * z(rows - 1, c) - 2.0 * z(rows - 2, c) + 0.5 * z(rows - 3, c)) / dt;
+    }
     ctrlkit::detail::require_finite<CompiledOnUse>(dx.topRows(k), "ctrlkit::sindy::fit", "derivatives");
     ne.add(theta.topRows(k), dx.topRows(k));
   }
@@ -146,21 +142,19 @@ bool qr_refit(on_use_t<OptimizerResult, CompiledOnUse>& r, const NormalEquations
     const ctrlkit::detail::SubsetSolve s =
         ctrlkit::detail::solve_subset<CompiledOnUse>(g, ne.moment().col(t), idx, 0.0);
     if (s.rcond >= rcond_limit) continue;
-    on_use_t<Eigen::MatrixXd, CompiledOnUse> a(ne.rows(), Eigen::Index(idx.size()));
-    on_use_t<Eigen::VectorXd, CompiledOnUse> y(ne.rows());
+    on_use_t<Eigen::MatrixXd, CompiledOnUse> a(ne.rows(), Eigen::Index(idx.size())), y(ne.rows(), 1);
     Eigen::Index row = 0;
     for (std::size_t k = 0; k < zs.size(); ++k) {
       const on_use_t<Eigen::MatrixXd, CompiledOnUse> theta = lib.evaluate(*zs[k]);
       for (std::size_t i = 0; i < idx.size(); ++i)
         a.block(row, Eigen::Index(i), theta.rows(), 1) = theta.col(idx[i]);
-      y.segment(row, theta.rows()) = ys[k]->col(t);
+      y.block(row, 0, theta.rows(), 1) = ys[k]->col(t);
       row += theta.rows();
     }
-    Eigen::ColPivHouseholderQR<on_use_t<Eigen::MatrixXd, CompiledOnUse>> qr(a);
-    const on_use_t<Eigen::VectorXd, CompiledOnUse> w = qr.solve(y);
+    const ctrlkit::detail::MinNormSolve w = ctrlkit::detail::min_norm_solve<CompiledOnUse>(a, y);
     r.coefficients.col(t).setZero();
-    for (std::size_t i = 0; i < idx.size(); ++i) r.coefficients(idx[i], t) = w(Eigen::Index(i));
-    if (qr.rank() < Eigen::Index(idx.size())) r.status = Status::rank_deficient;
+    for (std::size_t i = 0; i < idx.size(); ++i) r.coefficients(idx[i], t) = w.x(Eigen::Index(i), 0);
+    if (w.rank < Eigen::Index(idx.size())) r.status = Status::rank_deficient;
     any = true;
   }
   return any;
