@@ -27,7 +27,6 @@ JsonValue::JsonValue(unsigned long long i) : impl_(std::make_unique<Impl>(Impl{i
 JsonValue::JsonValue(const char* s) : impl_(std::make_unique<Impl>(Impl{std::string(s)})) {}
 JsonValue::JsonValue(std::string_view s) : impl_(std::make_unique<Impl>(Impl{std::string(s)})) {}
 JsonValue::JsonValue(const std::string& s) : impl_(std::make_unique<Impl>(Impl{s})) {}
-JsonValue::JsonValue(const std::vector<double>& v) : impl_(std::make_unique<Impl>(Impl{v})) {}
 
 // nlohmann/json's rule: a list whose every item is a pair [string, value] is an object.
 JsonValue::JsonValue(std::initializer_list<JsonValue> items) : JsonValue() {
@@ -69,6 +68,8 @@ JsonValue JsonValue::object() {
 }
 
 void JsonValue::push_back(const JsonValue& value) { impl_->j.push_back(value.impl_->j); }
+
+void JsonValue::set(const std::string& key, const JsonValue& value) { impl_->j[key] = value.impl_->j; }
 
 std::string JsonValue::dump(int indent) const { return impl_->j.dump(indent); }
 

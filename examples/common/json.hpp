@@ -19,20 +19,24 @@ namespace example {
 /// non-finite number as null.
 class JsonValue {
  public:
-  JsonValue();                                        // NOLINT: null
-  JsonValue(std::nullptr_t);                          // NOLINT: null
-  JsonValue(bool b);                                  // NOLINT: implicit by design, as nlohmann/json
-  JsonValue(double x);                                // NOLINT
-  JsonValue(int i);                                   // NOLINT
-  JsonValue(long i);                                  // NOLINT
-  JsonValue(long long i);                             // NOLINT
-  JsonValue(unsigned i);                              // NOLINT
-  JsonValue(unsigned long i);                         // NOLINT
-  JsonValue(unsigned long long i);                    // NOLINT
-  JsonValue(const char* s);                           // NOLINT
-  JsonValue(std::string_view s);                      // NOLINT
-  JsonValue(const std::string& s);                    // NOLINT
-  JsonValue(const std::vector<double>& v);            // NOLINT
+  JsonValue();                      // NOLINT: null
+  JsonValue(std::nullptr_t);        // NOLINT: null
+  JsonValue(bool b);                // NOLINT: implicit by design, as nlohmann/json
+  JsonValue(double x);              // NOLINT
+  JsonValue(int i);                 // NOLINT
+  JsonValue(long i);                // NOLINT
+  JsonValue(long long i);           // NOLINT
+  JsonValue(unsigned i);            // NOLINT
+  JsonValue(unsigned long i);       // NOLINT
+  JsonValue(unsigned long long i);  // NOLINT
+  JsonValue(const char* s);         // NOLINT
+  JsonValue(std::string_view s);    // NOLINT
+  JsonValue(const std::string& s);  // NOLINT
+  /// An array of the items of `v`, each converted as above.
+  template <class T>
+  JsonValue(const std::vector<T>& v) : JsonValue(array()) {  // NOLINT
+    for (const T& x : v) push_back(JsonValue(x));
+  }
   JsonValue(std::initializer_list<JsonValue> items);  // NOLINT
   JsonValue(const JsonValue& other);
   JsonValue(JsonValue&& other);
@@ -46,6 +50,8 @@ class JsonValue {
   [[nodiscard]] static JsonValue object();
   /// Appends `value` to an array (a null value becomes an array first).
   void push_back(const JsonValue& value);
+  /// Sets the member `key` of an object to `value` (a null value becomes an object first).
+  void set(const std::string& key, const JsonValue& value);
   /// The JSON text; `indent` >= 0 pretty-prints with that many spaces per level.
   [[nodiscard]] std::string dump(int indent = -1) const;
 

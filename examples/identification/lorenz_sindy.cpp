@@ -274,7 +274,7 @@ int run(int argc, char** argv) {
     example::JsonValue simulation = {{"status", std::string(ctrlkit::to_string(sim.status))},
                                      {"t_reached", sim.t_reached},
                                      {"horizon", horizon}};
-    if (have_reference) simulation["max_trajectory_error"] = traj_err;
+    if (have_reference) simulation.set("max_trajectory_error", traj_err);
     example::JsonValue result = {{"program", "lorenz_sindy"},
                                  {"data", data},
                                  {"samples", x.rows()},
@@ -287,12 +287,12 @@ int run(int argc, char** argv) {
                                  {"coefficients", coefficients},
                                  {"equations", eq}};
     if (lorenz) {
-      result["support_correct"] = support_ok;
-      result["max_relative_error"] = max_rel;
+      result.set("support_correct", support_ok);
+      result.set("max_relative_error", max_rel);
     }
-    result["simulation"] = simulation;
-    result["timings_ms"] = {
-        {"data", read_ms}, {"differentiate", diff_ms}, {"fit", fit_ms}, {"simulate", sim_ms}};
+    result.set("simulation", simulation);
+    result.set("timings_ms",
+               {{"data", read_ms}, {"differentiate", diff_ms}, {"fit", fit_ms}, {"simulate", sim_ms}});
     example::print_json(result);
   } else {
     fmt::print("SINDy on {} samples of '{}'{}\n", x.rows(), data,
