@@ -10,8 +10,8 @@ int main() {
   const Eigen::Matrix<double, 1, 1> one = Eigen::Matrix<double, 1, 1>::Ones();
   const auto s = ctrlkit::analysis::solve_care(one, one, one, one);
   if (s.status != ctrlkit::Status::success)
-    return compile_cost::failed("solve_care", "status is not success");
+    return compile_cost::assert_fail("solve_care", "status is not success");
   const double error = std::abs(s.X(0, 0) - (1.0 + std::sqrt(2.0)));
   // A 2x2 Hamiltonian's Schur form: rounding only.
-  return compile_cost::expect_within("solve_care, |X - (1 + sqrt 2)|", error, 1e-12);
+  return compile_cost::assert_within("solve_care, |X - (1 + sqrt 2)|", error, 1e-12);
 }

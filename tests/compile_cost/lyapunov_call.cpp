@@ -12,8 +12,8 @@ int main() {
   const Eigen::Matrix2d expected{{1.25, 0.25}, {0.25, 0.25}};
   const auto r = ctrlkit::analysis::solve_lyapunov(A, Eigen::Matrix2d::Identity());
   if (r.status != ctrlkit::Status::success)
-    return compile_cost::failed("solve_lyapunov", "status is not success");
+    return compile_cost::assert_fail("solve_lyapunov", "status is not success");
   const double error = (r.X - expected).cwiseAbs().maxCoeff();
   // A 2x2 Schur solve: a few ulps.
-  return compile_cost::expect_within("solve_lyapunov, max |X - closed form|", error, 1e-13);
+  return compile_cost::assert_within("solve_lyapunov, max |X - closed form|", error, 1e-13);
 }

@@ -18,6 +18,6 @@ int main() {
                      Eigen::MatrixXd::Ones(1, 1), Eigen::MatrixXd::Zero(1, 1), w, {}, s);
   const double p = 2.0 + std::sqrt(5.0), K = 2.0 * p / (1.0 + p);
   const double error = std::abs(mpc.step(Eigen::VectorXd::Ones(1)).u(0) + K);
-  return compile_cost::expect_within("LinearMpc::step, |u + K x|", error,
+  return compile_cost::assert_within("LinearMpc::step, |u + K x|", error,
                                      1e-12);  // rounding of a 5-step solve
 }

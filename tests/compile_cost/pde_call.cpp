@@ -28,6 +28,6 @@ int main() {
       pde::build_linear_system(pde::FieldData(x, t, {u}), pde::LibrarySpec{}, options);
   const pde::PdeModel m = pde::identify(s, ctrlkit::identification::sindy::Stlsq{});
   const double error = std::abs(m.coefficient("u_xx") - c);
-  if (m.active_terms() != 1) return compile_cost::failed("pde_identify", m.equation().c_str());
-  return compile_cost::expect_within("pde_identify, |c - 0.5|", error, 1e-4);
+  if (m.active_terms() != 1) return compile_cost::assert_fail("pde_identify", m.equation().c_str());
+  return compile_cost::assert_within("pde_identify, |c - 0.5|", error, 1e-4);
 }

@@ -19,9 +19,9 @@ int main() {
   const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n);
   const opt::QpResult r =
       opt::solve_qp(P, q, A, Eigen::VectorXd::Constant(n, -1.0), Eigen::VectorXd::Ones(n));
-  if (r.status != opt::QpStatus::solved) return compile_cost::failed("solve_qp", "status is not solved");
+  if (r.status != opt::QpStatus::solved) return compile_cost::assert_fail("solve_qp", "status is not solved");
   double error = 0.0;
   for (int i = 0; i < n; ++i) error = std::max(error, std::abs(r.x(i) - std::clamp(-q(i) / p(i), -1.0, 1.0)));
   // An exact active-set solve: only rounding of a 6x6 diagonal system.
-  return compile_cost::expect_within("solve_qp, max |z - closed form|", error, 1e-12);
+  return compile_cost::assert_within("solve_qp, max |z - closed form|", error, 1e-12);
 }

@@ -17,9 +17,9 @@ int main() {
   }
   const sindy::SindyFit r = sindy::fit(sindy::polynomial_library(1), z, dx);
   if (r.optimizer.status != ctrlkit::Status::success)
-    return compile_cost::failed("sindy::fit", "status is not success");
+    return compile_cost::assert_fail("sindy::fit", "status is not success");
   const Eigen::Vector3d expected(0.0, -2.0, 0.0);
   const double error = (r.optimizer.coefficients.col(0) - expected).cwiseAbs().maxCoeff();
   // Noise-free data: only rounding in a 3x3 normal system.
-  return compile_cost::expect_within("sindy::fit, max |Xi - exact|", error, 1e-9);
+  return compile_cost::assert_within("sindy::fit, max |Xi - exact|", error, 1e-9);
 }

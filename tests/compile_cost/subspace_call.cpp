@@ -15,8 +15,8 @@ int main() {
     x = 0.9 * x + u(k, 0);
   }
   const auto r = ctrlkit::identification::identify_subspace(u, y);
-  if (r.model.states() != 1) return compile_cost::failed("identify_subspace", "order is not 1");
+  if (r.model.states() != 1) return compile_cost::assert_fail("identify_subspace", "order is not 1");
   const double pole = r.model.A(0, 0);
   // Exact data: rounding in the SVDs only.
-  return compile_cost::expect_within("identify_subspace, |pole - 0.9|", std::abs(pole - 0.9), 1e-8);
+  return compile_cost::assert_within("identify_subspace, |pole - 0.9|", std::abs(pole - 0.9), 1e-8);
 }

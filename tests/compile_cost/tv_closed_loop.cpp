@@ -25,7 +25,7 @@ int main() {
   const Vector<double, 2> q0(0.3, -0.2);
   const auto run = simulation::simulate_closed_loop(Arm{}, fl, Vector<double, 4>(q0(0), q0(1), 0.0, 0.0),
                                                     simulation::time_grid(0.0, 0.5, 6), options);
-  if (!run.ok()) return compile_cost::failed("simulate_closed_loop", run.message.c_str());
+  if (!run.ok()) return compile_cost::assert_fail("simulate_closed_loop", run.message.c_str());
   // Exact linearization: each q_i obeys q'' + 20 q' + 100 q = 0 (a double pole at -10), so from rest
   // q_i(t) = q_i(0) (1 + 10 t) exp(-10 t).
   double error = 0.0;
@@ -35,5 +35,5 @@ int main() {
       error = std::fmax(error, std::abs(run.x[k](i) - q0(i) * (1 + 10 * t) * std::exp(-10 * t)));
   }
   // CVODE at rtol 1e-10 on an O(1) decaying trajectory.
-  return compile_cost::expect_within("T/V arm closed loop, max |q - analytic|", error, 1e-7);
+  return compile_cost::assert_within("T/V arm closed loop, max |q - analytic|", error, 1e-7);
 }
