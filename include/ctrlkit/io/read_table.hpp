@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/detail/text_lines.hpp>
 
 namespace ctrlkit::io {
 
@@ -137,18 +138,12 @@ template <class CompiledOnUse = void>
   std::vector<double> values;
   std::vector<std::string_view> cells;
   std::vector<std::size_t> starts;
-  std::size_t cols = 0, rows = 0, line_no = 0, first_data_line = 0;
+  std::size_t cols = 0, rows = 0, first_data_line = 0;
   bool need_header = options.header;
-  for (std::size_t pos = 0; pos < text.size();) {
-    std::size_t nl = text.find('\n', pos);
-    if (nl == std::string_view::npos) nl = text.size();
-    std::string_view line = text.substr(pos, nl - pos);
-    pos = nl + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    const std::size_t first = line.find_first_not_of(" \t");
-    if (first == std::string_view::npos) continue;
-    if (options.comment.find(line[first]) != std::string::npos) continue;
+  detail::TextLines lines(text);
+  for (std::string_view line; lines.next(line);) {
+    const std::size_t line_no = lines.number();
+    if (detail::blank_or_comment(line, options.comment)) continue;
     CTRLKIT_REQUIRE(line.find('\0') == std::string_view::npos, fn, "'", source, "' line ", line_no,
                     ": holds a NUL character (binary data?)");
     if (sep == Separator::automatic)

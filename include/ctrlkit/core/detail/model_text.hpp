@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/detail/text_lines.hpp>
 
 namespace ctrlkit::detail {
 
@@ -41,16 +42,10 @@ class ModelTextReader {
   /// The next significant line split into whitespace-separated tokens; false at the end of the text.
   bool next(std::vector<std::string_view>& tokens) {
     tokens.clear();
-    while (pos_ < text_.size()) {
-      std::size_t nl = text_.find('\n', pos_);
-      if (nl == std::string_view::npos) nl = text_.size();
-      std::string_view line = text_.substr(pos_, nl - pos_);
-      pos_ = nl + 1;
-      ++line_no_;
-      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-      const std::size_t first = line.find_first_not_of(" \t");
-      if (first == std::string_view::npos || line[first] == '#') continue;
-      std::size_t i = first;
+    std::string_view line;
+    while (lines_.next(line)) {
+      if (blank_or_comment(line, "#")) continue;
+      std::size_t i = 0;
       while (i < line.size()) {
         while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
         if (i == line.size()) break;
@@ -70,7 +65,7 @@ class ModelTextReader {
 
   /// Throws `ctrlkit::invalid_argument` naming the function, the source, the current line and `why`.
   [[noreturn]] void fail(const std::string& why) const {
-    throw invalid_argument(concat(fn_, ": '", source_, "' line ", line_no_, ": ", why));
+    throw invalid_argument(concat(fn_, ": '", source_, "' line ", lines_.number(), ": ", why));
   }
 
   /// The token as a double (the whole token; `inf`, `-inf`, `nan` accepted, as written by to_chars).
@@ -170,13 +165,13 @@ class ModelTextReader {
     if (next(t)) fail("unexpected content after 'end'");
   }
 
-  [[nodiscard]] std::size_t line() const noexcept { return line_no_; }
+  [[nodiscard]] std::size_t line() const noexcept { return lines_.number(); }
   [[nodiscard]] std::size_t size() const noexcept { return text_.size(); }
 
  private:
   std::string_view text_, source_;
   const char* fn_;
-  std::size_t pos_ = 0, line_no_ = 0;
+  TextLines lines_{text_};
 };
 
 /// Appends a matrix as `<name> rows cols` and rows lines of cols numbers (no data lines when empty).
