@@ -314,10 +314,10 @@ int run(int argc, char** argv) {
     double sysid = 0, max_u_sysid = 0;
     for (int seed = 0; seed < seeds; ++seed) {
       const Experiment e = experiment(s, noise, 100 + std::uint64_t(seed));
-      identification::SubspaceOptions so;
+      identification::subspace::SubspaceOptions so;
       so.order = 4;
       so.block_rows = 10;
-      const identification::SubspaceResult id = identification::identify_subspace(e.u, e.y, so);
+      const identification::subspace::SubspaceResult id = identification::subspace::identify_subspace(e.u, e.y, so);
       ModelPredictive model({id.model.A, id.model.B, id.model.C, id.model.D}, 0.1);
       const Loop li = closed_loop(
           s, r, steps, noise, 500 + std::uint64_t(seed),

@@ -25,7 +25,7 @@
 
 namespace example::identify {
 
-namespace id = ctrlkit::identification;
+namespace id = ctrlkit::identification::subspace;
 namespace lti = ctrlkit::lti;
 
 namespace {

@@ -22,7 +22,7 @@
 
 namespace {
 
-namespace id = ctrlkit::identification;
+namespace id = ctrlkit::identification::subspace;
 
 const Eigen::MatrixXd& table(Eigen::Index n) {
   static const Eigen::MatrixXd small =

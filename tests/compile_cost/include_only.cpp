@@ -18,7 +18,7 @@ static_assert(std::is_class_v<ctrlkit::identification::sindy::ControlAffineSindy
 
 int main() {
   // The static_asserts above are the compile-time checks; at run time, one default of the umbrella.
-  const double rows = double(ctrlkit::identification::SubspaceOptions{}.block_rows);
+  const double rows = double(ctrlkit::identification::subspace::SubspaceOptions{}.block_rows);
   return rows > 0 ? 0
                   : compile_cost::assert_fail("include_only", "SubspaceOptions::block_rows is not positive");
 }

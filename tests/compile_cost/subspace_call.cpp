@@ -14,7 +14,7 @@ int main() {
     y(k, 0) = x;
     x = 0.9 * x + u(k, 0);
   }
-  const auto r = ctrlkit::identification::identify_subspace(u, y);
+  const auto r = ctrlkit::identification::subspace::identify_subspace(u, y);
   if (r.model.states() != 1) return compile_cost::assert_fail("identify_subspace", "order is not 1");
   const double pole = r.model.A(0, 0);
   // Exact data: rounding in the SVDs only.

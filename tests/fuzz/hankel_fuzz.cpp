@@ -6,7 +6,7 @@
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  namespace id = ctrlkit::identification;
+  namespace id = ctrlkit::identification::behavioral;
   ctrlkit::fuzz::Input in(data, size);
   const Eigen::Index rows = in.in_range(0, 60), m = in.in_range(0, 3), p = in.in_range(0, 2);
   const Eigen::Index order = in.in_range(-1, 12);

@@ -6,7 +6,7 @@
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  namespace id = ctrlkit::identification;
+  namespace id = ctrlkit::identification::subspace;
   ctrlkit::fuzz::Input in(data, size);
   const Eigen::Index rows = in.in_range(0, 120), m = in.in_range(0, 2), p = in.in_range(0, 2);
   id::SubspaceOptions options;

@@ -262,7 +262,7 @@ class BasicDeepc {
     CTRLKIT_REQUIRE(s.state_dim >= -1, fn, "state_dim: expected >= 0 or -1 (estimate), got ", s.state_dim);
 
     // Hankel blocks of depth L.
-    const Matrix hu = identification::block_hankel(ud, L), hy = identification::block_hankel(yd, L);
+    const Matrix hu = identification::subspace::block_hankel(ud, L), hy = identification::subspace::block_hankel(yd, L);
     const Eigen::Index ng = hu.cols();
     Matrix H(L * (m_ + p_), ng);  // [U_p; Y_p; U_f; Y_f]
     H << hu.topRows(tini_ * m_), hy.topRows(tini_ * p_), hu.bottomRows(N_ * m_), hy.bottomRows(N_ * p_);
@@ -283,7 +283,7 @@ class BasicDeepc {
     diag_.required_order = L + diag_.state_dim;
     diag_.persistently_exciting =
         T >= diag_.required_order &&
-        identification::is_persistently_exciting(ud, diag_.required_order, s.rank_tolerance);
+        identification::behavioral::is_persistently_exciting(ud, diag_.required_order, s.rank_tolerance);
     diag_.status = diag_.persistently_exciting ? Status::success : Status::rank_deficient;
 
     // Parametrisation of g by the QP variables z_g: g = W z_g, and H_L W.

@@ -12,7 +12,7 @@
 
 namespace {
 
-namespace id = ctrlkit::identification;
+namespace id = ctrlkit::identification::behavioral;
 namespace lti = ctrlkit::lti;
 
 Eigen::MatrixXd white(Eigen::Index n, Eigen::Index m, std::uint64_t seed) {
@@ -152,9 +152,9 @@ TEST(TrajectoryHankel, InterleavesInputsAndOutputs) {
 TEST(TrajectoryHankel, NoSignalIsAnError) {
   const Eigen::MatrixXd none(30, 0);
   CTRLKIT_EXPECT_INVALID((void)id::trajectory_hankel(none, none, 3),
-                         "ctrlkit::identification::trajectory_hankel: u, y: expected at least one signal");
+                         "ctrlkit::identification::behavioral::trajectory_hankel: u, y: expected at least one signal");
   CTRLKIT_EXPECT_INVALID((void)id::is_persistently_exciting(none, 3),
-                         "ctrlkit::identification::is_persistently_exciting: u: expected at least one input");
+                         "ctrlkit::identification::behavioral::is_persistently_exciting: u: expected at least one input");
 }
 
 }  // namespace

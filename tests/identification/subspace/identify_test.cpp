@@ -17,11 +17,11 @@
 
 namespace {
 
-using ctrlkit::identification::SubspaceMethod;
-using ctrlkit::identification::SubspaceOptions;
+using ctrlkit::identification::subspace::SubspaceMethod;
+using ctrlkit::identification::subspace::SubspaceOptions;
 using ctrlkit::testing::near;
 using ctrlkit::testing::near_rel;
-namespace id = ctrlkit::identification;
+namespace id = ctrlkit::identification::subspace;
 namespace lti = ctrlkit::lti;
 
 // Max over true eigenvalues of the distance to the nearest estimated eigenvalue.

@@ -14,7 +14,7 @@
 
 namespace {
 
-namespace id = ctrlkit::identification;
+namespace id = ctrlkit::identification::subspace;
 namespace lti = ctrlkit::lti;
 
 // Two lightly coupled resonances at almost the same frequency (0.95 e^{±0.1i} and 0.95 e^{±(0.1+1e-6)i}),

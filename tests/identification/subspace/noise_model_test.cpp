@@ -11,7 +11,7 @@
 
 namespace {
 
-namespace id = ctrlkit::identification;
+namespace id = ctrlkit::identification::subspace;
 namespace lti = ctrlkit::lti;
 
 // sys4 with process noise w ~ N(0, q² I) and measurement noise v ~ N(0, r² I), independent: the true

@@ -12,7 +12,7 @@
 
 namespace {
 
-namespace id = ctrlkit::identification;
+namespace id = ctrlkit::identification::subspace;
 namespace lti = ctrlkit::lti;
 using id::SubspaceMethod;
 

@@ -18,7 +18,7 @@ struct Sys4Record {
 
 inline Sys4Record sys4_record(const std::string& file, Eigen::Index rows = -1) {
   const Eigen::MatrixXd t =
-      ctrlkit::identification::read_table(std::string(CTRLKIT_TEST_DATA_DIR) + "/subspace/" + file);
+      ctrlkit::identification::subspace::read_table(std::string(CTRLKIT_TEST_DATA_DIR) + "/subspace/" + file);
   const Eigen::Index n = rows < 0 ? t.rows() : rows;
   return {t.topLeftCorner(n, 2), t.block(0, 2, n, 2), t.block(0, 4, n, 2)};
 }

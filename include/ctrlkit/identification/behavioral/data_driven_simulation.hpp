@@ -19,7 +19,7 @@
 #include <ctrlkit/identification/behavioral/trajectory_hankel.hpp>
 #include <ctrlkit/identification/subspace/block_hankel.hpp>
 
-namespace ctrlkit::identification {
+namespace ctrlkit::identification::behavioral {
 
 /// Options of `simulate_data_driven`.
 struct DataDrivenOptions {
@@ -62,7 +62,7 @@ template <class CompiledOnUse = void>
     Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> u_ini,
     Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> y_ini,
     Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> u, const DataDrivenOptions& options = {}) {
-  constexpr const char* fn = "ctrlkit::identification::simulate_data_driven";
+  constexpr const char* fn = "ctrlkit::identification::behavioral::simulate_data_driven";
   const Eigen::Index m = ud.cols(), p = yd.cols(), tini = u_ini.rows(), tau = u.rows();
   CTRLKIT_REQUIRE(m >= 1 && p >= 1, fn, "ud, yd: expected at least one input and one output, got ", m,
                   " and ", p);
@@ -147,4 +147,4 @@ template <class CompiledOnUse = void>
   return res;
 }
 
-}  // namespace ctrlkit::identification
+}  // namespace ctrlkit::identification::behavioral

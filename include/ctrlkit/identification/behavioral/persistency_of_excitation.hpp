@@ -12,7 +12,7 @@
 #include <ctrlkit/identification/behavioral/detail/pivoted_qr.hpp>
 #include <ctrlkit/identification/subspace/block_hankel.hpp>
 
-namespace ctrlkit::identification {
+namespace ctrlkit::identification::behavioral {
 
 /// Numerical rank of a matrix: pivots of a column-pivoted QR of its transpose above `rtol * max pivot`.
 /// \param a any matrix, \param rtol relative threshold in (0, 1).
@@ -28,7 +28,7 @@ template <class CompiledOnUse = void>
 template <class CompiledOnUse = void>
 [[nodiscard]] bool is_persistently_exciting(Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> u,
                                             Eigen::Index order, double rtol = 1e-10) {
-  constexpr const char* fn = "ctrlkit::identification::is_persistently_exciting";
+  constexpr const char* fn = "ctrlkit::identification::behavioral::is_persistently_exciting";
   CTRLKIT_REQUIRE(order >= 1, fn, "order: expected >= 1, got ", order);
   CTRLKIT_REQUIRE(u.cols() >= 1, fn, "u: expected at least one input (column), got none");
   CTRLKIT_REQUIRE(u.rows() >= order, fn, "u: expected at least ", order, " samples, got ", u.rows());
@@ -43,7 +43,7 @@ template <class CompiledOnUse = void>
 template <class CompiledOnUse = void>
 [[nodiscard]] Eigen::Index excitation_order(Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> u,
                                             Eigen::Index max_order, double rtol = 1e-10) {
-  CTRLKIT_REQUIRE(max_order >= 1, "ctrlkit::identification::excitation_order",
+  CTRLKIT_REQUIRE(max_order >= 1, "ctrlkit::identification::behavioral::excitation_order",
                   "max_order: expected >= 1, got ", max_order);
   Eigen::Index lo = 0, hi = std::min<Eigen::Index>(max_order, u.rows());
   // Excitation of order L implies order L - 1: bisect.
@@ -57,4 +57,4 @@ template <class CompiledOnUse = void>
   return lo;
 }
 
-}  // namespace ctrlkit::identification
+}  // namespace ctrlkit::identification::behavioral

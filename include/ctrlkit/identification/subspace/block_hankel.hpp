@@ -9,7 +9,7 @@
 
 #include <ctrlkit/core/assert.hpp>
 
-namespace ctrlkit::identification {
+namespace ctrlkit::identification::subspace {
 
 /// Block Hankel matrix of a signal stored with **samples as rows** (`w` is N x d, row k is w_k).
 ///
@@ -28,7 +28,7 @@ namespace ctrlkit::identification {
 template <class CompiledOnUse = void>
 [[nodiscard]] Eigen::MatrixXd block_hankel(Eigen::Ref<const Eigen::MatrixXd> w, Eigen::Index rows,
                                            Eigen::Index cols = -1) {
-  constexpr const char* fn = "ctrlkit::identification::block_hankel";
+  constexpr const char* fn = "ctrlkit::identification::subspace::block_hankel";
   CTRLKIT_REQUIRE(rows >= 1, fn, "rows: expected >= 1, got ", rows);
   const Eigen::Index n = w.rows(), d = w.cols();
   CTRLKIT_REQUIRE(d >= 1, fn, "w: expected at least one signal (column), got none");
@@ -42,4 +42,4 @@ template <class CompiledOnUse = void>
   return h;
 }
 
-}  // namespace ctrlkit::identification
+}  // namespace ctrlkit::identification::subspace

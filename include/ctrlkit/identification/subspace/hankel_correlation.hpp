@@ -11,7 +11,7 @@
 
 #include <ctrlkit/core/assert.hpp>
 
-namespace ctrlkit::identification {
+namespace ctrlkit::identification::subspace {
 
 /// Streaming accumulator of `Φ = H Hᵀ` for the block Hankel matrix H of `w_k = [u_k; y_k]`
 /// (d = m + p) with `2s` block rows and `j = N - 2s + 1` columns (see `block_hankel`).
@@ -26,7 +26,7 @@ class HankelCorrelation {
   /// \throws ctrlkit::invalid_argument on bad sizes.
   HankelCorrelation(Eigen::Index inputs, Eigen::Index outputs, Eigen::Index block_rows)
       : m_(inputs), p_(outputs), s_(block_rows) {
-    constexpr const char* fn = "ctrlkit::identification::HankelCorrelation";
+    constexpr const char* fn = "ctrlkit::identification::subspace::HankelCorrelation";
     CTRLKIT_REQUIRE(inputs >= 0, fn, "inputs: expected >= 0, got ", inputs);
     CTRLKIT_REQUIRE(outputs >= 1, fn, "outputs: expected >= 1, got ", outputs);
     CTRLKIT_REQUIRE(block_rows >= 1, fn, "block_rows: expected >= 1, got ", block_rows);
@@ -39,7 +39,7 @@ class HankelCorrelation {
   /// Appends one sample. \param u m inputs, \param y p outputs.
   /// \throws ctrlkit::invalid_argument on wrong sizes or non-finite values.
   void push_sample(Eigen::Ref<const Eigen::VectorXd> u, Eigen::Ref<const Eigen::VectorXd> y) {
-    constexpr const char* fn = "ctrlkit::identification::HankelCorrelation::push_sample";
+    constexpr const char* fn = "ctrlkit::identification::subspace::HankelCorrelation::push_sample";
     CTRLKIT_REQUIRE(u.size() == m_, fn, "u: expected ", m_, " entries, got ", u.size());
     CTRLKIT_REQUIRE(y.size() == p_, fn, "y: expected ", p_, " entries, got ", y.size());
     CTRLKIT_REQUIRE_FINITE(u, fn, "sample ", n_, ": u");
@@ -52,7 +52,7 @@ class HankelCorrelation {
   /// Appends a block of samples (samples as rows). \param u N x m, \param y N x p.
   /// \throws ctrlkit::invalid_argument on wrong sizes or non-finite values.
   void push(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y) {
-    constexpr const char* fn = "ctrlkit::identification::HankelCorrelation::push";
+    constexpr const char* fn = "ctrlkit::identification::subspace::HankelCorrelation::push";
     CTRLKIT_REQUIRE(u.cols() == m_, fn, "u: expected ", m_, " columns, got ", u.cols());
     CTRLKIT_REQUIRE_SIZE(y, u.rows(), p_, fn, "y");
     CTRLKIT_REQUIRE_FINITE(u, fn, "u");
@@ -80,7 +80,7 @@ class HankelCorrelation {
   template <class CompiledOnUse = void>
   [[nodiscard]] Eigen::MatrixXd correlation() const {
     const Eigen::Index d = m_ + p_, r = 2 * s_, j = columns();
-    CTRLKIT_REQUIRE(j >= 1, "ctrlkit::identification::HankelCorrelation::correlation",
+    CTRLKIT_REQUIRE(j >= 1, "ctrlkit::identification::subspace::HankelCorrelation::correlation",
                     "expected at least 2s = ", r, " samples, got ", n_);
     // Finish the first block row with the windows still in the buffer.
     Eigen::MatrixXd first = first_;
@@ -132,4 +132,4 @@ class HankelCorrelation {
   Eigen::MatrixXd first_;  // d x (2s d): Σ_t w_t w_{t+b}ᵀ over completed windows
 };
 
-}  // namespace ctrlkit::identification
+}  // namespace ctrlkit::identification::subspace

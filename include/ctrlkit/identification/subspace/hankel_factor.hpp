@@ -15,7 +15,7 @@
 #include <ctrlkit/identification/subspace/detail/linalg.hpp>
 #include <ctrlkit/identification/subspace/hankel_correlation.hpp>
 
-namespace ctrlkit::identification {
+namespace ctrlkit::identification::subspace {
 
 /// How the triangular factor is computed.
 enum class Factorization {
@@ -92,12 +92,12 @@ Eigen::MatrixXd psd_triangular_factor(const Eigen::MatrixXd& r) {
 template <class CompiledOnUse = void>
 [[nodiscard]] HankelFactor hankel_factor(const HankelCorrelation& corr, double cholesky_tolerance = 1e-8) {
   CTRLKIT_REQUIRE(cholesky_tolerance > 0.0 && cholesky_tolerance < 1.0,
-                  "ctrlkit::identification::hankel_factor", "cholesky_tolerance: expected in (0, 1), got ",
+                  "ctrlkit::identification::subspace::hankel_factor", "cholesky_tolerance: expected in (0, 1), got ",
                   cholesky_tolerance);
   const Eigen::Index m = corr.inputs(), p = corr.outputs(), s = corr.block_rows();
   const Eigen::MatrixXd phi = corr.correlation();
   CTRLKIT_REQUIRE(
-      phi.allFinite(), "ctrlkit::identification::hankel_factor",
+      phi.allFinite(), "ctrlkit::identification::subspace::hankel_factor",
       "u, y: too large in magnitude, the sums of their products overflow (beyond 1e308); scale the "
       "data (e.g. to unit variance) before identification");
   const std::vector<Eigen::Index> perm = detail::factor_row_order(m, p, s);
@@ -124,7 +124,7 @@ template <class CompiledOnUse = void>
                                          Eigen::Ref<const Eigen::MatrixXd> y, Eigen::Index s,
                                          Factorization method = Factorization::automatic,
                                          double cholesky_tolerance = 1e-8) {
-  constexpr const char* fn = "ctrlkit::identification::hankel_factor";
+  constexpr const char* fn = "ctrlkit::identification::subspace::hankel_factor";
   CTRLKIT_REQUIRE(s >= 1, fn, "s: expected >= 1, got ", s);
   CTRLKIT_REQUIRE(u.rows() == y.rows(), fn, "u and y: expected the same number of samples, got ", u.rows(),
                   " and ", y.rows());
@@ -162,4 +162,4 @@ template <class CompiledOnUse = void>
   return f;
 }
 
-}  // namespace ctrlkit::identification
+}  // namespace ctrlkit::identification::subspace

@@ -27,7 +27,7 @@
 #include <ctrlkit/lti/detail/eigenvalues.hpp>
 #include <ctrlkit/lti/state_space.hpp>
 
-namespace ctrlkit::identification {
+namespace ctrlkit::identification::subspace {
 
 /// The weighting of the low-rank step `W1 O W2` (O = oblique projection of Y_f along U_f onto W_p).
 ///
@@ -194,7 +194,7 @@ struct SubspaceStep {
 /// \throws ctrlkit::invalid_argument if the order is not admissible (1 <= n <= p (s - 1)).
 template <class CompiledOnUse = void>
 [[nodiscard]] SubspaceStep subspace_step(const HankelFactor& f, const SubspaceOptions& options) {
-  constexpr const char* fn = "ctrlkit::identification::subspace_step";
+  constexpr const char* fn = "ctrlkit::identification::subspace::subspace_step";
   const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows;
   const Eigen::Index ku = m * s, kw = (m + p) * s, ky = p * s;
   const double rtol = options.rank_tolerance;
@@ -271,7 +271,7 @@ template <class CompiledOnUse = void>
                                                      Eigen::Ref<const Eigen::MatrixXd> u,
                                                      Eigen::Ref<const Eigen::MatrixXd> y,
                                                      double rank_tolerance = 1e-10) {
-  constexpr const char* fn = "ctrlkit::identification::estimate_initial_state";
+  constexpr const char* fn = "ctrlkit::identification::subspace::estimate_initial_state";
   lti::detail::check_model(model, fn);
   CTRLKIT_REQUIRE(u.cols() == model.inputs(), fn, "u: expected ", model.inputs(), " columns, got ", u.cols());
   CTRLKIT_REQUIRE_SIZE(y, u.rows(), model.outputs(), fn, "y");
@@ -446,7 +446,7 @@ template <class CompiledOnUse = void>
 [[nodiscard]] SubspaceResult identify_subspace(Eigen::Ref<const Eigen::MatrixXd> u,
                                                Eigen::Ref<const Eigen::MatrixXd> y,
                                                const SubspaceOptions& options = {}) {
-  constexpr const char* fn = "ctrlkit::identification::identify_subspace";
+  constexpr const char* fn = "ctrlkit::identification::subspace::identify_subspace";
   detail::check_io(u, y, options, fn);
   CTRLKIT_REQUIRE(options.order >= 0 && options.order <= y.cols() * (options.block_rows - 1), fn,
                   "order: expected 0 (automatic) or 1..p(s-1) = ", y.cols() * (options.block_rows - 1),
@@ -511,7 +511,7 @@ requires std::invocable<ForEachChunk&, const ChunkSink&>
 [[nodiscard]] SubspaceResult identify_subspace_streamed(Eigen::Index inputs, Eigen::Index outputs,
                                                         ForEachChunk&& for_each_chunk,
                                                         const SubspaceOptions& options = {}) {
-  constexpr const char* fn = "ctrlkit::identification::identify_subspace_streamed";
+  constexpr const char* fn = "ctrlkit::identification::subspace::identify_subspace_streamed";
   CTRLKIT_REQUIRE(inputs >= 1 && outputs >= 1, fn, "inputs, outputs: expected >= 1, got ", inputs, ", ",
                   outputs);
   CTRLKIT_REQUIRE(options.block_rows >= 2, fn, "block_rows: expected >= 2, got ", options.block_rows);
@@ -550,4 +550,4 @@ requires std::invocable<ForEachChunk&, const ChunkSink&>
   });
 }
 
-}  // namespace ctrlkit::identification
+}  // namespace ctrlkit::identification::subspace

@@ -16,7 +16,7 @@
 #include <ctrlkit/core/status.hpp>
 #include <ctrlkit/identification/subspace/detail/linalg.hpp>
 
-namespace ctrlkit::identification {
+namespace ctrlkit::identification::subspace {
 
 /// Result of `estimate_bd_x0` and `InputMatrixAccumulator::solve`.
 struct InputMatrices {
@@ -242,7 +242,7 @@ class InputMatrixAccumulator {
   InputMatrixAccumulator(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::MatrixXd> C,
                          Eigen::Index inputs, bool estimate_d = true, bool estimate_x0 = true)
       : a_(A), c_(C), m_(inputs), nx_(estimate_x0 ? A.rows() : 0), nd_(estimate_d ? C.rows() * inputs : 0) {
-    constexpr const char* fn = "ctrlkit::identification::InputMatrixAccumulator";
+    constexpr const char* fn = "ctrlkit::identification::subspace::InputMatrixAccumulator";
     const Eigen::Index n = A.rows();
     CTRLKIT_REQUIRE_SIZE(A, n, n, fn, "A");
     CTRLKIT_REQUIRE(C.cols() == n, fn, "C: expected ", n, " columns, got ", C.cols());
@@ -259,7 +259,7 @@ class InputMatrixAccumulator {
   /// \throws ctrlkit::invalid_argument on inconsistent sizes or NaN/Inf.
   template <class CompiledOnUse = void>
   void push(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y) {
-    constexpr const char* fn = "ctrlkit::identification::InputMatrixAccumulator::push";
+    constexpr const char* fn = "ctrlkit::identification::subspace::InputMatrixAccumulator::push";
     CTRLKIT_REQUIRE(u.cols() == m_, fn, "u: expected ", m_, " columns, got ", u.cols());
     CTRLKIT_REQUIRE_SIZE(y, u.rows(), c_.rows(), fn, "y");
     CTRLKIT_REQUIRE_FINITE(u, fn, "u");
@@ -278,7 +278,7 @@ class InputMatrixAccumulator {
   template <class CompiledOnUse = void>
   [[nodiscard]] InputMatrices solve(double rank_tolerance = 1e-10) const {
     const Eigen::Index n = a_.rows(), p = c_.rows(), q = unknowns(), nb = n * m_;
-    CTRLKIT_REQUIRE(samples_ * p >= q, "ctrlkit::identification::InputMatrixAccumulator::solve",
+    CTRLKIT_REQUIRE(samples_ * p >= q, "ctrlkit::identification::subspace::InputMatrixAccumulator::solve",
                     "expected at least ", q, " output values for ", q, " unknowns, got ", samples_ * p);
     InputMatrices out;
     Eigen::VectorXd theta = ls_.solve(rank_tolerance, out.rank, out.singular_values);
@@ -358,7 +358,7 @@ template <class CompiledOnUse = void>
                                            Eigen::Ref<const Eigen::MatrixXd> u,
                                            Eigen::Ref<const Eigen::MatrixXd> y, bool estimate_d = true,
                                            bool estimate_x0 = true, double rank_tolerance = 1e-10) {
-  constexpr const char* fn = "ctrlkit::identification::estimate_bd_x0";
+  constexpr const char* fn = "ctrlkit::identification::subspace::estimate_bd_x0";
   CTRLKIT_REQUIRE_SIZE(C, y.cols(), A.rows(), fn, "C");
   CTRLKIT_REQUIRE(y.rows() == u.rows(), fn, "y: expected ", u.rows(), " samples, got ", y.rows());
   InputMatrixAccumulator acc(A, C, u.cols(), estimate_d, estimate_x0);
@@ -366,4 +366,4 @@ template <class CompiledOnUse = void>
   return acc.solve(rank_tolerance);
 }
 
-}  // namespace ctrlkit::identification
+}  // namespace ctrlkit::identification::subspace

@@ -13,7 +13,7 @@
 
 #include <ctrlkit/core/assert.hpp>
 
-namespace ctrlkit::identification {
+namespace ctrlkit::identification::subspace {
 
 /// Reads a numeric table (samples as rows). Values are separated by whitespace and/or commas; empty
 /// lines, lines starting with `#` or `%`, and a first line that is not numeric (a header) are skipped.
@@ -22,7 +22,7 @@ namespace ctrlkit::identification {
 /// \throws ctrlkit::invalid_argument if the file cannot be opened, is empty, or rows differ in length.
 template <class CompiledOnUse = void>
 [[nodiscard]] Eigen::MatrixXd read_table(const std::string& path) {
-  constexpr const char* fn = "ctrlkit::identification::read_table";
+  constexpr const char* fn = "ctrlkit::identification::subspace::read_table";
   std::ifstream in(path);
   CTRLKIT_REQUIRE(in.good(), fn, "cannot open '", path, "'");
   std::vector<double> values;
@@ -67,4 +67,4 @@ template <class CompiledOnUse = void>
       values.data(), rows, cols);
 }
 
-}  // namespace ctrlkit::identification
+}  // namespace ctrlkit::identification::subspace
