@@ -71,7 +71,16 @@ struct DeepcSettings {
   double lambda_y = 1e3;          ///< λ_y > 0 (ignored for `DeepcSlack::none`).
   Eigen::Index state_dim = -1;    ///< n for the excitation check (-1: estimated, see `DeepcDiagnostics`).
   double rank_tolerance = 1e-10;  ///< Relative threshold of the rank decisions (PE test, row space of H_L).
-  optimization::QpSettings qp;    ///< Settings of the QP solver (warm start on by default).
+  /// Settings of the QP solver (warm start on). Two defaults differ from `QpSettings`'s, for the ADMM
+  /// that solves the ℓ1 formulations (their P is singular): no Ruiz equilibration (it slows ADMM 2-5x
+  /// here: the split variables share one unit and one weight, which the equilibration unbalances) and
+  /// 50 000 iterations (the reference ℓ1 problems need 1 200-9 400; docs/predictive-control.md, "ℓ1").
+  optimization::QpSettings qp = [] {
+    optimization::QpSettings q;
+    q.scaling_iterations = 0;
+    q.max_iterations = 50000;
+    return q;
+  }();
 };
 
 /// What `Deepc` found about its data at construction.
@@ -89,12 +98,16 @@ struct DeepcDiagnostics {
   Eigen::Index qp_constraints = 0;  ///< Constraint rows of that QP.
 };
 
-/// Outcome of one `Deepc::step`.
+/// Outcome of one `Deepc::step`. After a failed step (`fallback` true) no field keeps the values of an
+/// earlier step: `u_plan` is the fallback plan, `y_plan`, `g` and `sigma_y` are zero (there is no
+/// prediction), `cost` is +∞ and `g_norm`, `slack_norm`, `output_slack` are 0.
 struct DeepcResult {
-  Eigen::VectorXd u;        ///< m: the input to apply now (the first of `u_plan`, or the fallback).
-  Eigen::VectorXd u_plan;   ///< N m: predicted inputs u_0..u_{N−1} (= U_f g), stacked by sample.
-  Eigen::VectorXd y_plan;   ///< N p: predicted outputs y_0..y_{N−1} (= Y_f g).
-  Eigen::VectorXd g;        ///< Combination of Hankel columns.
+  Eigen::VectorXd u;  ///< m: the input to apply now (the first of `u_plan`, or the fallback).
+  /// N m: predicted inputs u_0..u_{N−1} (= U_f g), stacked by sample; after a failure the fallback plan
+  /// (the last successful plan shifted by the steps since, its last sample held, or `u` held).
+  Eigen::VectorXd u_plan;
+  Eigen::VectorXd y_plan;   ///< N p: predicted outputs y_0..y_{N−1} (= Y_f g); 0 after a failure.
+  Eigen::VectorXd g;        ///< Combination of Hankel columns; 0 after a failure.
   Eigen::VectorXd sigma_y;  ///< T_ini p: slack of the initial outputs (0 for `DeepcSlack::none`).
   /// `solved`, or the QP's failure (primal_infeasible, no_convergence, ...): then `fallback` is true.
   optimization::QpStatus status = optimization::QpStatus::no_convergence;
@@ -103,7 +116,7 @@ struct DeepcResult {
   bool fallback = false;
   int iterations = 0;         ///< Iterations of the QP solver.
   double solve_time = 0.0;    ///< Wall time of the step [s] (q and bounds update, solve, recovery).
-  double cost = 0.0;          ///< The DeePC objective at the solution (all terms, rᵀQr included).
+  double cost = 0.0;  ///< The DeePC objective at the solution (all terms, rᵀQr included); +∞ on failure.
   double g_norm = 0.0;        ///< ‖g‖₂ (l2_squared) or ‖g‖₁ (l1).
   double slack_norm = 0.0;    ///< ‖σ_y‖₁.
   double output_slack = 0.0;  ///< max s of the soft output bounds (0 if hard or none).
@@ -411,10 +424,14 @@ class BasicDeepc {
     // Augmented Lagrangian term ½ρ‖E z − b‖² of the equality rows: zero on the feasible set, so the
     // solution is unchanged, but P + ρ EᵀE is positive definite (active-set method) whenever the
     // tracking cost is only semidefinite (λ_g = 0, noise-free data; docs/predictive-control.md ("DeePC")).
+    // Not with a split variable (ℓ1 g or ℓ1 σ_y): P stays singular along (v, v) in (z⁺, z⁻) whatever ρ,
+    // and the term (ρ ~ max diag P) only ill-conditions the QP and inflates q, the norm that the
+    // relative stopping test of ADMM scales with.
     const Matrix E = A.topRows(ne);
     const double pscale = P.diagonal().cwiseAbs().maxCoeff();
-    const double rho = std::max(1.0, pscale);
-    P += rho * ctrlkit::detail::mpc_mul<CompiledOnUse>(ctrlkit::detail::mpc_t<CompiledOnUse>(E), E);
+    const bool split = s.regularization == DeepcRegularization::l1 || s.slack == DeepcSlack::l1;
+    const double rho = split ? 0.0 : std::max(1.0, pscale);
+    if (!split) P += rho * ctrlkit::detail::mpc_mul<CompiledOnUse>(ctrlkit::detail::mpc_t<CompiledOnUse>(E), E);
     P = 0.5 * (P + P.transpose()).eval();
     Fb_ = -rho * E.transpose();  // q += F_b b, b = [u_ini; y_ini]
 
@@ -458,15 +475,16 @@ class BasicDeepc {
     q_.noalias() += Fb_ * b_;
     l_.head(ne) = b_;
     u_.head(ne) = b_;
-    solver_.update_q(q_);
     solver_.update_bounds(l_, u_);
-    const optimization::QpResult& qr = solver_.solve();
     DeepcResult& r = res_;
+    solver_.update_q(q_);
+    const optimization::QpResult& qr = solver_.solve();
     r.status = qr.status;
     r.iterations = qr.iterations;
-    r.fallback = qr.status != optimization::QpStatus::solved;
+    const Vector& x = qr.x;
+    r.fallback = r.status != optimization::QpStatus::solved;
     if (!r.fallback) {
-      zg_ = qr.x.head(nzg_);
+      zg_ = x.head(nzg_);
       if (set_.regularization == DeepcRegularization::l2_squared)
         r.g.noalias() = W_ * zg_;
       else
@@ -474,12 +492,12 @@ class BasicDeepc {
       r.u_plan.noalias() = Uf_ * zg_;
       r.y_plan.noalias() = Yf_ * zg_;
       if (set_.slack == DeepcSlack::l2_squared)
-        r.sigma_y = qr.x.segment(nzg_, nsy);
+        r.sigma_y = x.segment(nzg_, nsy);
       else if (set_.slack == DeepcSlack::l1)
-        r.sigma_y = qr.x.segment(nzg_, nsy) - qr.x.segment(nzg_ + nsy, nsy);
+        r.sigma_y = x.segment(nzg_, nsy) - x.segment(nzg_ + nsy, nsy);
       else
         r.sigma_y.setZero();
-      r.output_slack = nsoft_ > 0 ? std::max(0.0, qr.x.tail(nsoft_).maxCoeff()) : 0.0;
+      r.output_slack = nsoft_ > 0 ? std::max(0.0, x.tail(nsoft_).maxCoeff()) : 0.0;
       const bool l1g = set_.regularization == DeepcRegularization::l1;
       r.g_norm = l1g ? r.g.lpNorm<1>() : r.g.norm();
       r.slack_norm = r.sigma_y.lpNorm<1>();
@@ -491,21 +509,33 @@ class BasicDeepc {
       if (set_.slack == DeepcSlack::l1) r.cost += set_.lambda_y * r.slack_norm;
       if (set_.slack == DeepcSlack::l2_squared) r.cost += set_.lambda_y * r.sigma_y.squaredNorm();
       if (nsoft_ > 0)
-        r.cost += set_.y_soft_linear * qr.x.tail(nsoft_).sum() +
-                  0.5 * set_.y_soft_quadratic * qr.x.tail(nsoft_).squaredNorm();
+        r.cost += set_.y_soft_linear * x.tail(nsoft_).sum() +
+                  0.5 * set_.y_soft_quadratic * x.tail(nsoft_).squaredNorm();
       r.u = r.u_plan.head(m_);
       plan_ = r.u_plan;
       has_plan_ = true;
       plan_age_ = 0;
     } else {
-      // Fallback: the next input of the last successful plan, else the bounded point nearest to 0.
+      // Fallback: the next input of the last successful plan, else the bounded point nearest to 0. No
+      // field keeps the previous step's values: u_plan is the fallback plan (the last plan shifted, its
+      // last sample held), and there is no prediction (y_plan, g, σ_y zero, cost +∞).
       if (has_plan_) {
         plan_age_ = std::min<Eigen::Index>(plan_age_ + 1, N_ - 1);
-        r.u = plan_.segment(plan_age_ * m_, m_);
+        for (Eigen::Index k = 0; k < N_; ++k)
+          r.u_plan.segment(k * m_, m_) = plan_.segment(std::min(plan_age_ + k, N_ - 1) * m_, m_);
+        r.u = r.u_plan.head(m_);
       } else {
         r.u.setZero();
         r.u = r.u.cwiseMax(set_.u_min).cwiseMin(set_.u_max);
+        for (Eigen::Index k = 0; k < N_; ++k) r.u_plan.segment(k * m_, m_) = r.u;
       }
+      r.y_plan.setZero();
+      r.g.setZero();
+      r.sigma_y.setZero();
+      r.cost = inf_;
+      r.g_norm = 0.0;
+      r.slack_norm = 0.0;
+      r.output_slack = 0.0;
       solver_.cold_start();
     }
     r.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -676,9 +676,11 @@ class BasicQpSolver {
         ++it;
         const QpStatus retry = admm_iterate(it, eps_factor);
         res_.iterations = std::min(it, settings_.max_iterations);
+        // The looser tolerance was met before: still `solved`, with the point that met it (the later
+        // iterates passed no test, and ADMM residuals are not monotone).
+        if (retry != QpStatus::solved) break;
         res_.x = D_.cwiseProduct(xs_);
         res_.y = ys_.cwiseProduct(E_) / c_;
-        if (retry != QpStatus::solved) break;  // the looser tolerance was met before: still `solved`
         tmp_m_ = zs_.cwiseQuotient(E_);
         polish();
       }
