@@ -362,6 +362,21 @@ TEST(Deepc, FallbackUsesTheShiftedLastPlan) {
   EXPECT_EQ(res.status, QpStatus::primal_infeasible);
   EXPECT_TRUE(res.fallback);
   EXPECT_EQ(res.u, plan.segment(2, 2));
+  // No value of the solved step survives (docs/errors.md §9, gap 15): u_plan is the fallback plan, the
+  // solved one shifted by a sample with its last sample held; no prediction; cost +∞.
+  for (Eigen::Index k = 0; k < horizon; ++k)
+    EXPECT_EQ(res.u_plan.segment(2 * k, 2), plan.segment(2 * std::min<Eigen::Index>(k + 1, horizon - 1), 2))
+        << k;
+  EXPECT_EQ(res.y_plan, Eigen::VectorXd::Zero(2 * horizon));
+  EXPECT_EQ(res.g, Eigen::VectorXd::Zero(res.g.size()));
+  EXPECT_EQ(res.sigma_y, Eigen::VectorXd::Zero(res.sigma_y.size()));
+  EXPECT_EQ(res.cost, inf);
+  EXPECT_EQ(res.g_norm, 0.0);
+  // A second failure shifts the plan once more.
+  const ctrlkit::control::DeepcResult& again = deepc.step(uini, bad_y, Eigen::VectorXd::Constant(2, 1.0));
+  EXPECT_TRUE(again.fallback);
+  EXPECT_EQ(again.u, plan.segment(4, 2));
+  EXPECT_EQ(again.u_plan.tail(2), plan.tail(2));
 }
 
 template <class F>

@@ -114,8 +114,8 @@ struct DeepcResult {
   /// The QP failed and `u` is the fallback: the next input of the last successful plan (shifted by the
   /// steps since then, its last sample held), or the input bounds' point nearest to 0 if none exists.
   bool fallback = false;
-  int iterations = 0;         ///< Iterations of the QP solver.
-  double solve_time = 0.0;    ///< Wall time of the step [s] (q and bounds update, solve, recovery).
+  int iterations = 0;       ///< Iterations of the QP solver.
+  double solve_time = 0.0;  ///< Wall time of the step [s] (q and bounds update, solve, recovery).
   double cost = 0.0;  ///< The DeePC objective at the solution (all terms, rᵀQr included); +∞ on failure.
   double g_norm = 0.0;        ///< ‖g‖₂ (l2_squared) or ‖g‖₁ (l1).
   double slack_norm = 0.0;    ///< ‖σ_y‖₁.
@@ -431,7 +431,8 @@ class BasicDeepc {
     const double pscale = P.diagonal().cwiseAbs().maxCoeff();
     const bool split = s.regularization == DeepcRegularization::l1 || s.slack == DeepcSlack::l1;
     const double rho = split ? 0.0 : std::max(1.0, pscale);
-    if (!split) P += rho * ctrlkit::detail::mpc_mul<CompiledOnUse>(ctrlkit::detail::mpc_t<CompiledOnUse>(E), E);
+    if (!split)
+      P += rho * ctrlkit::detail::mpc_mul<CompiledOnUse>(ctrlkit::detail::mpc_t<CompiledOnUse>(E), E);
     P = 0.5 * (P + P.transpose()).eval();
     Fb_ = -rho * E.transpose();  // q += F_b b, b = [u_ini; y_ini]
 
