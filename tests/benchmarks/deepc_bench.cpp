@@ -5,7 +5,8 @@
 // warm-started closed loop. Every result is checked before timing: the cold solve against zref
 // (‖g − g_ref‖∞ and ‖u − u_ref‖∞ ≤ 1e-8), every loop step against an independent solve of the full
 // 185-variable QP (tests/optimization/qp_problems.hpp, QpSolver, cold). Same-run baseline: QpSolver on
-// that full QP (setup + solve, as tests/benchmarks/qp_bench.cpp). See docs/predictive-control.md ("DeePC").
+// that full QP (setup + solve, as tests/benchmarks/qp_bench.cpp). The ℓ1 formulations (λ_g‖g‖₁, ‖σ_y‖₁)
+// cold, against tests/data/deepc_l1. See docs/predictive-control.md ("DeePC").
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored \
     "-Wmaybe-uninitialized"  // Eigen 3.4 GEMM at -O3 -march=native (lyapunov_bench.cpp)
@@ -13,6 +14,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <vector>
@@ -222,6 +224,49 @@ void BM_Deepc_WarmLoop(benchmark::State& state) {
   state.counters["error_u"] = worst;
 }
 
+// ℓ1 DeePC on the same instance (λ_g‖g‖₁ = 1; slack λ_y = 1000, ‖σ_y‖₂² or ‖σ_y‖₁), default settings:
+// cold steps (ADMM on the split QP, 370 or 378 variables, polished). Checked first against
+// tests/data/deepc_l1/large_* (CVXOPT interior point with an exact KKT finish, README there):
+// ‖u − u_ref‖∞ ≤ 1e-8 and the cost to 1e-10 relative.
+void BM_DeepcL1_ColdSolve(benchmark::State& state, ctrlkit::control::DeepcSlack slack, const char* name) {
+  if (!load_or_skip(state)) return;
+  const Data& x = data();
+  const std::filesystem::path ref = std::filesystem::path(CTRLKIT_TEST_DATA_DIR) / "deepc_l1" / name;
+  const Eigen::VectorXd uref = tq::read_vector(ref / "u_plan.txt");
+  if (uref.size() != x.d.Uf.rows()) {
+    state.SkipWithError("tests/data/deepc_l1 reference missing");
+    return;
+  }
+  const double cref = tq::read_matrix(ref / "cost.txt")(0, 0);
+  DeepcSettings s = x.settings;
+  s.regularization = ctrlkit::control::DeepcRegularization::l1;
+  s.lambda_g = 1.0;
+  s.slack = slack;
+  Deepc deepc(x.ud, x.yd, s);
+  const ctrlkit::control::DeepcResult& r = deepc.step(x.d.uini, x.d.yini, x.d.r);
+  const double eu = r.status == opt::QpStatus::solved ? (r.u_plan - uref).lpNorm<Eigen::Infinity>() : 1e300;
+  const double ec = r.status == opt::QpStatus::solved ? std::abs(r.cost - cref) / std::abs(cref) : 1e300;
+  if (!(eu <= accuracy && ec <= 1e-10)) {
+    state.counters["error_u"] = eu;
+    state.SkipWithError("l1 cold solve: ‖u − u_ref‖∞ above 1e-8 or the cost off by 1e-10");
+    return;
+  }
+  const int iterations = r.iterations;
+  Samples t;
+  for (auto _ : state) {
+    t.time([&] {
+      deepc.reset();
+      benchmark::DoNotOptimize(deepc.step(x.d.uini, x.d.yini, x.d.r).u.data());
+    });
+  }
+  t.report(state);
+  state.counters["iterations"] = iterations;
+  state.counters["polished"] = deepc.solver().result().polished ? 1 : 0;
+  state.counters["error_u"] = eu;
+  state.counters["error_cost_rel"] = ec;
+  state.counters["qp_variables"] = static_cast<double>(deepc.diagnostics().qp_variables);
+}
+
 // Same-run baseline: QpSolver on the full QP in (g, σ_y), 185 variables (setup + solve, cold).
 void BM_Baseline_FullQpSetupAndSolve(benchmark::State& state) {
   if (!load_or_skip(state)) return;
@@ -244,5 +289,12 @@ BENCHMARK(BM_Deepc_Construct)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Deepc_ColdSolve)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Deepc_WarmLoop)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Baseline_FullQpSetupAndSolve)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_DeepcL1_ColdSolve, l1g_l2slack, ctrlkit::control::DeepcSlack::l2_squared,
+                  "large_l1g_l2slack")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK_CAPTURE(BM_DeepcL1_ColdSolve, l1g_l1slack, ctrlkit::control::DeepcSlack::l1, "large_l1g_l1slack")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 int main(int argc, char** argv) { return ctrlkit::bench::run(argc, argv); }

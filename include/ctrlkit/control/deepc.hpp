@@ -72,9 +72,10 @@ struct DeepcSettings {
   Eigen::Index state_dim = -1;    ///< n for the excitation check (-1: estimated, see `DeepcDiagnostics`).
   double rank_tolerance = 1e-10;  ///< Relative threshold of the rank decisions (PE test, row space of H_L).
   /// Settings of the QP solver (warm start on). Two defaults differ from `QpSettings`'s, for the ADMM
-  /// that solves the ℓ1 formulations (their P is singular): no Ruiz equilibration (it slows ADMM 2-5x
-  /// here: the split variables share one unit and one weight, which the equilibration unbalances) and
-  /// 50 000 iterations (the reference ℓ1 problems need 1 200-9 400; docs/predictive-control.md, "ℓ1").
+  /// that solves the ℓ1 formulations (their P is singular): no Ruiz equilibration (it slows ADMM 2-4x
+  /// there, more with the ℓ1 slack: the split variables share one unit and one weight, which the
+  /// equilibration unbalances) and 50 000 iterations (the reference ℓ1 problems need 1 200-9 400;
+  /// docs/predictive-control.md, "ℓ1 regularisation"). The ℓ2 formulations use the active-set method.
   optimization::QpSettings qp = [] {
     optimization::QpSettings q;
     q.scaling_iterations = 0;
