@@ -275,6 +275,9 @@ TEST(Deepc, L1RegularizationWithSmallWeightGivesTheNoiseFreePlan) {
   DeepcSettings s = base_settings();
   s.regularization = DeepcRegularization::l1;
   s.lambda_g = 1e-6;
+  // Noise-free data and a negligible λ_g: g is nearly free along the null space of H_L and ADMM meets
+  // its tolerance without identifying the active set (no polish); 10 000 iterations suffice for 1e-4.
+  s.qp.max_iterations = 10000;
   Deepc l1(e.ud, e.yd, s);
   Deepc plain(e.ud, e.yd, base_settings());
   Eigen::VectorXd x = (Eigen::VectorXd(4) << 1.0, -0.5, 0.3, 0.8).finished();

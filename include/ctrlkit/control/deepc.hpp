@@ -74,12 +74,12 @@ struct DeepcSettings {
   /// Settings of the QP solver (warm start on). Two defaults differ from `QpSettings`'s, for the ADMM
   /// that solves the ℓ1 formulations (their P is singular): no Ruiz equilibration (it slows ADMM 2-4x
   /// there, more with the ℓ1 slack: the split variables share one unit and one weight, which the
-  /// equilibration unbalances) and 50 000 iterations (the reference ℓ1 problems need 1 200-9 400;
+  /// equilibration unbalances) and 20 000 iterations (the reference ℓ1 problems need 1 200-9 400;
   /// docs/predictive-control.md, "ℓ1 regularisation"). The ℓ2 formulations use the active-set method.
   optimization::QpSettings qp = [] {
     optimization::QpSettings q;
     q.scaling_iterations = 0;
-    q.max_iterations = 50000;
+    q.max_iterations = 20000;
     return q;
   }();
 };
