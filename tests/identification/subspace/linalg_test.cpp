@@ -71,4 +71,61 @@ TEST(SubspaceSvd, RightDivisionBySubstitutionEqualsLeastSquares) {
   EXPECT_LT((by_substitution - by_svd).norm(), 1e-13);
 }
 
+// The subspace step's SVD (`left_svd`: Gram eigenproblem, then one-sided Jacobi; `refine_leading_svd`)
+// against the module's Jacobi SVD and against the singular values the matrix was built with, on the
+// step's shapes (60 x 80 and 90 x 120: six outputs with s = 10 and s = 15; 10 x 20: one output) and three
+// spectra: noisy (6 values 1 .. 0.2 above a tail 1e-2 .. 1e-3), graded down to 1e-13 (values below
+// sqrt(ε) σ₁, where the Gram matrix alone loses them: its eigenvalues carry an error of ε σ₁², which
+// gave errors of 1e-10 σ₁ on such values before the Jacobi sweeps), and exact rank 6 (a zero tail).
+// Tolerances: both SVDs are backward stable, so each value is within a few r ε σ₁ ≈ 1e-13 σ₁ of the exact
+// one (r <= 90); the leading 6-dimensional subspaces agree to ε σ₁ / gap with a gap >= 0.1 σ₁, measured by
+// the sine of the largest principal angle ||U_refᵀ(:, 6:) U(:, 0:6)||₂ (1e-12 leaves a 50x margin).
+TEST(SubspaceLeftSvd, AgreesWithTheJacobiSvdOnValuesAndLeadingSubspace) {
+  struct Case {
+    Eigen::Index r, c;
+    int spectrum;  // 0 noisy, 1 graded, 2 exact rank 6
+  };
+  for (const Case& k : {Case{60, 80, 0}, Case{90, 120, 0}, Case{10, 20, 0}, Case{60, 80, 1}, Case{90, 120, 2},
+                        Case{10, 20, 2}}) {
+    Eigen::VectorXd sigma(k.r);
+    for (Eigen::Index i = 0; i < k.r; ++i) {
+      if (i < 6)
+        sigma(i) = 1.0 - 0.16 * double(i);
+      else if (k.spectrum == 0)
+        sigma(i) = 1e-2 * std::pow(0.1, double(i - 6) / double(k.r - 6));
+      else if (k.spectrum == 1)
+        sigma(i) = std::pow(10.0, -1.0 - 12.0 * double(i - 6) / double(k.r - 7));
+      else
+        sigma(i) = 0.0;
+    }
+    const Eigen::MatrixXd u0 = orthonormal(k.r, 11 + int(k.r)), v0 = orthonormal(k.c, 12 + int(k.c));
+    const Eigen::MatrixXd a = u0 * sigma.asDiagonal() * v0.leftCols(k.r).transpose();
+    const cd::Svd ref = cd::svd(a, cd::svd_u);
+    cd::LeftSvd d = cd::left_svd(a);
+    cd::refine_leading_svd(d, 6);
+    const std::string what =
+        std::to_string(k.r) + " x " + std::to_string(k.c) + ", spectrum " + std::to_string(k.spectrum);
+    ASSERT_EQ(d.values.size(), k.r) << what;
+    ASSERT_EQ(d.U.rows(), k.r) << what;
+    ASSERT_EQ(d.U.cols(), k.r) << what;
+    EXPECT_LT((d.values - sigma).cwiseAbs().maxCoeff(), 1e-13) << what;
+    EXPECT_LT((d.values - ref.values).cwiseAbs().maxCoeff(), 1e-13) << what;
+    for (Eigen::Index i = 0; i < 6; ++i)
+      EXPECT_NEAR(d.values(i) / sigma(i), 1.0, 1e-13) << what << ", i " << i;
+    EXPECT_LT((d.U.transpose() * d.U - Eigen::MatrixXd::Identity(k.r, k.r)).norm(), 1e-13) << what;
+    const Eigen::MatrixXd cross = ref.U.rightCols(k.r - 6).transpose() * d.U.leftCols(6);
+    EXPECT_LT(cd::svd(cross).values(0), 1e-12) << what;
+    // U diag(σ) spans what A does: the leading columns reproduce A's projection onto them.
+    EXPECT_LT((d.U.leftCols(6) * d.U.leftCols(6).transpose() * a -
+               u0.leftCols(6) * sigma.head(6).asDiagonal() * v0.leftCols(6).transpose())
+                  .norm(),
+              1e-12)
+        << what;
+  }
+  // A zero matrix: zero values and an orthonormal U.
+  const cd::LeftSvd z = cd::left_svd(Eigen::MatrixXd::Zero(5, 8));
+  EXPECT_EQ(z.values.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LT((z.U.transpose() * z.U - Eigen::MatrixXd::Identity(5, 5)).norm(), 1e-14);
+}
+
 }  // namespace

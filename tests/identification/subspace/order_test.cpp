@@ -92,4 +92,29 @@ TEST(SubspaceOrder, GivenOrderIsReported) {
   EXPECT_NE(res.order_reason.find("given"), std::string::npos);
 }
 
+// A zero output record has no dynamics (SLICOT's n4sid reports n = 0): an automatic order is refused with
+// a message that says why, for the in-memory and the streamed path, while a given order still identifies
+// (a zero model). Before, the rule returned n = 1 silently.
+TEST(SubspaceOrder, ZeroOutputRecordRefusesAnAutomaticOrder) {
+  const Record r = known_order(2, 1, 2, 0.0, 400, 9);
+  const Eigen::MatrixXd y = Eigen::MatrixXd::Zero(r.u.rows(), 2);
+  id::SubspaceOptions o;
+  o.block_rows = 5;
+  const std::string expected =
+      "ctrlkit::identification::subspace_step: y: expected outputs that depend on the past";
+  try {
+    (void)id::identify_subspace(r.u, y, o);
+    ADD_FAILURE() << "no exception";
+  } catch (const ctrlkit::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("got all 10 singular values zero"), std::string::npos) << e.what();
+  }
+  const auto chunks = [&](const id::ChunkSink& sink) { sink(r.u, y); };
+  EXPECT_THROW((void)id::identify_subspace_streamed(1, 2, chunks, o), ctrlkit::invalid_argument);
+  o.order = 2;
+  const id::SubspaceResult given = id::identify_subspace(r.u, y, o);
+  EXPECT_EQ(given.order, 2);
+  EXPECT_EQ(given.singular_values.cwiseAbs().maxCoeff(), 0.0);
+}
+
 }  // namespace

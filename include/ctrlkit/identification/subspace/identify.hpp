@@ -108,7 +108,7 @@ OrderChoice choose_subspace_order(const Eigen::VectorXd& sv, Eigen::Index n_max,
   const Eigen::Index k = sv.size();
   if (k < 2 || !(sv(0) > 0.0)) {
     out.clear_cut = false;
-    out.reason = "all singular values are zero; n = 1";
+    out.reason = "all singular values are zero; n = 1 (subspace_step refuses this case)";
     return out;
   }
   const Eigen::Index tail = k / 2;  // trailing half: indices k - tail .. k - 1 (0-based)
@@ -191,7 +191,8 @@ struct SubspaceStep {
 /// `O = L32 L22^+ [L21 L22] Qᵀ`: N4SID decomposes `L32 L22^+ [L21 L22]`, MOESP `L32 L22^+ L22`,
 /// CVA `(L32 L32ᵀ + L33 L33ᵀ)^{-1/2} L32 L22^+ L22` (Γ is then un-weighted by the inverse root).
 /// \param f the factor, \param options method, order, stability and rank tolerance.
-/// \throws ctrlkit::invalid_argument if the order is not admissible (1 <= n <= p (s - 1)).
+/// \throws ctrlkit::invalid_argument if the order is not admissible (1 <= n <= p (s - 1)), or if it is
+/// automatic (0) and every singular value is zero (no dynamics: n would be 0, e.g. a zero output record).
 template <class CompiledOnUse = void>
 [[nodiscard]] SubspaceStep subspace_step(const HankelFactor& f, const SubspaceOptions& options) {
   constexpr const char* fn = "ctrlkit::identification::subspace_step";
@@ -220,11 +221,21 @@ template <class CompiledOnUse = void>
       unweight = roots.sqrt;
     }
   }
-  const ::ctrlkit::detail::Svd svd = ::ctrlkit::detail::svd(g, ::ctrlkit::detail::svd_u);
+  // Only U and the values are needed: the Gram eigenproblem with a Jacobi clean-up (`detail::left_svd`),
+  // 5-8x cheaper than the two-sided Jacobi SVD on the multi-output shapes, as accurate once refined.
+  cd::LeftSvd svd = cd::left_svd(g);
   SubspaceStep st;
   st.singular_values = svd.values;
   st.order_automatic = options.order == 0;
   if (st.order_automatic) {
+    // All values zero (e.g. a zero output record): SLICOT reports n = 0, a model without states, which
+    // `StateSpaceModel` and the B/D/x0 step do not represent; an error says so instead of an arbitrary n.
+    CTRLKIT_REQUIRE(
+        st.singular_values.size() > 0 && st.singular_values(0) > 0.0, fn,
+        "y: expected outputs that depend on the past (an automatic order needs a nonzero singular "
+        "value of the weighted matrix), got all ",
+        st.singular_values.size(),
+        " singular values zero (e.g. a zero output record: order n = 0, no state to identify)");
     // CVA's values are canonical correlations (<= 1): the rule works on their signal-to-noise ratios
     // σ / sqrt(1 - σ²), which spread the values near 1 and, like the other weightings' values, fall to a
     // noise floor.
@@ -246,6 +257,8 @@ template <class CompiledOnUse = void>
     st.order_reason = "given (SubspaceOptions::order)";
   }
   const Eigen::Index n = st.order;
+  cd::refine_leading_svd(svd, n);
+  st.singular_values = svd.values;
   st.gamma = cd::scale_columns(svd.U.leftCols(n), st.singular_values.head(n).cwiseSqrt());
   if (unweight.size() > 0) st.gamma = cd::multiply(unweight, st.gamma);
   st.C = st.gamma.topRows(p);
@@ -441,7 +454,8 @@ SubspaceResult finish(const HankelFactor& f, const SubspaceOptions& o, EstimateI
 /// \param u N x m inputs, \param y N x p outputs (**samples as rows**), \param options see `SubspaceOptions`.
 /// \return model, singular values and diagnostics.
 /// \throws ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf, N < 2s(m+p) + 2s - 1, an order outside
-/// 0..p(s-1), or an input that is not persistently exciting of order 2s.
+/// 0..p(s-1), an input that is not persistently exciting of order 2s, or an automatic order on outputs
+/// without dynamics (every singular value zero, e.g. a zero output record; see `subspace_step`).
 template <class CompiledOnUse = void>
 [[nodiscard]] SubspaceResult identify_subspace(Eigen::Ref<const Eigen::MatrixXd> u,
                                                Eigen::Ref<const Eigen::MatrixXd> y,
@@ -504,7 +518,7 @@ using ChunkSink = std::function<void(Eigen::Ref<const Eigen::MatrixXd>, Eigen::R
 /// `sink(u_chunk, y_chunk)` for the consecutive chunks of the record (any sizes), the same record both
 /// times it is called.
 /// \param options as `identify_subspace`; `Factorization::qr` is not available (it needs the whole record).
-/// 	hrows ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf, too few samples, passes of different
+/// \throws ctrlkit::invalid_argument on inconsistent sizes, NaN/Inf, too few samples, passes of different
 /// lengths, `Factorization::qr`, or the conditions of `identify_subspace`.
 template <class ForEachChunk>
 requires std::invocable<ForEachChunk&, const ChunkSink&>

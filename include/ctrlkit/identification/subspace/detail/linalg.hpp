@@ -8,10 +8,15 @@
 #include <cmath>
 #include <limits>
 
+#include <numeric>
+#include <vector>
+
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
+#include <ctrlkit/core/on_use.hpp>
 #include <ctrlkit/lti/detail/linalg.hpp>
 
 namespace ctrlkit::detail {
@@ -44,6 +49,132 @@ Eigen::Index numerical_rank(const Eigen::VectorXd& sv, double rtol) {
   const double cut = sv.size() > 0 ? rtol * sv(0) : 0.0;
   while (rank < sv.size() && sv(rank) > cut && sv(rank) > 0.0) ++rank;
   return rank;
+}
+
+/// `left_svd`'s result: `Svd` (U r x r, values descending, V empty) and W = Aᵀ U (c x r, column i = σ_i v_i),
+/// which `refine_leading_svd` needs.
+struct LeftSvd : Svd {
+  Eigen::MatrixXd W;  ///< Aᵀ U, columns in the order of `values`
+};
+
+namespace left_svd_detail {
+
+/// One-sided Jacobi sweeps on the columns of W (c x r, squared norms `sq`), the rotations applied to U too:
+/// every pair (i, j), i < `lead`, i < j, with `|w_iᵀ w_j| > tol ||w_i|| ||w_j||` is rotated to orthogonality,
+/// except pairs whose columns are both at the rounding level `floor_sq` (squared norm); at most 30 sweeps.
+template <class Matrix>
+void sweeps(Matrix& w, Matrix& u, Eigen::VectorXd& sq, Eigen::Index lead, double tol, double floor_sq) {
+  const Eigen::Index r = w.cols();
+  for (int sweep = 0; sweep < 30; ++sweep) {
+    bool rotated = false;
+    for (Eigen::Index i = 0; i < std::min(lead, r - 1); ++i)
+      for (Eigen::Index j = i + 1; j < r; ++j) {
+        const double al = sq(i), be = sq(j);
+        if (al <= floor_sq && be <= floor_sq) continue;
+        const double ga = w.col(i).dot(w.col(j));
+        if (!(std::abs(ga) > tol * std::sqrt(al * be))) continue;
+        rotated = true;
+        // The rotation that makes columns i and j orthogonal (Hestenes; t = tan θ, the smaller root).
+        const double zeta = (be - al) / (2.0 * ga);
+        const double t = (zeta >= 0.0 ? 1.0 : -1.0) / (std::abs(zeta) + std::sqrt(1.0 + zeta * zeta));
+        const double cs = 1.0 / std::sqrt(1.0 + t * t), sn = cs * t;
+        for (Matrix* m : {&w, &u})
+          for (Eigen::Index k = 0; k < m->rows(); ++k) {
+            const double x = (*m)(k, i), y = (*m)(k, j);
+            (*m)(k, i) = cs * x - sn * y;
+            (*m)(k, j) = sn * x + cs * y;
+          }
+        sq(i) = w.col(i).squaredNorm();
+        sq(j) = w.col(j).squaredNorm();
+      }
+    if (!rotated) break;
+  }
+}
+
+/// Writes U, W and the values into `out` in descending order of `sq`.
+template <class Matrix>
+void sorted(const Matrix& w, const Matrix& u, const Eigen::VectorXd& sq, LeftSvd& out) {
+  const Eigen::Index r = w.cols();
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(r));
+  std::iota(order.begin(), order.end(), Eigen::Index(0));
+  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index x, Eigen::Index y) { return sq(x) > sq(y); });
+  out.values.resize(r);
+  out.U.resize(u.rows(), r);
+  out.W.resize(w.rows(), r);
+  for (Eigen::Index i = 0; i < r; ++i) {
+    const Eigen::Index k = order[std::size_t(i)];
+    out.values(i) = std::sqrt(sq(k));
+    out.U.col(i) = u.col(k);
+    out.W.col(i) = w.col(k);
+  }
+}
+
+inline constexpr double value_tolerance = 1e-8;  ///< pair non-orthogonality left by `left_svd`
+inline constexpr double vector_tolerance = 4.0 * std::numeric_limits<double>::epsilon();  ///< by `refine`
+
+}  // namespace left_svd_detail
+
+/// Left singular vectors U (r x r) and singular values (descending) of an r x c matrix A with r <= c, the
+/// SVD that the subspace step needs (it never uses V); a tall A goes to `svd(a, svd_u)` (W empty).
+///
+/// Steps: (1) the symmetric eigenproblem of the Gram matrix `A Aᵀ` (Householder tridiagonalisation and
+/// implicit QR, `Eigen::SelfAdjointEigenSolver`, about 10x cheaper than the two-sided Jacobi SVD of `svd`)
+/// gives an orthogonal U₀; (2) `W = Aᵀ U₀` has nearly orthogonal columns whose norms are the singular
+/// values; (3) one-sided (Hestenes) Jacobi sweeps rotate every pair of columns of W whose relative
+/// non-orthogonality `|w_iᵀ w_j| / (||w_i|| ||w_j||)` exceeds 1e-8, the rotations accumulated into U.
+///
+/// Accuracy. Step (1) alone resolves only what the squared values can: the eigenvalues of `A Aᵀ` carry an
+/// absolute error of about ε σ₁², so singular values below about sqrt(ε) σ₁ ≈ 1e-8 σ₁ lose their relative
+/// accuracy and the vectors of such a cluster mix. Step (2) takes the values from A itself: a column's
+/// norm is off only by the squares of its relative non-orthogonalities to the others, which step (3)
+/// brings below 1e-8, so every singular value has a relative error below about r · 1e-16 plus the
+/// rounding of W (a few ε σ₁ absolute, as any SVD of A); columns both at that rounding level (norm below
+/// `sqrt(c) ε σ₁`) are left as they are. The vectors are those of the Gram matrix, exact to about
+/// ε σ₁² / (σ_i² - σ_j²) between directions i and j; `refine_leading_svd` makes the leading ones as
+/// accurate as a Jacobi SVD's (ε σ₁ / gap) once the order is known. On noisy data step (3) rotates
+/// nothing (the Gram vectors are already orthogonal to ~ε σ₁² / (σ_i σ_j)); near-exact data with values
+/// below 1e-8 σ₁ makes it sweep their cluster.
+template <class CompiledOnUse = void>
+LeftSvd left_svd(const Eigen::MatrixXd& a) {
+  using Matrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+  const Eigen::Index r = a.rows(), c = a.cols();
+  LeftSvd out;
+  if (r > c || r == 0) {
+    static_cast<Svd&>(out) = svd(a, svd_u);
+    return out;
+  }
+  Matrix gram = Matrix::Zero(r, r);
+  gram.template selfadjointView<Eigen::Lower>().rankUpdate(a);
+  const Eigen::SelfAdjointEigenSolver<Matrix> eig(gram, Eigen::ComputeEigenvectors);
+  if (eig.info() != Eigen::Success) {  // the QR iteration did not converge (not seen in practice)
+    static_cast<Svd&>(out) = svd(a, svd_u);
+    out.W = multiply(transposed(a), out.U);
+    return out;
+  }
+  Matrix u = eig.eigenvectors().rowwise().reverse();  // descending eigenvalues first
+  Matrix w = multiply(transposed(a), u);              // c x r, columns σ_i v_i up to rounding
+  Eigen::VectorXd sq(r);
+  for (Eigen::Index i = 0; i < r; ++i) sq(i) = w.col(i).squaredNorm();
+  const double floor =
+      std::sqrt(double(c)) * std::numeric_limits<double>::epsilon() * std::sqrt(sq.maxCoeff());
+  left_svd_detail::sweeps(w, u, sq, r, left_svd_detail::value_tolerance, floor * floor);
+  left_svd_detail::sorted(w, u, sq, out);
+  return out;
+}
+
+/// Makes the leading `n` left singular vectors of `left_svd` as accurate as a Jacobi SVD's: every pair
+/// (i, j) with i < n is rotated until `|w_iᵀ w_j| <= 4 ε ||w_i|| ||w_j||` (pairs that both lie beyond n do
+/// not change the leading subspace and are left alone); values and order are updated.
+template <class CompiledOnUse = void>
+void refine_leading_svd(LeftSvd& d, Eigen::Index n) {
+  using Matrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+  const Eigen::Index r = d.U.cols();
+  if (d.W.cols() != r || n <= 0 || r == 0) return;  // from the tall path: already a Jacobi SVD
+  Matrix w = d.W, u = d.U;
+  Eigen::VectorXd sq = d.values.cwiseAbs2();
+  const double floor = std::sqrt(double(w.rows())) * std::numeric_limits<double>::epsilon() * d.values(0);
+  left_svd_detail::sweeps(w, u, sq, n, left_svd_detail::vector_tolerance, floor * floor);
+  left_svd_detail::sorted(w, u, sq, d);
 }
 
 /// Minimum-norm least-squares solution X of `A X = B`, treating singular values of A below `rtol` times
