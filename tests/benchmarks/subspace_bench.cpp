@@ -141,7 +141,8 @@ Shape synthetic(Eigen::Index m, Eigen::Index p, Eigen::Index n, Eigen::Index sam
   return out;
 }
 
-// Args: m, p, s, N, stage (0 whole identification, 1 factor, 2 subspace step, 3 B/D/x0, 4 noise model).
+// Args: m, p, s, N, stage (0 whole identification, 1 factor, 2 subspace step, 3 B/D/x0, 4 noise model,
+// 5 whole identification with CVA).
 void BM_Subspace_Shape(benchmark::State& state) {
   const Eigen::Index m = state.range(0), p = state.range(1), s = state.range(2), samples = state.range(3);
   const int stage = int(state.range(4));
@@ -150,6 +151,7 @@ void BM_Subspace_Shape(benchmark::State& state) {
   id::SubspaceOptions o;
   o.order = n;
   o.block_rows = s;
+  if (stage == 5) o.method = id::SubspaceMethod::cva;
   const id::HankelFactor f = id::hankel_factor(d.u, d.y, s, o.factorization, o.cholesky_tolerance);
   const id::SubspaceStep st = id::subspace_step(f, o);
   id::SubspaceResult res;
@@ -158,6 +160,7 @@ void BM_Subspace_Shape(benchmark::State& state) {
   for (auto _ : state) {
     switch (stage) {
       case 0:
+      case 5:
         benchmark::DoNotOptimize(id::identify_subspace(d.u, d.y, o));
         break;
       case 1:
@@ -180,6 +183,8 @@ void BM_Subspace_Shape(benchmark::State& state) {
 BENCHMARK(BM_Subspace_Shape)
     ->ArgsProduct({{2}, {6}, {15}, {1000, 10000}, {0, 1, 2, 3, 4}})  // 6 outputs, s = 15
     ->Args({2, 6, 10, 4000, 0})                                      // 6 outputs, s = 10
+    ->Args({2, 6, 10, 4000, 5})                                      // the same, CVA
+    ->Args({2, 6, 15, 1000, 5})                                      // 6 outputs, s = 15, CVA
     ->Args({2, 2, 15, 1024, 0})                                      // CD arm
     ->Args({1, 1, 10, 500, 0})                                       // dryer
     ->Args({1, 1, 10, 512, 0})                                       // robot arm

@@ -215,10 +215,14 @@ template <class CompiledOnUse = void>
   } else {
     g = cd::multiply(theta_w, f.L.block(ku, ku, kw, kw));
     if (options.method == SubspaceMethod::cva) {
-      const Eigen::MatrixXd yperp = f.L.bottomRightCorner(ky, kw + ky);
-      const cd::SymmetricRoots roots = cd::symmetric_roots(cd::multiply_transposed(yperp, yperp), rtol);
-      g = cd::multiply(roots.inv_sqrt, g);
-      unweight = roots.sqrt;
+      // W1 = (Y⊥ Y⊥ᵀ)^{-1/2} from the left SVD of Y⊥ = U Σ Vᵀ itself (U Σ^{-1} Uᵀ on the directions whose
+      // eigenvalue σ² exceeds rtol σ₁², as `symmetric_roots` of the Gram matrix would keep them).
+      const cd::LeftSvd yd = cd::left_svd(Eigen::MatrixXd(f.L.bottomRightCorner(ky, kw + ky)));
+      const Eigen::Index rank = cd::numerical_rank(yd.values.cwiseAbs2(), rtol);
+      const Eigen::VectorXd r = yd.values.head(rank);
+      const Eigen::MatrixXd v = yd.U.leftCols(rank);
+      g = cd::multiply(cd::multiply_transposed(cd::scale_columns(v, r.cwiseInverse()), v), g);
+      unweight = cd::multiply_transposed(cd::scale_columns(v, r), v);
     }
   }
   // Only U and the values are needed: the Gram eigenproblem with a Jacobi clean-up (`detail::left_svd`),
