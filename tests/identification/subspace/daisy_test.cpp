@@ -47,8 +47,8 @@ Split split_estimation_mean(const Eigen::MatrixXd& t, Eigen::Index m) {
 }
 
 // Hair dryer (DaISy), n = 4, s = 10, x0 estimated on the validation half. Comparisons with SLICOT (Octave's
-// `n4sid`, the figures of the run reported in issue #18, not re-run in this repository) hold only under
-// identical preprocessing, and there the methods tie:
+// `n4sid`, the figures of issue #18, reproduced by tools/slicot_compare: 85.9 and 91.9 %, Octave 7.3.0,
+// control 3.4.0, 2026-12-18) hold only under identical preprocessing, and there the methods tie:
 //   estimation half's mean removed from both halves: SLICOT 85.9 %, ctrlkit 85.8 / 85.8 / 85.9 %
 //   (N4SID / MOESP / CVA);
 //   each half's own mean removed: SLICOT 91.9–92.1 %, ctrlkit 92.00 / 92.00 / 91.98 %.
@@ -65,20 +65,40 @@ TEST(DaisyDryer, ValidationFitTiesSlicotUnderTheSamePreprocessing) {
   }
 }
 
-// CD player arm (DaISy), n = 4, s = 15, each half's own mean removed, x0 estimated on the validation half:
-// measured 68.2 / 77.8 (N4SID), 70.1 / 78.4 (MOESP), 69.0 / 79.1 % (CVA); with the estimation half's mean
-// removed from both halves 66.2 / 76.9, 68.5 / 77.3, 67.0 / 78.1 %. The SLICOT figure of issue #18
-// (61.5 / 76.9 %) does not record its preprocessing, so it is used here as a regression floor only, not
-// as a comparison.
-TEST(DaisyCdPlayerArm, ValidationFitAboveRegressionFloor) {
+// CD player arm (DaISy), n = 4, s = 15, x0 estimated on the validation half. SLICOT's figures are those of
+// tools/slicot_compare (Octave 7.3.0, control 3.4.0, run 2026-12-18; docs/subspace.md), under the same
+// two preprocessings: each half's own mean removed, SLICOT 64.8 / 78.3 %, ctrlkit 68.2 / 77.8 (N4SID),
+// 70.1 / 78.4 (MOESP), 69.0 / 79.1 % (CVA); the estimation half's mean removed from both halves (the
+// preprocessing of the 61.5 / 76.9 % quoted in issue #18), SLICOT 61.5 / 76.9 %, ctrlkit 66.2 / 76.9,
+// 68.5 / 77.3, 67.0 / 78.1 %. MOESP is SLICOT's weighting (like for like) and ties or beats it on both
+// outputs; the bound is SLICOT's figure - 0.2 points for MOESP and CVA. Unweighted N4SID (a weighting no
+// SLICOT routine computes) is 0.5 points below on y2 with own means and keeps the earlier floor (61.5
+// / 76.9).
+TEST(DaisyCdPlayerArm, ValidationFitTiesOrBeatsSlicotUnderTheSamePreprocessing) {
   const std::string file = ctrlkit::testing::data_file("daisy/CD_player_arm.dat");
   if (file.empty()) GTEST_SKIP() << "daisy/CD_player_arm.dat not found under CTRLKIT_DATA_DIR";
-  const Split d = split(id::read_table(file), 2);
+  const Eigen::MatrixXd t = id::read_table(file);
+  const Split own = split(t, 2), shared = split_estimation_mean(t, 2);
   for (auto method : {SubspaceMethod::n4sid, SubspaceMethod::moesp, SubspaceMethod::cva}) {
-    const Eigen::VectorXd fit = validation_fit(d, method, 4, 15);
-    EXPECT_GE(fit(0), 61.5) << "method " << int(method);
-    EXPECT_GE(fit(1), 76.9) << "method " << int(method);
+    const bool like = method != SubspaceMethod::n4sid;
+    const Eigen::VectorXd fo = validation_fit(own, method, 4, 15), fs = validation_fit(shared, method, 4, 15);
+    EXPECT_GE(fo(0), like ? 64.8 - 0.2 : 61.5) << "own means, method " << int(method);
+    EXPECT_GE(fo(1), like ? 78.3 - 0.2 : 76.9) << "own means, method " << int(method);
+    EXPECT_GE(fs(0), 61.5 - 0.2) << "estimation mean, method " << int(method);
+    EXPECT_GE(fs(1), 76.9 - 0.2) << "estimation mean, method " << int(method);
   }
+}
+
+// Robot arm (DaISy), n = 4, s = 10, each half's own mean removed, x0 estimated on the validation half:
+// SLICOT (tools/slicot_compare, as above) 95.5 % (the same with the estimation half's mean), ctrlkit MOESP
+// and CVA 96.7 %. Bound: SLICOT's figure - 0.2 points. N4SID (1.4 %, an unstable n = 4 model on this
+// record) is not SLICOT's weighting and is not compared.
+TEST(DaisyRobotArm, ValidationFitTiesOrBeatsSlicot) {
+  const std::string file = ctrlkit::testing::data_file("daisy/robot_arm.dat");
+  if (file.empty()) GTEST_SKIP() << "daisy/robot_arm.dat not found under CTRLKIT_DATA_DIR";
+  const Split own = split(id::read_table(file), 1);
+  for (auto method : {SubspaceMethod::moesp, SubspaceMethod::cva})
+    EXPECT_GE(validation_fit(own, method, 4, 10)(0), 95.5 - 0.2) << "method " << int(method);
 }
 
 // The one-step-ahead predictor with the identified K fits at least as well as simulation on every output
@@ -89,7 +109,7 @@ TEST(DaisyCdPlayerArm, ValidationFitAboveRegressionFloor) {
 //   CD arm (n = 4, s = 15): 71.7 / 78.4 vs 68.2 / 77.8, 81.7 / 80.2 vs 70.1 / 78.4, 81.5 / 79.5 vs 69.0
 //   / 79.1; dryer (n = 4, s = 10):  95.6 vs 92.0, 95.6 vs 92.0, 95.5 vs 92.0; robot arm (n = 4, s = 10): 61.4
 //   vs 1.4, 98.5 vs 96.7, 98.5 vs 96.7.
-// SLICOT's predictor on the CD arm (MOESP, same preprocessing): 82 / 80 %.
+// SLICOT's predictor (tools/slicot_compare, own means): CD arm 82.1 / 80.2 %, dryer 95.5 %, robot arm 98.8 %.
 struct PredictionCase {
   const char* file;
   Eigen::Index inputs, order, block_rows;
