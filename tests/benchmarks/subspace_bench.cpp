@@ -5,7 +5,9 @@
 // Multi-output shapes (synthetic records, seeded): 6 outputs with s = 15 (n = 6, m = 2), and the shapes of
 // the DaISy records (CD arm m = 2, p = 2, s = 15; dryer and robot arm m = p = 1, s = 10; 6 outputs with s =
 // 10), identified whole and stage by stage (factor, subspace step, B/D/x0, noise model) so that a profile
-// shows where the time goes.
+// shows where the time goes; `BM_Subspace_StepSvd` times the subspace step's SVD alone, the Jacobi SVD it
+// used before against `detail::left_svd`, in the same run. SLICOT's times for the same shapes:
+// tools/slicot_compare/run.sh (Octave).
 // GCC 12 reports a false -Wmaybe-uninitialized inside its own avx512fintrin.h when Eigen is built with
 // -O3 -march=native; the warning is in the compiler header, not in ctrlkit code.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
