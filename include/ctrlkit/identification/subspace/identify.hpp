@@ -215,8 +215,8 @@ template <class CompiledOnUse = void>
   } else {
     g = cd::multiply(theta_w, f.L.block(ku, ku, kw, kw));
     if (options.method == SubspaceMethod::cva) {
-      // W1 = (Y⊥ Y⊥ᵀ)^{-1/2} from the left SVD of Y⊥ = U Σ Vᵀ itself (U Σ^{-1} Uᵀ on the directions whose
-      // eigenvalue σ² exceeds rtol σ₁², as `symmetric_roots` of the Gram matrix would keep them).
+      // W1 = (Y⊥ Y⊥ᵀ)^{-1/2} from the left SVD of Y⊥ = U Σ Vᵀ itself: U Σ^{-1} Uᵀ on the directions whose
+      // eigenvalue σ² of the Gram matrix exceeds rtol σ₁².
       const cd::LeftSvd yd = cd::left_svd(Eigen::MatrixXd(f.L.bottomRightCorner(ky, kw + ky)));
       const Eigen::Index rank = cd::numerical_rank(yd.values.cwiseAbs2(), rtol);
       const Eigen::VectorXd r = yd.values.head(rank);

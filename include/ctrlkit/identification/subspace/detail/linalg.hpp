@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
@@ -48,146 +49,6 @@ Eigen::Index numerical_rank(const Eigen::VectorXd& sv, double rtol) {
   const double cut = sv.size() > 0 ? rtol * sv(0) : 0.0;
   while (rank < sv.size() && sv(rank) > cut && sv(rank) > 0.0) ++rank;
   return rank;
-}
-
-/// Eigenvalues `d` and orthonormal eigenvectors (the columns of `v`) of the symmetric matrix given in the
-/// lower triangle of `v` (the upper triangle is overwritten): Householder tridiagonalisation with the
-/// transformations accumulated, then the implicit QL iteration with Wilkinson-type shifts (EISPACK's `tred2`
-/// and `tql2`, Wilkinson and Reinsch, *Handbook for Automatic Computation* II/2 and II/3, in the form of
-/// the public-domain JAMA library). Written in coefficient loops on one `MatrixXd` (the inner loops run
-/// down columns, so they vectorise): it costs well under a second to compile, where
-/// `Eigen::SelfAdjointEigenSolver` costs about 7 s (docs/subspace.md, "Compile cost"). The eigenvalues are
-/// not sorted. Returns false if the QL iteration has not converged within 30 n steps (not seen in practice).
-template <class Matrix>
-bool symmetric_eigenvectors(Matrix& v, Eigen::VectorXd& d) {
-  const Eigen::Index n = v.rows();
-  d.resize(n);
-  if (n == 0) return true;
-  Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
-  for (Eigen::Index j = 0; j < n; ++j) d(j) = v(n - 1, j);
-  // tred2: reduce to tridiagonal form, rows n-1 .. 1.
-  for (Eigen::Index i = n - 1; i > 0; --i) {
-    double scale = 0.0, h = 0.0;
-    for (Eigen::Index k = 0; k < i; ++k) scale += std::abs(d(k));
-    if (scale == 0.0) {
-      e(i) = d(i - 1);
-      for (Eigen::Index j = 0; j < i; ++j) {
-        d(j) = v(i - 1, j);
-        v(i, j) = 0.0;
-        v(j, i) = 0.0;
-      }
-    } else {
-      for (Eigen::Index k = 0; k < i; ++k) {
-        d(k) /= scale;
-        h += d(k) * d(k);
-      }
-      double f = d(i - 1), g = std::sqrt(h);
-      if (f > 0.0) g = -g;
-      e(i) = scale * g;
-      h -= f * g;
-      d(i - 1) = f - g;
-      for (Eigen::Index j = 0; j < i; ++j) e(j) = 0.0;
-      for (Eigen::Index j = 0; j < i; ++j) {
-        f = d(j);
-        v(j, i) = f;
-        g = e(j) + v(j, j) * f;
-        for (Eigen::Index k = j + 1; k <= i - 1; ++k) {
-          g += v(k, j) * d(k);
-          e(k) += v(k, j) * f;
-        }
-        e(j) = g;
-      }
-      f = 0.0;
-      for (Eigen::Index j = 0; j < i; ++j) {
-        e(j) /= h;
-        f += e(j) * d(j);
-      }
-      const double hh = f / (h + h);
-      for (Eigen::Index j = 0; j < i; ++j) e(j) -= hh * d(j);
-      for (Eigen::Index j = 0; j < i; ++j) {
-        f = d(j);
-        g = e(j);
-        for (Eigen::Index k = j; k <= i - 1; ++k) v(k, j) -= (f * e(k) + g * d(k));
-        d(j) = v(i - 1, j);
-        v(i, j) = 0.0;
-      }
-    }
-    d(i) = h;
-  }
-  // Accumulate the transformations.
-  for (Eigen::Index i = 0; i < n - 1; ++i) {
-    v(n - 1, i) = v(i, i);
-    v(i, i) = 1.0;
-    const double h = d(i + 1);
-    if (h != 0.0) {
-      for (Eigen::Index k = 0; k <= i; ++k) d(k) = v(k, i + 1) / h;
-      for (Eigen::Index j = 0; j <= i; ++j) {
-        double g = 0.0;
-        for (Eigen::Index k = 0; k <= i; ++k) g += v(k, i + 1) * v(k, j);
-        for (Eigen::Index k = 0; k <= i; ++k) v(k, j) -= g * d(k);
-      }
-    }
-    for (Eigen::Index k = 0; k <= i; ++k) v(k, i + 1) = 0.0;
-  }
-  for (Eigen::Index j = 0; j < n; ++j) {
-    d(j) = v(n - 1, j);
-    v(n - 1, j) = 0.0;
-  }
-  v(n - 1, n - 1) = 1.0;
-  e(0) = 0.0;
-  // tql2: implicit QL on the tridiagonal (d, e), the rotations applied to the columns of v.
-  for (Eigen::Index i = 1; i < n; ++i) e(i - 1) = e(i);
-  e(n - 1) = 0.0;
-  double f = 0.0, tst1 = 0.0;
-  const double eps = std::numeric_limits<double>::epsilon();
-  Eigen::Index steps = 0;
-  for (Eigen::Index l = 0; l < n; ++l) {
-    tst1 = std::max(tst1, std::abs(d(l)) + std::abs(e(l)));
-    Eigen::Index m = l;
-    while (m < n - 1 && !(std::abs(e(m)) <= eps * tst1)) ++m;
-    if (m > l) {
-      do {
-        if (++steps > 30 * n) return false;
-        double g = d(l);
-        double p = (d(l + 1) - g) / (2.0 * e(l));
-        double r = std::hypot(p, 1.0);
-        if (p < 0) r = -r;
-        d(l) = e(l) / (p + r);
-        d(l + 1) = e(l) * (p + r);
-        const double dl1 = d(l + 1);
-        double h = g - d(l);
-        for (Eigen::Index i = l + 2; i < n; ++i) d(i) -= h;
-        f += h;
-        p = d(m);
-        double c = 1.0, c2 = c, c3 = c, s = 0.0, s2 = 0.0;
-        const double el1 = e(l + 1);
-        for (Eigen::Index i = m - 1; i >= l; --i) {
-          c3 = c2;
-          c2 = c;
-          s2 = s;
-          g = c * e(i);
-          h = c * p;
-          r = std::hypot(p, e(i));
-          e(i + 1) = s * r;
-          s = e(i) / r;
-          c = p / r;
-          p = c * d(i) - s * g;
-          d(i + 1) = h + s * (c * g + s * d(i));
-          for (Eigen::Index k = 0; k < n; ++k) {
-            h = v(k, i + 1);
-            v(k, i + 1) = s * v(k, i) + c * h;
-            v(k, i) = c * v(k, i) - s * h;
-          }
-        }
-        p = -s * s2 * c3 * el1 * e(l) / dl1;
-        e(l) = s * p;
-        d(l) = c * p;
-      } while (std::abs(e(l)) > eps * tst1);
-    }
-    d(l) += f;
-    e(l) = 0.0;
-  }
-  return v.allFinite() && d.allFinite();
 }
 
 /// `left_svd`'s result: `Svd` (U r x r, values descending, V empty) and W = Aᵀ U (c x r, column i = σ_i v_i),
@@ -257,7 +118,7 @@ inline constexpr double vector_tolerance = 4.0 * std::numeric_limits<double>::ep
 /// SVD that the subspace step needs (it never uses V); a tall A goes to `svd(a, svd_u)` (W empty).
 ///
 /// Steps: (1) the symmetric eigenproblem of the Gram matrix `A Aᵀ` (Householder tridiagonalisation and
-/// implicit QL, `symmetric_eigenvectors`; about 10x cheaper than the two-sided Jacobi SVD of `svd`)
+/// implicit QR, `Eigen::SelfAdjointEigenSolver`, about 10x cheaper than the two-sided Jacobi SVD of `svd`)
 /// gives an orthogonal U₀; (2) `W = Aᵀ U₀` has nearly orthogonal columns whose norms are the singular
 /// values; (3) one-sided (Hestenes) Jacobi sweeps rotate every pair of columns of W whose relative
 /// non-orthogonality `|w_iᵀ w_j| / (||w_i|| ||w_j||)` exceeds 1e-8, the rotations accumulated into U.
@@ -282,15 +143,16 @@ LeftSvd left_svd(const Eigen::MatrixXd& a) {
     static_cast<Svd&>(out) = svd(a, svd_u);
     return out;
   }
-  Matrix u = Matrix::Zero(r, r);
-  u.template selfadjointView<Eigen::Lower>().rankUpdate(a);  // the Gram matrix, lower triangle
-  Eigen::VectorXd lambda;
-  if (!symmetric_eigenvectors(u, lambda)) {  // the QL iteration did not converge (not seen in practice)
+  Matrix gram = Matrix::Zero(r, r);
+  gram.template selfadjointView<Eigen::Lower>().rankUpdate(a);
+  const Eigen::SelfAdjointEigenSolver<Matrix> eig(gram, Eigen::ComputeEigenvectors);
+  if (eig.info() != Eigen::Success) {  // the QR iteration did not converge (not seen in practice)
     static_cast<Svd&>(out) = svd(a, svd_u);
     out.W = multiply(transposed(a), out.U);
     return out;
   }
-  Matrix w = multiply(transposed(a), u);  // c x r, columns σ_i v_i up to rounding
+  Matrix u = eig.eigenvectors().rowwise().reverse();  // descending eigenvalues first
+  Matrix w = multiply(transposed(a), u);              // c x r, columns σ_i v_i up to rounding
   Eigen::VectorXd sq(r);
   for (Eigen::Index i = 0; i < r; ++i) sq(i) = w.col(i).squaredNorm();
   const double floor =
@@ -360,22 +222,6 @@ Eigen::MatrixXd psd_part(const Eigen::MatrixXd& s) {
   const Eigen::MatrixXd sym = symmetric_part(s);
   const Eigen::MatrixXd out = 0.5 * (sym + multiply_transposed(scale_columns(d.V, d.values), d.V));
   return symmetric_part(out);
-}
-
-/// `S^{1/2}` and the pseudo-inverse `S^{-1/2}` of a symmetric positive semidefinite matrix
-/// (eigenvalues below `rtol * max` are treated as zero).
-struct SymmetricRoots {
-  Eigen::MatrixXd sqrt;
-  Eigen::MatrixXd inv_sqrt;
-};
-template <class CompiledOnUse = void>
-SymmetricRoots symmetric_roots(const Eigen::MatrixXd& s, double rtol) {
-  const Svd d = symmetric_abs(s);  // S is a Gram matrix: |S| = S up to rounding
-  const Eigen::Index rank = numerical_rank(d.values, rtol);
-  const Eigen::VectorXd r = d.values.head(rank).cwiseSqrt();
-  const Eigen::MatrixXd v = d.V.leftCols(rank);
-  return {multiply_transposed(scale_columns(v, r), v),
-          multiply_transposed(scale_columns(v, r.cwiseInverse()), v)};
 }
 
 /// Result of the filter Riccati equation.
