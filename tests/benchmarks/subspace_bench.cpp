@@ -5,7 +5,9 @@
 // Multi-output shapes (synthetic records, seeded): 6 outputs with s = 15 (n = 6, m = 2), and the shapes of
 // the DaISy records (CD arm m = 2, p = 2, s = 15; dryer and robot arm m = p = 1, s = 10; 6 outputs with s =
 // 10), identified whole and stage by stage (factor, subspace step, B/D/x0, noise model) so that a profile
-// shows where the time goes.
+// shows where the time goes; `BM_Subspace_StepSvd` times the subspace step's SVD alone, the Jacobi SVD it
+// used before against `detail::left_svd`, in the same run. SLICOT's times for the same shapes:
+// tools/slicot_compare/run.sh (Octave).
 // GCC 12 reports a false -Wmaybe-uninitialized inside its own avx512fintrin.h when Eigen is built with
 // -O3 -march=native; the warning is in the compiler header, not in ctrlkit code.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -141,7 +143,8 @@ Shape synthetic(Eigen::Index m, Eigen::Index p, Eigen::Index n, Eigen::Index sam
   return out;
 }
 
-// Args: m, p, s, N, stage (0 whole identification, 1 factor, 2 subspace step, 3 B/D/x0, 4 noise model).
+// Args: m, p, s, N, stage (0 whole identification, 1 factor, 2 subspace step, 3 B/D/x0, 4 noise model,
+// 5 whole identification with CVA).
 void BM_Subspace_Shape(benchmark::State& state) {
   const Eigen::Index m = state.range(0), p = state.range(1), s = state.range(2), samples = state.range(3);
   const int stage = int(state.range(4));
@@ -150,6 +153,7 @@ void BM_Subspace_Shape(benchmark::State& state) {
   id::SubspaceOptions o;
   o.order = n;
   o.block_rows = s;
+  if (stage == 5) o.method = id::SubspaceMethod::cva;
   const id::HankelFactor f = id::hankel_factor(d.u, d.y, s, o.factorization, o.cholesky_tolerance);
   const id::SubspaceStep st = id::subspace_step(f, o);
   id::SubspaceResult res;
@@ -158,6 +162,7 @@ void BM_Subspace_Shape(benchmark::State& state) {
   for (auto _ : state) {
     switch (stage) {
       case 0:
+      case 5:
         benchmark::DoNotOptimize(id::identify_subspace(d.u, d.y, o));
         break;
       case 1:
@@ -180,10 +185,50 @@ void BM_Subspace_Shape(benchmark::State& state) {
 BENCHMARK(BM_Subspace_Shape)
     ->ArgsProduct({{2}, {6}, {15}, {1000, 10000}, {0, 1, 2, 3, 4}})  // 6 outputs, s = 15
     ->Args({2, 6, 10, 4000, 0})                                      // 6 outputs, s = 10
+    ->Args({2, 6, 10, 4000, 5})                                      // the same, CVA
+    ->Args({2, 6, 15, 1000, 5})                                      // 6 outputs, s = 15, CVA
     ->Args({2, 2, 15, 1024, 0})                                      // CD arm
     ->Args({1, 1, 10, 500, 0})                                       // dryer
     ->Args({1, 1, 10, 512, 0})                                       // robot arm
     ->ArgNames({"m", "p", "s", "N", "stage"})
+    ->Unit(benchmark::kMillisecond);
+
+// The SVD of the subspace step alone, on the MOESP-weighted matrix `L32 L22^+ L22` of the shapes above:
+// Args: m, p, s, N, svd (0 the two-sided Jacobi SVD `detail::svd(g, svd_u)` that the step used before,
+// 1 `detail::left_svd` + `refine_leading_svd`, what it uses now). Both in one run, so their ratio is the
+// speed-up; the check requires the same leading singular values (relative 1e-12).
+void BM_Subspace_StepSvd(benchmark::State& state) {
+  const Eigen::Index m = state.range(0), p = state.range(1), s = state.range(2), samples = state.range(3);
+  const Eigen::Index n = std::min<Eigen::Index>(6, p * (s - 1));
+  const Shape d = synthetic(m, p, n, samples);
+  const id::HankelFactor f = id::hankel_factor(d.u, d.y, s);
+  namespace cd = ctrlkit::detail;
+  const Eigen::Index ku = m * s, kw = (m + p) * s, ky = p * s;
+  const Eigen::MatrixXd theta = cd::right_divide_lower(
+      f.L.bottomLeftCorner(ky, ku + kw), f.L.topLeftCorner(ku + kw, ku + kw), !f.used_qr, 1e-10);
+  const Eigen::MatrixXd g = cd::multiply(theta.rightCols(kw), f.L.block(ku, ku, kw, kw));
+  const bool fast = state.range(4) == 1;
+  for (auto _ : state) {
+    if (fast) {
+      cd::LeftSvd x = cd::left_svd(g);
+      cd::refine_leading_svd(x, n);
+      benchmark::DoNotOptimize(x.U.data());
+    } else {
+      benchmark::DoNotOptimize(cd::svd(g, cd::svd_u).U.data());
+    }
+  }
+  cd::LeftSvd x = cd::left_svd(g);
+  cd::refine_leading_svd(x, n);
+  const Eigen::VectorXd ref = cd::svd(g).values;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!(std::abs(x.values(i) - ref(i)) <= 1e-12 * ref(i))) state.SkipWithError("singular values differ");
+}
+BENCHMARK(BM_Subspace_StepSvd)
+    ->ArgsProduct({{2}, {6}, {15}, {1000}, {0, 1}})
+    ->ArgsProduct({{2}, {6}, {10}, {4000}, {0, 1}})
+    ->ArgsProduct({{2}, {2}, {15}, {1024}, {0, 1}})
+    ->ArgsProduct({{1}, {1}, {10}, {500}, {0, 1}})
+    ->ArgNames({"m", "p", "s", "N", "svd"})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
