@@ -86,8 +86,8 @@ template <class CompiledOnUse = void>
 
   CTRLKIT_REQUIRE(!options.low_rank || options.order >= 0, fn,
                   "low_rank: needs a known order (options.order >= 0)");
-  on_use_t<Eigen::MatrixXd, CompiledOnUse> hu = block_hankel<CompiledOnUse>(ud, depth),
-                                           hy = block_hankel<CompiledOnUse>(yd, depth);
+  on_use_t<Eigen::MatrixXd, CompiledOnUse> hu = subspace::block_hankel<CompiledOnUse>(ud, depth),
+                                           hy = subspace::block_hankel<CompiledOnUse>(yd, depth);
   const Eigen::Index cols = hu.cols();
   if (options.low_rank) {
     // Noisy data give a full-rank Hankel matrix; exact trajectories span a subspace of dimension L m + n.

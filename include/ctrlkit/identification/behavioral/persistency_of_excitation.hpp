@@ -35,7 +35,8 @@ template <class CompiledOnUse = void>
   CTRLKIT_REQUIRE_FINITE(u, fn, "u");
   const Eigen::Index cols = u.rows() - order + 1;
   if (cols < order * u.cols()) return false;  // too few columns for full row rank
-  return numerical_rank<CompiledOnUse>(block_hankel<CompiledOnUse>(u, order), rtol) == order * u.cols();
+  return numerical_rank<CompiledOnUse>(subspace::block_hankel<CompiledOnUse>(u, order), rtol) ==
+         order * u.cols();
 }
 
 /// The largest L <= max_order for which `u` is persistently exciting of order L (0 if not even of order 1).

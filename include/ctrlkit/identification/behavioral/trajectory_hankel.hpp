@@ -25,7 +25,7 @@ template <class CompiledOnUse = void>
   CTRLKIT_REQUIRE(u.cols() + y.cols() >= 1, fn, "u, y: expected at least one signal (column), got none");
   on_use_t<Eigen::MatrixXd, CompiledOnUse> w(u.rows(), u.cols() + y.cols());
   w << u, y;
-  return block_hankel<CompiledOnUse>(w, depth);
+  return subspace::block_hankel<CompiledOnUse>(w, depth);
 }
 
 }  // namespace ctrlkit::identification::behavioral
