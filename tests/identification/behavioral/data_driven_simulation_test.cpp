@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include <limits>
 #include <random>
 #include <string>
 
@@ -123,6 +124,26 @@ TEST(SimulateDataDriven, BadInputGivesClearErrors) {
   id::DataDrivenOptions o;
   o.regularization = -1.0;
   EXPECT_THROW((void)id::simulate_data_driven(ud, yd, e.u_ini, e.y_ini, e.u, o), ctrlkit::invalid_argument);
+}
+
+// Gap 12 of docs/errors.md: λ = +inf passed `>= 0` (and gave g = 0, y = 0 with `success`), and
+// `rank_tolerance` was not checked at all (a negative or NaN one made every rank decision meaningless).
+TEST(SimulateDataDriven, RegularizationAndRankToleranceAreChecked) {
+  const Eigen::MatrixXd ud = white(100, 2, 1), yd = white(100, 2, 2);
+  const auto e = experiment(4, 20);
+  id::DataDrivenOptions o;
+  o.regularization = std::numeric_limits<double>::infinity();
+  CTRLKIT_EXPECT_INVALID(
+      (void)id::simulate_data_driven(ud, yd, e.u_ini, e.y_ini, e.u, o),
+      "ctrlkit::identification::simulate_data_driven: regularization: expected finite and >= 0, "
+      "got inf");
+  for (double tol : {-1e-10, 0.0, 1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    id::DataDrivenOptions t;
+    t.rank_tolerance = tol;
+    CTRLKIT_EXPECT_INVALID(
+        (void)id::simulate_data_driven(ud, yd, e.u_ini, e.y_ini, e.u, t),
+        "ctrlkit::identification::simulate_data_driven: rank_tolerance: expected in (0, 1), got ");
+  }
 }
 
 // White noise of length N is persistently exciting of every order L with N - L + 1 >= L m; a constant input

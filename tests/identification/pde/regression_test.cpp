@@ -146,4 +146,36 @@ TEST(TrainStRidge, RejectsBadOptions) {
   CTRLKIT_EXPECT_INVALID((void)tr(s), "tolerance_step must be > 0");
 }
 
+// Gap 5 of docs/errors.md: TrainSTRidge's least-squares start ran `Stlsq` with `unbias = false`, whose
+// status could not be `rank_deficient`, and that start can be the returned fit. Here it is: a system with
+// a duplicated column (u_x twice) and exact data u_t = u_x + u_xx, no l0 penalty and a tolerance step so
+// large that every STRidge fit is zero (score ||u_t||, worse than the start's ~0). The start is the
+// minimum-norm split of u_x's coefficient between the twins (0.5 each: the columns are equal) and is now
+// reported as `rank_deficient`.
+TEST(TrainStRidge, RankDeficientLeastSquaresStartIsReported) {
+  const Eigen::Index n = 200;
+  pde::LinearSystem s;
+  s.theta.resize(n, 3);
+  s.rhs.resize(n, 1);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double a = std::sin(0.1 * double(i)), b = std::cos(0.37 * double(i));
+    s.theta.row(i) << a, a, b;
+    s.rhs(i, 0) = a + b;
+    s.x_index.push_back(i);
+    s.t_index.push_back(0);
+  }
+  for (const char* name : {"u_x", "u_x (copy)", "u_xx"}) s.terms.push_back(pde::LibraryTerm{{1}, 0, 1, name});
+  s.targets = {"u_t"};
+  pde::TrainStRidge tr;
+  tr.l0_penalty = 0.0;
+  tr.tolerance_step = 1e6;
+  tr.max_iter = 3;
+  const pde::TrainStRidge::Result r = tr(s);
+  EXPECT_EQ(r.tolerance, 0.0);  // the least-squares start won
+  EXPECT_EQ(r.fit.status, ctrlkit::Status::rank_deficient);
+  EXPECT_NEAR(r.fit.coefficients(0, 0), 0.5, 1e-8);
+  EXPECT_NEAR(r.fit.coefficients(1, 0), 0.5, 1e-8);
+  EXPECT_NEAR(r.fit.coefficients(2, 0), 1.0, 1e-8);
+}
+
 }  // namespace

@@ -6,6 +6,7 @@
 /// system for a given future input from one recorded trajectory, without a model.
 
 #include <algorithm>
+#include <cmath>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -23,9 +24,11 @@ namespace ctrlkit::identification {
 
 /// Options of `simulate_data_driven`.
 struct DataDrivenOptions {
-  double regularization = 0.0;  ///< λ >= 0: g = argmin ||[U_p; Y_p; U_f] g - [u_ini; y_ini; u]||² + λ ||g||²
-  Eigen::Index order = -1;      ///< known state dimension n (-1: estimated from the rank of the data Hankel)
-  double rank_tolerance = 1e-10;  ///< relative threshold of rank decisions and of the minimum-norm solve
+  double regularization =
+      0.0;  ///< λ >= 0, finite: g = argmin ||[U_p; Y_p; U_f] g - [u_ini; y_ini; u]||² + λ ||g||²
+  Eigen::Index order = -1;  ///< known state dimension n (-1: estimated from the rank of the data Hankel)
+  double rank_tolerance =
+      1e-10;  ///< relative threshold of rank decisions and of the minimum-norm solve, in (0, 1)
   bool low_rank =
       false;  ///< replace the data Hankel by its best rank-(L m + n) approximation (needs `order`)
 };
@@ -53,8 +56,8 @@ struct DataDrivenResult {
 /// unique when u_d is persistently exciting of order T_ini + τ + n and T_ini >= lag; otherwise the result
 /// carries `Status::rank_deficient` and the flags. \param ud, yd recorded data, T x m and T x p (samples as
 /// rows). \param u_ini, y_ini initial trajectory, T_ini x m and T_ini x p; \param u future input, τ x m.
-/// \throws ctrlkit::invalid_argument on inconsistent dimensions, NaN/Inf, λ < 0, T_ini < 1, τ < 1, or data
-/// shorter than T_ini + τ.
+/// \throws ctrlkit::invalid_argument on inconsistent dimensions, NaN/Inf, λ < 0 or not finite,
+/// `rank_tolerance` outside (0, 1), T_ini < 1, τ < 1, or data shorter than T_ini + τ.
 template <class CompiledOnUse = void>
 [[nodiscard]] DataDrivenResult simulate_data_driven(
     Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>> ud,
@@ -72,8 +75,11 @@ template <class CompiledOnUse = void>
   CTRLKIT_REQUIRE_SIZE(u_ini, tini, m, fn, "u_ini");
   CTRLKIT_REQUIRE_SIZE(y_ini, tini, p, fn, "y_ini");
   CTRLKIT_REQUIRE(u.cols() == m, fn, "u: expected ", m, " columns, got ", u.cols());
-  CTRLKIT_REQUIRE(options.regularization >= 0.0, fn, "regularization: expected >= 0, got ",
-                  options.regularization);
+  // +inf passed `>= 0` (g = 0, y = 0 with `success`); the tolerance feeds every rank decision.
+  CTRLKIT_REQUIRE(options.regularization >= 0.0 && std::isfinite(options.regularization), fn,
+                  "regularization: expected finite and >= 0, got ", options.regularization);
+  CTRLKIT_REQUIRE(options.rank_tolerance > 0.0 && options.rank_tolerance < 1.0, fn,
+                  "rank_tolerance: expected in (0, 1), got ", options.rank_tolerance);
   CTRLKIT_REQUIRE_FINITE(ud, fn, "ud");
   CTRLKIT_REQUIRE_FINITE(yd, fn, "yd");
   CTRLKIT_REQUIRE_FINITE(u_ini, fn, "u_ini");

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/status.hpp>
 #include <ctrlkit/identification/sindy/feature_library/feature_library.hpp>
 #include <ctrlkit/identification/sindy/fit.hpp>
 #include <ctrlkit/identification/sindy/model.hpp>
@@ -44,6 +45,12 @@ struct EnsembleFit {
   SindyModel model;                           ///< the aggregated model
   std::vector<Eigen::MatrixXd> coefficients;  ///< each member's Xi (p x m)
   Eigen::MatrixXd inclusion;                  ///< fraction of members in which each coefficient is nonzero
+  /// Each member's `OptimizerResult::status`, in member order.
+  std::vector<Status> member_status;
+  /// `rank_deficient` if some member's status was (its minimum-norm coefficients are one of many
+  /// least-squares answers, and the aggregate includes them), else `no_convergence` if some member's
+  /// was, else `success`. `member_status` says which members.
+  Status status = Status::success;
 };
 
 /// E-SINDy on one trajectory: `models` fits of `opt` on bootstrap resamples of the rows of (z, dx)
@@ -74,7 +81,8 @@ template <GramOptimizer Optimizer = Stlsq>
   detail::check_statistics(full, lib, fn);
   std::mt19937_64 gen(eo.seed);
   std::uniform_int_distribution<Eigen::Index> pick(0, n - 1);
-  EnsembleFit out{SindyModel(lib, Eigen::MatrixXd::Zero(p, m), m), {}, Eigen::MatrixXd::Zero(p, m)};
+  EnsembleFit out{
+      SindyModel(lib, Eigen::MatrixXd::Zero(p, m), m), {}, Eigen::MatrixXd::Zero(p, m), {}, Status::success};
   Eigen::VectorXd w(n);
   for (int k = 0; k < eo.models; ++k) {
     std::vector<int> keep(static_cast<std::size_t>(p));
@@ -95,6 +103,9 @@ template <GramOptimizer Optimizer = Stlsq>
     const NormalEquations& all = eo.bagging ? bag : full;
     const NormalEquations ne = eo.library_bagging ? all.select(keep) : all;
     const OptimizerResult r = opt(ne);
+    out.member_status.push_back(r.status);
+    if (r.status == Status::rank_deficient || (r.status != Status::success && out.status == Status::success))
+      out.status = r.status;
     Eigen::MatrixXd xi = Eigen::MatrixXd::Zero(p, m);
     for (std::size_t i = 0; i < keep.size(); ++i) xi.row(keep[i]) = r.coefficients.row(Eigen::Index(i));
     out.inclusion += (xi.array() != 0.0).cast<double>().matrix();

@@ -105,9 +105,10 @@ bool refit_needed(const on_use_t<OptimizerResult, CompiledOnUse>& r, const Norma
   const on_use_t<Eigen::MatrixXd, CompiledOnUse> g = ne.gram();
   for (int t = 0; t < int(r.coefficients.cols()); ++t) {
     const std::vector<int> idx = ctrlkit::detail::support_indices<CompiledOnUse>(r.support.col(t));
-    if (!idx.empty() &&
-        ctrlkit::detail::solve_subset<CompiledOnUse>(g, ne.moment().col(t), idx, 0.0).rcond < rcond_limit)
-      return true;
+    if (idx.empty()) continue;
+    const ctrlkit::detail::SubsetSolve s =
+        ctrlkit::detail::solve_subset<CompiledOnUse>(g, ne.moment().col(t), idx, 0.0);
+    if (s.rcond < rcond_limit || s.rank_deficient) return true;
   }
   return false;
 }
@@ -135,7 +136,8 @@ void check_statistics(const NormalEquations& ne, const FeatureLibrary& lib, cons
                   "overflow the double range (beyond 1.8e308); scale the data or the time");
 }
 
-/// QR refit of ill-conditioned supports on the data (batch only).
+/// QR refit on the data (batch only) of the supports whose normal equations are ill-conditioned (rcond
+/// below `rcond_limit`) or rank deficient (`solve_subset`); the QR ranks then decide `rank_deficient`.
 template <class CompiledOnUse = void>
 bool qr_refit(on_use_t<OptimizerResult, CompiledOnUse>& r, const NormalEquations& ne,
               const FeatureLibrary& lib,
@@ -144,13 +146,13 @@ bool qr_refit(on_use_t<OptimizerResult, CompiledOnUse>& r, const NormalEquations
               double rcond_limit) {
   if (rcond_limit <= 0.0) return false;
   const on_use_t<Eigen::MatrixXd, CompiledOnUse> g = ne.gram();
-  bool any = false;
+  bool any = false, all_full_rank = true;
   for (int t = 0; t < int(r.coefficients.cols()); ++t) {
     const std::vector<int> idx = ctrlkit::detail::support_indices<CompiledOnUse>(r.support.col(t));
     if (idx.empty()) continue;
     const ctrlkit::detail::SubsetSolve s =
         ctrlkit::detail::solve_subset<CompiledOnUse>(g, ne.moment().col(t), idx, 0.0);
-    if (s.rcond >= rcond_limit) continue;
+    if (s.rcond >= rcond_limit && !s.rank_deficient) continue;
     on_use_t<Eigen::MatrixXd, CompiledOnUse> a(ne.rows(), Eigen::Index(idx.size())), y(ne.rows(), 1);
     Eigen::Index row = 0;
     for (std::size_t k = 0; k < zs.size(); ++k) {
@@ -163,9 +165,15 @@ bool qr_refit(on_use_t<OptimizerResult, CompiledOnUse>& r, const NormalEquations
     const ctrlkit::detail::MinNormSolve w = ctrlkit::detail::min_norm_solve<CompiledOnUse>(a, y);
     r.coefficients.col(t).setZero();
     for (std::size_t i = 0; i < idx.size(); ++i) r.coefficients(idx[i], t) = w.x(Eigen::Index(i), 0);
-    if (w.rank < Eigen::Index(idx.size())) r.status = Status::rank_deficient;
+    if (w.rank < Eigen::Index(idx.size())) {
+      r.status = Status::rank_deficient;
+      all_full_rank = false;
+    }
     any = true;
   }
+  // Every support whose normal equations were too close to singular now has a full-rank QR solution on
+  // the data: the optimizer's `rank_deficient` no longer describes the returned coefficients.
+  if (any && all_full_rank && r.status == Status::rank_deficient) r.status = Status::success;
   return any;
 }
 

@@ -80,9 +80,10 @@ void apply_householder(const on_use_t<Eigen::MatrixXd, CompiledOnUse>& h, Eigen:
 }
 
 /// See `MinNormSolve`.
+/// `relative_threshold` > 0 replaces eps min(rows, cols) in the rank decision.
 template <class CompiledOnUse = void>
 MinNormSolve min_norm_solve(on_use_t<Eigen::MatrixXd, CompiledOnUse> a,
-                            on_use_t<Eigen::MatrixXd, CompiledOnUse> b) {
+                            on_use_t<Eigen::MatrixXd, CompiledOnUse> b, double relative_threshold = 0.0) {
   const Eigen::Index m = a.rows(), n = a.cols(), nb = b.cols(), d = std::min(m, n);
   std::vector<Eigen::Index> perm(static_cast<std::size_t>(n));
   for (Eigen::Index j = 0; j < n; ++j) perm[std::size_t(j)] = j;
@@ -108,7 +109,9 @@ MinNormSolve min_norm_solve(on_use_t<Eigen::MatrixXd, CompiledOnUse> a,
     max_pivot = std::max(max_pivot, std::abs(beta));
   }
   MinNormSolve out;
-  const double limit = max_pivot * std::numeric_limits<double>::epsilon() * double(d);
+  const double limit =
+      max_pivot *
+      (relative_threshold > 0.0 ? relative_threshold : std::numeric_limits<double>::epsilon() * double(d));
   while (out.rank < d && diag[std::size_t(out.rank)] > limit) ++out.rank;
   const Eigen::Index r = out.rank;
   on_use_t<Eigen::MatrixXd, CompiledOnUse> y = on_use_t<Eigen::MatrixXd, CompiledOnUse>::Zero(n, nb);
@@ -145,12 +148,20 @@ MinNormSolve min_norm_solve(on_use_t<Eigen::MatrixXd, CompiledOnUse> a,
   return out;
 }
 
+/// The reciprocal condition (of the unit-diagonal normal matrix) at or below which a subset solve counts
+/// as rank deficient. The normal-equation solution's relative error is about eps / rcond, so 1e-10 keeps
+/// it below ~2e-6; a limit of k eps would let it reach O(1) (near-duplicate features with coefficients of
+/// +-1e9 and a `success` status). The same figure is `FitOptions::qr_refit_rcond`'s default.
+inline constexpr double subset_rcond_limit = 1e-10;
+
 /// Solves (G_SS + alpha I) w = b_S, the ridge problem min ||y - Theta_S w||^2 + alpha ||w||^2
 /// (scikit-learn's `ridge_regression`, solver "cholesky"), after scaling G_SS to unit diagonal:
 /// with D = diag(G_SS + alpha I)^(-1/2), solve (D (G_SS + alpha I) D) v = D b, w = D v. Scaling
 /// leaves the solution unchanged in exact arithmetic and makes the Cholesky factor's accuracy
-/// depend on the features' collinearity only, not on their magnitudes. A singular scaled matrix
-/// falls back to the minimum-norm solution (complete orthogonal decomposition).
+/// depend on the features' collinearity only, not on their magnitudes. A scaled matrix whose rcond is
+/// at most `subset_rcond_limit` (or that is not positive definite) falls back to the minimum-norm
+/// solution (complete orthogonal decomposition, directions with pivots below that limit dropped), and
+/// `rank_deficient` is set.
 template <class CompiledOnUse = void>
 SubsetSolve solve_subset(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& gram,
                          const Eigen::Ref<const on_use_t<Eigen::VectorXd, CompiledOnUse>>& b,
@@ -172,12 +183,13 @@ SubsetSolve solve_subset(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Compil
   const Eigen::LLT<on_use_t<Eigen::MatrixXd, CompiledOnUse>> llt(s);
   const double eps = std::numeric_limits<double>::epsilon();
   out.rcond = llt.info() == Eigen::Success ? llt.rcond() : 0.0;
-  const bool regular = llt.info() == Eigen::Success && out.rcond > double(k) * eps;
+  const bool regular =
+      llt.info() == Eigen::Success && out.rcond > std::max(double(k) * eps, subset_rcond_limit);
   if (regular) {
     llt.solveInPlace(rs);
   } else {
     out.rank_deficient = true;
-    rs = min_norm_solve<CompiledOnUse>(s, rs).x.col(0);
+    rs = min_norm_solve<CompiledOnUse>(s, rs, subset_rcond_limit).x.col(0);
   }
   out.w.resize(k);
   for (int i = 0; i < k; ++i) out.w(i) = d(i) * rs(i);

@@ -39,8 +39,10 @@ struct ConstrainedLstsq {
     constexpr const char* fn = "ctrlkit::identification::sindy::ConstrainedLstsq";
     const int p = ne.features(), m = ne.targets(), nv = p * m;
     CTRLKIT_REQUIRE_SIZE(lhs, rhs.size(), nv, fn, "constraint lhs");
-    CTRLKIT_REQUIRE(threshold >= 0.0 && max_iter >= 1, fn, "need threshold >= 0 and max_iter >= 1, got ",
-                    threshold, ", ", max_iter);
+    CTRLKIT_REQUIRE_FINITE(lhs, fn, "constraint lhs");
+    CTRLKIT_REQUIRE_FINITE(rhs, fn, "constraint rhs");
+    CTRLKIT_REQUIRE(threshold >= 0.0 && std::isfinite(threshold) && max_iter >= 1, fn,
+                    "need threshold >= 0 and max_iter >= 1, got ", threshold, ", ", max_iter);
     const on_use_t<Eigen::MatrixXd, CompiledOnUse> g = ne.gram();
     on_use_t<Eigen::VectorXd, CompiledOnUse> d(p);
     for (int j = 0; j < p; ++j) d(j) = g(j, j) > 0.0 ? 1.0 / std::sqrt(g(j, j)) : 1.0;
@@ -48,6 +50,7 @@ struct ConstrainedLstsq {
     for (int v = 0; v < nv; ++v) constrained[std::size_t(v)] = (lhs.col(v).array() != 0.0).any();
     on_use_t<OptimizerResult, CompiledOnUse> r;
     r.coefficients = on_use_t<Eigen::MatrixXd, CompiledOnUse>::Zero(p, m);
+    bool settled = false;
     for (int k = 0; k < max_iter; ++k) {
       std::vector<int> vars;
       for (int v = 0; v < nv; ++v)
@@ -89,9 +92,15 @@ struct ConstrainedLstsq {
             active[std::size_t(v)] = false;
             changed = true;
           }
-      if (!changed) break;
+      if (!changed) {
+        settled = true;
+        break;
+      }
     }
     r.support = r.coefficients.array() != 0.0;
+    // The last solve ran on a support that thresholding then changed: not the fixed point promised.
+    if (!settled && r.status == Status::success) r.status = Status::no_convergence;
+    detail::reject_non_finite(r);
     return r;
   }
 };

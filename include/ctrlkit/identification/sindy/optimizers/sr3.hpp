@@ -5,6 +5,7 @@
 /// `Sr3`: sparse relaxed regularised regression (Champion et al. 2019; PySINDy's `SR3`) with an L0
 /// or L1 penalty, on the Gram matrices.
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -44,10 +45,12 @@ struct Sr3 {
   template <class CompiledOnUse = void>
   [[nodiscard]] OptimizerResult operator()(const NormalEquations& ne) const {
     constexpr const char* fn = "ctrlkit::identification::sindy::Sr3";
-    CTRLKIT_REQUIRE(threshold >= 0.0, fn, "threshold must be >= 0, got ", threshold);
-    CTRLKIT_REQUIRE(nu > 0.0, fn, "nu must be > 0, got ", nu);
-    CTRLKIT_REQUIRE(max_iter >= 1 && tol > 0.0, fn, "need max_iter >= 1 and tol > 0, got ", max_iter, ", ",
-                    tol);
+    // Finite options only: nu = +inf would pass `nu > 0` and turn the relaxation off (1/nu = 0).
+    CTRLKIT_REQUIRE(threshold >= 0.0 && std::isfinite(threshold), fn,
+                    "threshold: expected finite and >= 0, got ", threshold);
+    CTRLKIT_REQUIRE(nu > 0.0 && std::isfinite(nu), fn, "nu: expected finite and > 0, got ", nu);
+    CTRLKIT_REQUIRE(max_iter >= 1 && tol > 0.0 && std::isfinite(tol), fn,
+                    "max_iter, tol: expected max_iter >= 1 and a finite tol > 0, got ", max_iter, ", ", tol);
     const on_use_t<Eigen::MatrixXd, CompiledOnUse> g = ne.gram();
     const on_use_t<Eigen::MatrixXd, CompiledOnUse>& b = ne.moment();
     const int p = int(g.rows()), m = int(b.cols());
@@ -58,10 +61,23 @@ struct Sr3 {
     for (int t = 0; t < m; ++t) {
       const ctrlkit::detail::SubsetSolve s = ctrlkit::detail::solve_subset(g, b.col(t), all, 0.0);
       w.col(t) = s.w;
+      // A minimum-norm start is one of many least-squares solutions: the L0 iteration may settle on a
+      // different support from another of them.
+      r.rcond = std::min(r.rcond, s.rcond);
+      if (s.rank_deficient) r.status = Status::rank_deficient;
     }
     on_use_t<Eigen::MatrixXd, CompiledOnUse> a = g;
     a.diagonal().array() += 1.0 / nu;
-    const Eigen::LLT<on_use_t<Eigen::MatrixXd, CompiledOnUse>> llt(a);  // G + I/nu is positive definite
+    // G + I/nu is positive definite in exact arithmetic; rounding (G far larger than 1/nu) can still
+    // break the factorisation, and then no iteration can run.
+    const Eigen::LLT<on_use_t<Eigen::MatrixXd, CompiledOnUse>> llt(a);
+    if (llt.info() != Eigen::Success) {
+      r.coefficients = on_use_t<Eigen::MatrixXd, CompiledOnUse>::Zero(p, m);
+      r.support = r.coefficients.array() != 0.0;
+      r.rcond = 0.0;
+      r.status = Status::no_convergence;
+      return r;
+    }
     bool converged = false;
     for (int k = 0; k < max_iter; ++k) {
       const on_use_t<Eigen::MatrixXd, CompiledOnUse> xi = llt.solve(b + w / nu);
@@ -84,6 +100,7 @@ struct Sr3 {
     if (unbias) detail::unbias(g, b, r);
     r.support = r.coefficients.array() != 0.0;
     if (!converged && r.status == Status::success) r.status = Status::no_convergence;
+    detail::reject_non_finite(r);
     return r;
   }
 };

@@ -103,16 +103,22 @@ struct Stlsq {
       return c;
     };
     bool converged = false;
+    bool loop_rank_deficient = false;  // a ridge solve of the last iteration (the one that chose the support)
+    double loop_rcond = 1.0;
     for (int k = 0; k < max_iter; ++k) {
       r.coefficients.setZero();
       if (active() == 0) {
         converged = true;
         break;
       }
+      loop_rank_deficient = false;
+      loop_rcond = 1.0;
       for (int t = 0; t < m; ++t) {
         const std::vector<int> idx = ctrlkit::detail::support_indices(ind.col(t));
         if (idx.empty()) continue;
         const ctrlkit::detail::SubsetSolve s = ctrlkit::detail::solve_subset(g, b.col(t), idx, alpha);
+        loop_rank_deficient = loop_rank_deficient || s.rank_deficient;
+        loop_rcond = std::min(loop_rcond, s.rcond);
         for (std::size_t i = 0; i < idx.size(); ++i) r.coefficients(idx[i], t) = s.w(Eigen::Index(i));
         for (int j = 0; j < p; ++j) {
           ind(j, t) = std::abs(r.coefficients(j, t)) >= threshold;
@@ -135,6 +141,10 @@ struct Stlsq {
     r.support.resize(p, m);
     for (int t = 0; t < m; ++t)
       for (int j = 0; j < p; ++j) r.support(j, t) = std::abs(r.coefficients(j, t)) > 1e-14;
+    // The support was chosen from the last iteration's solves: a minimum-norm fallback there makes the
+    // selection (and, without `unbias`, the returned values) one of many equally good answers.
+    r.rcond = loop_rcond;
+    if (loop_rank_deficient) r.status = Status::rank_deficient;
     if (unbias) detail::unbias(g, b, r);
     if (!converged && r.status == Status::success) r.status = Status::no_convergence;
     for (int t = 0; t < m; ++t)
@@ -142,6 +152,7 @@ struct Stlsq {
         r.coefficients(j, t) = scale(j) * r.coefficients(j, t);
         r.support(j, t) = r.coefficients(j, t) != 0.0;
       }
+    detail::reject_non_finite(r);
     return r;
   }
 };
