@@ -148,4 +148,78 @@ TEST(FeedbackLinearization, RejectsGainsThatDoNotMatchTheRelativeDegree) {
   }
 }
 
+// y = x1 with x1' = x2^3 + u, x2' = 0: A = 1 everywhere, b(x) = L_f h = x2^3 overflows for x2 > ~5.6e102.
+struct CubicDrift {
+  static constexpr int state_dim = 2, input_dim = 1, output_dim = 1;
+  template <class S>
+  Vector<S, 2> drift(const Vector<S, 2>& x) const {
+    return Vector<S, 2>(x(1) * x(1) * x(1), S(0));
+  }
+  template <class S>
+  Matrix<S, 2, 1> input_matrix(const Vector<S, 2>& /*x*/) const {
+    return Matrix<S, 2, 1>(S(1), S(0));
+  }
+  template <class S>
+  Vector<S, 1> output(const Vector<S, 2>& x) const {
+    return Vector<S, 1>(x(0));
+  }
+};
+
+// A reference whose derivative is not finite from t = 1 on (a user's signal gone wrong).
+struct BrokenReference {
+  [[nodiscard]] control::ReferenceDerivatives<1> derivatives(double t, int order) const {
+    control::ReferenceDerivatives<1> d = control::ReferenceDerivatives<1>::Zero(1, order + 1);
+    if (t >= 1.0) d(0, order) = std::numeric_limits<double>::quiet_NaN();
+    return d;
+  }
+};
+
+// Gap 8 of docs/errors.md: a finite state at which b(x) overflows used to give u = -inf with `success`.
+// Now: no command, `singular_decoupling`, `non_finite`, whatever the policy; at x2 = 1 the same controller
+// gives the closed form u = v - b = -2 (x1 - 1) - 1.
+TEST(FeedbackLinearization, NonFiniteDecouplingTermsAreReportedNotReturned) {
+  const auto gains = TrackingGains::uniform(1, Vector<double, 1>(2.0), 1.0);
+  for (auto policy : {control::SingularPolicy::report, control::SingularPolicy::damped_least_squares}) {
+    control::FeedbackLinearizationOptions options;
+    options.singular_policy = policy;
+    const FeedbackLinearization<1, CubicDrift, control::ConstantReference<1>> fl(
+        CubicDrift{}, Eigen::Matrix<int, 1, 1>(1), gains,
+        control::ConstantReference<1>(Vector<double, 1>(1.0)), options);
+    const auto step = fl.evaluate(0.0, Eigen::Vector2d(0.5, 1e110));
+    EXPECT_EQ(step.status, Status::singular_decoupling);
+    EXPECT_TRUE(step.non_finite);
+    EXPECT_EQ(step.u(0), 0.0);
+    EXPECT_EQ(step.u_unsaturated(0), 0.0);
+    const auto ok = fl.evaluate(0.0, Eigen::Vector2d(0.5, 1.0));
+    EXPECT_EQ(ok.status, Status::success);
+    EXPECT_FALSE(ok.non_finite);
+    EXPECT_NEAR(ok.u(0), -2.0 * (0.5 - 1.0) - 1.0, ctrlkit::testing::tol::exact);
+  }
+}
+
+// Gap 8: a reference that is not finite at t is the caller's input: refused with the member's name; a
+// negative or NaN damping is refused by the constructor (it used to reach the damped solve).
+TEST(FeedbackLinearization, NonFiniteReferenceAndBadDampingAreRefused) {
+  const auto gains = TrackingGains::uniform(1, Vector<double, 1>(2.0), 1.0);
+  const FeedbackLinearization<1, CubicDrift, BrokenReference> fl(CubicDrift{}, Eigen::Matrix<int, 1, 1>(1),
+                                                                 gains, BrokenReference{});
+  EXPECT_EQ(fl.evaluate(0.5, Eigen::Vector2d(0.5, 1.0)).status, Status::success);
+  try {
+    (void)fl.evaluate(2.0, Eigen::Vector2d(0.5, 1.0));
+    FAIL() << "no exception";
+  } catch (const ctrlkit::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "ctrlkit::control::FeedbackLinearization::evaluate: reference at t = 2: expected finite "
+                 "entries, got nan at (0, 1)");
+  }
+  for (double damping : {-1e-3, 0.0, std::numeric_limits<double>::quiet_NaN()}) {
+    control::FeedbackLinearizationOptions options;
+    options.singular_policy = control::SingularPolicy::damped_least_squares;
+    options.damping = damping;
+    CTRLKIT_EXPECT_INVALID((FeedbackLinearization<1, CubicDrift, BrokenReference>(
+                               CubicDrift{}, Eigen::Matrix<int, 1, 1>(1), gains, BrokenReference{}, options)),
+                           "ctrlkit::control::FeedbackLinearization: damping: expected finite and > 0, got ");
+  }
+}
+
 }  // namespace

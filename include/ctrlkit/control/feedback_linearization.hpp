@@ -87,7 +87,7 @@ struct FeedbackLinearizationOptions {
   /// A(x) counts as singular when its 1-norm condition number |A|_1 |A^-1|_1 exceeds this.
   double max_condition = 1e12;
   SingularPolicy singular_policy = SingularPolicy::report;  ///< see SingularPolicy
-  double damping = 1e-6;  ///< lambda of the damped least-squares policy (relative to |A|_1)
+  double damping = 1e-6;  ///< lambda of the damped least-squares policy (relative to |A|_1; finite, > 0)
   /// Actuator limits |u_j| <= u_max(j), one per input; empty (the default) means unlimited.
   Eigen::VectorXd u_max;
 };
@@ -95,14 +95,19 @@ struct FeedbackLinearizationOptions {
 /// One evaluation of the controller.
 template <class S, int M, int N>
 struct FeedbackLinearizationStep {
-  Vector<S, M> u;                   ///< the command sent to the plant (after saturation)
-  Vector<S, M> u_unsaturated;       ///< A(x)^-1 (-b(x) + v) before the actuator limits
-  Vector<S, M> v;                   ///< the virtual input (87)
-  Status status = Status::success;  ///< `success` or `singular_decoupling`
-  double condition = 1.0;           ///< 1-norm condition number |A|_1 |A^-1|_1 of A(x) (inf if singular)
-  bool saturated = false;           ///< true if any entry was clipped
-  double clipped = 0.0;             ///< max_j |u_unsaturated(j) - u(j)|
-  Vector<double, N> x;              ///< the state of this evaluation (diagnostics)
+  Vector<S, M> u;              ///< the command sent to the plant (after saturation)
+  Vector<S, M> u_unsaturated;  ///< A(x)^-1 (-b(x) + v) before the actuator limits
+  Vector<S, M> v;              ///< the virtual input (87)
+  /// `success` (u finite), or `singular_decoupling`: A(x) singular or too ill-conditioned, or the
+  /// decoupling terms or the command not finite at x (`non_finite`).
+  Status status = Status::success;
+  double condition = 1.0;  ///< 1-norm condition number |A|_1 |A^-1|_1 of A(x) (inf if singular)
+  /// A(x), b(x), an L_f^k h_i(x) or the computed command was not finite (the model overflowed at x, or
+  /// the solve did): u = u_unsaturated = 0 whatever the policy, status `singular_decoupling`.
+  bool non_finite = false;
+  bool saturated = false;  ///< true if any entry was clipped
+  double clipped = 0.0;    ///< max_j |u_unsaturated(j) - u(j)|
+  Vector<double, N> x;     ///< the state of this evaluation (diagnostics)
 };
 
 /// u = A(x)^-1 (-b(x) + v), v_i = y_d,i^(r_i) - sum_j eps^(j-1-r_i) alpha_j^i (L_f^(j-1) h_i - y_d,i^(j-1)):
@@ -153,17 +158,23 @@ class FeedbackLinearization {
                     "u_max: expected positive limits");
     CTRLKIT_REQUIRE(options_.max_condition >= 1, f, "max_condition: expected >= 1, got ",
                     options_.max_condition);
+    // A negative or NaN damping would reach the damped solve (lambda^2 of any sign, or NaN).
+    CTRLKIT_REQUIRE(options_.damping > 0 && std::isfinite(options_.damping), f,
+                    "damping: expected finite and > 0, got ", options_.damping);
   }
 
   /// The controller at time t and state x, with its diagnostics. Never returns NaN for finite x:
-  /// a singular A(x) gives `status == singular_decoupling` and the policy's command.
-  /// \throws invalid_argument for a state of the wrong size or with non-finite entries.
+  /// a singular A(x) gives `status == singular_decoupling` and the policy's command; decoupling terms
+  /// or a command that are not finite give `singular_decoupling`, `non_finite` and u = 0.
+  /// \throws invalid_argument for a state of the wrong size or with non-finite entries, or a reference
+  /// whose values or derivatives at t are not finite.
   template <class S>
   [[nodiscard]] FeedbackLinearizationStep<S, input_dim, state_dim> evaluate(
       double t, const Vector<S, state_dim>& x) const {
     ad::detail::require_state(model_, x, "ctrlkit::control::FeedbackLinearization::evaluate");
     const ad::Decoupling<S, Model::output_dim, input_dim, K> d = ad::decoupling<K>(model_, x, r_);
     const ReferenceDerivatives<Model::output_dim> ref = reference_.derivatives(t, r_.maxCoeff());
+    CTRLKIT_REQUIRE_FINITE(ref, "ctrlkit::control::FeedbackLinearization::evaluate", "reference at t = ", t);
     FeedbackLinearizationStep<S, input_dim, state_dim> step;
     step.x = x.unaryExpr([](const S& s) { return ad::scalar_value(s); });
     const int p = static_cast<int>(r_.size());
@@ -173,6 +184,12 @@ class FeedbackLinearization {
 
     const Matrix<double, input_dim, input_dim> A_value =
         d.A.unaryExpr([](const S& s) { return ad::scalar_value(s); });
+    const auto value_finite = [](const auto& m) {
+      for (Eigen::Index i = 0; i < m.rows(); ++i)
+        for (Eigen::Index j = 0; j < m.cols(); ++j)
+          if (!std::isfinite(ad::scalar_value(m(i, j)))) return false;
+      return true;
+    };
     const Eigen::PartialPivLU<Matrix<double, input_dim, input_dim>> lu_value(A_value);
     Matrix<double, input_dim, input_dim> A_inv;
     step.condition = std::numeric_limits<double>::infinity();
@@ -181,6 +198,7 @@ class FeedbackLinearization {
           A_value.cwiseAbs().colwise().sum().maxCoeff() * A_inv.cwiseAbs().colwise().sum().maxCoeff();
       if (std::isfinite(c)) step.condition = c;
     }
+    if (!value_finite(A_value) || !value_finite(rhs)) return zero_command(step, p);
     if (!(step.condition <= options_.max_condition)) {
       step.status = Status::singular_decoupling;
       if (options_.singular_policy == SingularPolicy::report) {
@@ -206,6 +224,8 @@ class FeedbackLinearization {
           d.A, rhs,
           [&](const Vector<double, input_dim>& c) -> Vector<double, input_dim> { return lu_value.solve(c); });
     }
+    // Finite A, b and condition can still give an overflowing solve.
+    if (!value_finite(step.u_unsaturated)) return zero_command(step, p);
     saturate(step);
     return step;
   }
@@ -228,6 +248,17 @@ class FeedbackLinearization {
   [[nodiscard]] const FeedbackLinearizationOptions& options() const { return options_; }
 
  private:
+  /// The answer when something on the way to u is not finite: no command rather than a NaN one.
+  template <class S>
+  static FeedbackLinearizationStep<S, input_dim, state_dim>& zero_command(
+      FeedbackLinearizationStep<S, input_dim, state_dim>& step, int p) {
+    step.status = Status::singular_decoupling;
+    step.non_finite = true;
+    step.u_unsaturated = Vector<S, input_dim>::Zero(p);
+    step.u = step.u_unsaturated;
+    return step;
+  }
+
   template <class S>
   void saturate(FeedbackLinearizationStep<S, input_dim, state_dim>& step) const {
     step.u = step.u_unsaturated;
