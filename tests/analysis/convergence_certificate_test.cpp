@@ -353,3 +353,39 @@ TEST(CertifyConvergence, RejectsBadArguments) {
   EXPECT_THROW((void)certify_convergence(empty, 0.1, 1.0), ctrlkit::invalid_argument);
   EXPECT_THROW((void)sweep_convergence(biped_design(), {0.1}, {}), ctrlkit::invalid_argument);
 }
+
+// Gap 9 of docs/errors.md: at ε = 1e-170, ε² underflows and the corrected d_i used to be 0/0, making P,
+// α_s, S and S S2 NaN with `success`. With ε² cancelled in d_i, the biped's d_1 = 0.02 q k ε² e²/λ
+// underflows to 0 (its true value is ~1e-420) and P = 1/(ε λ*_max) exactly as the hand formula says. With
+// Φ's first row nonzero, d_i tends to its ε → 0 limit (1/(4c)) k ‖Φ_0‖² λ_max² (2/λ_min): relative 1e-11
+// (the Lyapunov solution's error propagated, as in BipedDesignReproducesHandComputation).
+TEST(CertifyConvergence, TinyEpsGivesTheLimitNotNaN) {
+  const HandEL h = hand_el(1000, 1000);
+  const double eps = 1e-170, k = paper_k(eps);
+  const ConvergenceCertificate c = certify_convergence(biped_design(), eps, k);
+  EXPECT_EQ(c.status, Status::success);
+  EXPECT_EQ(c.disturbance_penalty[0], 0.0);
+  EXPECT_NEAR(c.P, 1.0 / (eps * h.lmax), 1e-11 * c.P);
+  EXPECT_TRUE(std::isfinite(c.S_times_S2) && std::isfinite(c.radius) && std::isfinite(c.ultimate_bound));
+  CertificateDesign d = biped_design();
+  d.disturbance_gains[0](0, 0) = 0.3;
+  const ConvergenceCertificate l = certify_convergence(d, eps, 1.0);
+  EXPECT_EQ(l.status, Status::success);
+  const double limit = (46.0 / 4.0) * 0.09 * h.lmax * h.lmax * 2.0 / h.lmin;
+  EXPECT_NEAR(l.disturbance_penalty[0], limit, 1e-11 * limit);
+  EXPECT_NEAR(l.P, 1.0 / (eps * h.lmax) - limit, 1e-11 * l.P);
+}
+
+// Gap 9: ε = 1e-320 and k = 1e308 with a large Φ make 1/(ε λ*_max) and Σ d_i both overflow: P = inf − inf.
+// That is not a certificate: `ill_conditioned`, no NaN in the result.
+TEST(CertifyConvergence, OverflowingQuantitiesAreIllConditioned) {
+  CertificateDesign d = biped_design();
+  d.disturbance_gains[0](0, 0) = 1e100;
+  const ConvergenceCertificate c = certify_convergence(d, 1e-320, 1e308);
+  EXPECT_EQ(c.status, Status::ill_conditioned);
+  EXPECT_FALSE(c.condition_holds);
+  EXPECT_EQ(c.P, 0.0);
+  EXPECT_EQ(c.rate, 0.0);
+  EXPECT_TRUE(std::isinf(c.radius));
+  for (double v : {c.P, c.alpha_s, c.S, c.S_times_S2, c.rate, c.output_rate}) EXPECT_FALSE(std::isnan(v));
+}

@@ -153,9 +153,12 @@ struct ConvergenceCertificate {
   double k = 0.0;    ///< k(ε)
   int theorem = 2;   ///< 1 (with zero dynamics) or 2 (fully linearisable)
   CertificateReading reading = CertificateReading::corrected;  ///< the reading the fields follow
-  /// `Status::success`, or `Status::not_hurwitz` when some A_L^i is not Hurwitz (then only
-  /// eps, k, theorem, lambda fields of the outputs checked so far are meaningful and
-  /// condition_holds is false).
+  /// `Status::success`; `Status::not_hurwitz` when some A_L^i is not Hurwitz, or the status of the
+  /// Lyapunov solve of (113) (`singular`, `no_convergence`) when it failed: then only eps, k, theorem,
+  /// lambda fields of the outputs checked so far are meaningful, `radius` = `ultimate_bound` = +inf and
+  /// condition_holds is false. `Status::ill_conditioned` when a quantity came out NaN (ε or k so extreme
+  /// that inf − inf occurs): P, α_s, S, S S2, rate, output_rate = 0, radius, ultimate_bound = +inf,
+  /// condition_holds false.
   Status status = Status::success;
   std::vector<Eigen::MatrixXd> E_L;  ///< E_L^i, r_i x r_i, (113)
   std::vector<double> lambda_max;    ///< λ_max(E_L^i) = ‖E_L^i‖₂
@@ -310,19 +313,23 @@ template <class CompiledOnUse = void>
   const double quarter_over_c = 1.0 / (4.0 * design.young_weight);  // 529/46 for c = 1/46
   double penalty_sum = 0.0;
   for (std::size_t i = 0; i < m; ++i) {
-    double phi = 0.0;
+    // ψ = φ/ε = ‖diag(1, ε, ..., ε^{r_i - 1}) Φ^i‖₂: the corrected d_i has φ²/ε² = ψ², which stays finite
+    // where ε² underflows (ε below ~1e-162, where φ² / (½ ε² λ) used to be 0/0).
+    double psi = 0.0;
     if (!design.disturbance_gains.empty() && design.disturbance_gains[i].size() > 0) {
       Matrix F = design.disturbance_gains[i];
-      double scale = eps;
+      double scale = 1.0;
       for (Eigen::Index j = 0; j < F.rows(); ++j, scale *= eps) F.row(j) *= scale;
-      phi = Eigen::JacobiSVD<Matrix>(F).singularValues()(0);
+      psi = Eigen::JacobiSVD<Matrix>(F).singularValues()(0);
     }
+    const double phi = eps * psi;
     const double e_norm = c.lambda_max[i];  // ‖E‖₂ of a symmetric positive definite E
     const double lmin = c.lambda_min[i];
-    const double denominator = appendix  ? 1.0 / (2.0 * eps * eps * lmin)
-                               : printed ? lmin / (2.0 * eps * eps)
-                                         : 0.5 * eps * eps * lmin;
-    const double d = quarter_over_c * k * phi * phi * e_norm * e_norm / denominator;
+    // φ² / denominator with the ε² of φ² cancelled: ψ² · (2/λ, 2ε²·ε²/λ, 2ε²·ε² λ) for the corrected,
+    // printed and appendix readings (denominators ½ ε² λ, λ/(2ε²), 1/(2ε²λ)).
+    const double e2 = eps * eps;
+    const double factor = appendix ? 2.0 * e2 * e2 * lmin : printed ? 2.0 * e2 * e2 / lmin : 2.0 / lmin;
+    const double d = quarter_over_c * k * psi * psi * e_norm * e_norm * factor;
     c.phi_norm.push_back(phi);
     c.disturbance_penalty.push_back(d);
     penalty_sum += d;
@@ -364,6 +371,15 @@ template <class CompiledOnUse = void>
     c.radius = c.ultimate_bound = inf;
   }
   c.condition_holds = c.P_positive && c.S_times_S2 > 1.0;
+  // ε or k at the edge of the double range can still meet inf − inf (1/(ε λ*_max) and Σ d_i both
+  // overflowing): no certificate rather than a NaN one.
+  if (std::isnan(c.P) || std::isnan(c.alpha_s) || std::isnan(c.S_times_S2) || std::isnan(c.rate) ||
+      std::isnan(c.radius) || std::isnan(c.ultimate_bound)) {
+    c.status = Status::ill_conditioned;
+    c.P = c.alpha_s = c.S = c.S_times_S2 = c.rate = c.output_rate = 0.0;
+    c.radius = c.ultimate_bound = inf;
+    c.P_positive = c.condition_holds = false;
+  }
   return c;
 }
 
