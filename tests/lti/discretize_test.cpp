@@ -183,3 +183,20 @@ TEST(DiscretizeHold, RejectsBadInputWithAMessage) {
 }
 
 }  // namespace
+
+// Gap 10 of docs/errors.md: a = 460 and h = 1 keep e^{M h} finite (e^{460} ~ 1e200, Γ₀ ~ e^{460}/460,
+// Γ₁ ~ e^{460}/460²) while B = Γ₀ + (Φ - 1) Γ₁ ~ e^{920}/460² overflows: that used to be `success` with
+// B = inf. For the scalar case B = (e^{ah} - 1)² / (a² h) exactly, checked where it is finite (a = 200,
+// relative 1e-12: Padé with squarings, ~‖A‖ h = 200 times the unit roundoff).
+TEST(DiscretizeFoh, OverflowingInputMatrixIsAStatusNotInf) {
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Ones(1, 1);
+  const auto f = discretize_foh(Eigen::MatrixXd::Constant(1, 1, 460.0), B, 1.0);
+  EXPECT_EQ(f.status, Status::ill_conditioned);
+  EXPECT_EQ(f.A.size(), 0);
+  EXPECT_EQ(f.B.size(), 0);
+  EXPECT_NE(f.message.find("B = Gamma0 + (Phi - I) Gamma1 overflows"), std::string::npos) << f.message;
+  const auto ok = discretize_foh(Eigen::MatrixXd::Constant(1, 1, 200.0), B, 1.0);
+  ASSERT_EQ(ok.status, Status::success);
+  const double expected = std::pow(std::expm1(200.0), 2) / (200.0 * 200.0);
+  EXPECT_NEAR(ok.B(0, 0), expected, 1e-12 * expected);
+}

@@ -34,7 +34,9 @@ struct ZohDiscretization {
 /// is proper: ξ_{k+1} = A ξ_k + B u_k, y_k = C ξ_k + (D + C Γ₁) u_k (Franklin, Powell, Workman,
 /// "Digital Control of Dynamic Systems", 3rd ed., sec. 6.3.2; scipy's cont2discrete 'foh').
 ///
-/// Outcomes as ZohDiscretization.
+/// Outcomes as ZohDiscretization, and also `Status::ill_conditioned` when e^{M h} is finite but
+/// B = Γ₀ + (Φ - I) Γ₁ overflows (it grows like e^{2 A_c h}): then every matrix is empty and `message`
+/// says so.
 struct FohDiscretization {
   Eigen::MatrixXd A;       ///< Φ = e^{A_c h} (n x n)
   Eigen::MatrixXd B;       ///< Γ₀ + (Φ - I) Γ₁ (n x m): the input matrix in ξ
@@ -107,7 +109,8 @@ template <class CompiledOnUse = void>
 /// First-order-hold discretisation (see FohDiscretization): Φ, Γ₀ and Γ₁ are the first block row of
 /// exp([[A h, B h, 0], [0, 0, I], [0, 0, 0]]), and B = Γ₀ + (Φ - I) Γ₁. O((n + 2m)³).
 /// \param A n x n, finite.  \param B n x m, finite.  \param h sampling period > 0, finite.
-/// \return Φ, B, Γ₀, Γ₁ with a status (see FohDiscretization).
+/// \return Φ, B, Γ₀, Γ₁ with a status (see FohDiscretization): `ill_conditioned` if e^{M h} or B
+/// overflows.
 /// \throws ctrlkit::invalid_argument on a size mismatch, a non-finite entry, or h <= 0.
 template <class CompiledOnUse = void>
 [[nodiscard]] FohDiscretization discretize_foh(Eigen::Ref<const Eigen::MatrixXd> A,
@@ -120,6 +123,13 @@ template <class CompiledOnUse = void>
   out.Gamma0 = E.block(0, n, n, m);
   out.Gamma1 = E.block(0, n + m, n, m);
   out.B = out.Gamma0 + (out.A - Eigen::MatrixXd::Identity(n, n)) * out.Gamma1;
+  if (!out.B.allFinite()) {  // a finite exponential, but the product grows like e^{2 A h}
+    FohDiscretization failed = detail::overflowed<FohDiscretization>(A, h);
+    failed.message =
+        ::ctrlkit::detail::concat("B = Gamma0 + (Phi - I) Gamma1 overflows the double range (h ||A||_1 = ",
+                                  h * A.cwiseAbs().colwise().sum().maxCoeff(), ")");
+    return failed;
+  }
   return out;
 }
 
