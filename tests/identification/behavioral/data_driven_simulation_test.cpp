@@ -130,18 +130,18 @@ TEST(SimulateDataDriven, BadInputGivesClearErrors) {
 // `rank_tolerance` was not checked at all (a negative or NaN one made every rank decision meaningless).
 TEST(SimulateDataDriven, RegularizationAndRankToleranceAreChecked) {
   const Eigen::MatrixXd ud = white(100, 2, 1), yd = white(100, 2, 2);
-  const auto e = experiment(4, 20);
+  const auto run = experiment(4, 20);
   id::DataDrivenOptions o;
   o.regularization = std::numeric_limits<double>::infinity();
   CTRLKIT_EXPECT_INVALID(
-      (void)id::simulate_data_driven(ud, yd, e.u_ini, e.y_ini, e.u, o),
+      (void)id::simulate_data_driven(ud, yd, run.u_ini, run.y_ini, run.u, o),
       "ctrlkit::identification::simulate_data_driven: regularization: expected finite and >= 0, "
       "got inf");
   for (double tol : {-1e-10, 0.0, 1.0, std::numeric_limits<double>::quiet_NaN()}) {
     id::DataDrivenOptions t;
     t.rank_tolerance = tol;
     CTRLKIT_EXPECT_INVALID(
-        (void)id::simulate_data_driven(ud, yd, e.u_ini, e.y_ini, e.u, t),
+        (void)id::simulate_data_driven(ud, yd, run.u_ini, run.y_ini, run.u, t),
         "ctrlkit::identification::simulate_data_driven: rank_tolerance: expected in (0, 1), got ");
   }
 }
