@@ -3,6 +3,7 @@
 // Jacobians, failure reporting and exceptions thrown from the right-hand side.
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -420,6 +421,40 @@ TEST(Integrate, RejectsBadArguments) {
              "x0: expected finite entries, got nan at (0, 0)");
   expect_msg([&] { (void)integrate_steps(f, 1.0, x0, 1.0); },
              "ctrlkit::simulation::integrate_steps: need a finite tf > t0");
+}
+
+// Gap 14 of docs/errors.md: x' = x² from x(0) = 1 escapes at t = 1 (x = 1 / (1 - t)). Near t = 1 CVODE
+// takes steps with t + h == t, then stops once x² overflows (every right-hand side it asks for is
+// infinite, a recoverable error to it). integrate_steps used to append a sample for each of those steps
+// and the stopping state once more (thousands of samples at t = 1); now every time is later than the one
+// before, every sample finite, the last one is the state at t_reached (not past the escape), and up to
+// t = 0.9 the samples follow 1 / (1 - t) (tight tolerances: relative 1e-7).
+TEST(IntegrateSteps, FailedRunEndsWithoutARepeatedSample) {
+  const auto f = [](double, const Vector<double, 1>& x) -> Vector<double, 1> { return x.cwiseProduct(x); };
+  const auto r = integrate_steps(f, 0.0, Vector<double, 1>(1.0), 2.0, tight());
+  EXPECT_EQ(r.status, ctrlkit::Status::integration_failure);
+  ASSERT_GE(r.t.size(), 2u);
+  for (std::size_t k = 1; k < r.t.size(); ++k) EXPECT_GT(r.t[k], r.t[k - 1]) << "sample " << k;
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    ASSERT_TRUE(r.x[k].allFinite());
+    if (r.t[k] <= 0.9) {
+      EXPECT_NEAR(r.x[k](0), 1.0 / (1.0 - r.t[k]), 1e-7 / (1.0 - r.t[k]));
+    }
+  }
+  EXPECT_EQ(r.t_reached, r.t.back());
+  EXPECT_LE(r.t.back(), 1.0);
+}
+
+// Gap 17: a span that overflows (tf - t0 = 2e308) used to give the times NaN (t0 + inf * 0) and inf;
+// non-finite ends likewise. Refused now; an ordinary grid is exact at both ends.
+TEST(TimeGrid, NonFiniteSpanIsRefused) {
+  CTRLKIT_EXPECT_INVALID(
+      (void)time_grid(-1e308, 1e308, 3),
+      "ctrlkit::simulation::time_grid: need count >= 2 and finite t0 < tf with a finite span");
+  CTRLKIT_EXPECT_INVALID((void)time_grid(0.0, std::numeric_limits<double>::infinity(), 3),
+                         "ctrlkit::simulation::time_grid: need count >= 2 and finite t0 < tf");
+  const std::vector<double> g = time_grid(-1.0, 3.0, 5);
+  EXPECT_EQ(g, (std::vector<double>{-1.0, 0.0, 1.0, 2.0, 3.0}));
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 // of a linear plant: x_{k+1} = Ad x_k + Bd u_k with [Ad Bd; 0 I] = exp([A B; 0 0] h).
 
 #include <cmath>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -125,6 +127,38 @@ TEST(SimulateSampled, RejectsBadSampleTime) {
         std::string::npos)
         << e.what();
   }
+}
+
+/// x' = A x + B u + E w(t) with w = NaN after t = 1 (a disturbance record that ends in garbage).
+struct OscillatorWithBrokenDisturbance : Oscillator {
+  static constexpr int disturbance_dim = 1;
+  template <class S>
+  Matrix<S, 2, 1> disturbance_matrix(const Vector<S, 2>& /*x*/) const {
+    return Matrix<S, 2, 1>(S(0.0), S(1.0));
+  }
+};
+
+// Gap 14 of docs/errors.md: the right-hand side fails from the first step after the sample at t = 1,
+// so CVODE stops where that interval began. The state there used to be appended again (a second sample
+// at t = 1); now the failed result ends with the last sample, once, and t, x and u stay aligned. The
+// samples up to t = 1 are the exact zero-order-hold solution (u = 0: e^{A t} x0, relative 1e-8 as in
+// ShortLastIntervalEndsAtFinalTime).
+TEST(SimulateSampled, FailureAtAnIntervalStartAddsNoSample) {
+  const OscillatorWithBrokenDisturbance plant;
+  const auto controller = [](double, const Eigen::Vector2d&) { return Vector<double, 1>(0.0); };
+  const auto w = [](double t) {
+    return Vector<double, 1>(t > 1.0 ? std::numeric_limits<double>::quiet_NaN() : 0.0);
+  };
+  const auto r =
+      sim::simulate_sampled(plant, controller, Eigen::Vector2d(1.0, 0.0), 0.0, 3.0, 1.0, tight(), w);
+  EXPECT_EQ(r.status, ctrlkit::Status::integration_failure);
+  ASSERT_EQ(r.t.size(), 2u);
+  EXPECT_EQ(r.x.size(), 2u);
+  EXPECT_EQ(r.u.size(), 2u);
+  EXPECT_EQ(r.t.back(), 1.0);
+  EXPECT_EQ(r.t_reached, 1.0);
+  EXPECT_TRUE(
+      ctrlkit::testing::near(r.x.back(), Eigen::Vector2d(plant.A.exp() * Eigen::Vector2d(1.0, 0.0)), 1e-8));
 }
 
 }  // namespace

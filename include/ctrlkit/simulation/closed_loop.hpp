@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/core/status.hpp>
 #include <ctrlkit/core/types.hpp>
 #include <ctrlkit/models/concepts.hpp>
 #include <ctrlkit/simulation/cvode.hpp>
@@ -134,6 +135,14 @@ constexpr void check_disturbance() {
   }
 }
 
+/// A controller that reports a status with its command, through `evaluate(t, x)` returning `.u` and
+/// `.status` (as `control::FeedbackLinearization` does).
+template <class C, int N>
+concept ReportingController = requires(const C& c, double t, const Vector<double, N>& x) {
+  c.evaluate(t, x).u;
+  { c.evaluate(t, x).status } -> std::convertible_to<Status>;
+};
+
 template <int N, int M>
 ClosedLoopTrajectory<N, M> with_inputs(Trajectory<N>&& base) {
   ClosedLoopTrajectory<N, M> r;
@@ -152,7 +161,11 @@ ClosedLoopTrajectory<N, M> with_inputs(Trajectory<N>&& base) {
 /// \param x0 initial state.
 /// \param grid output times (`grid[0]` is t0).
 /// \param options integrator options.
-/// \return states, inputs, status and statistics (failure policy: see `Trajectory`).
+/// \return states, inputs, status and statistics (failure policy: see `Trajectory`). A controller with
+/// `evaluate(t, x)` returning `.u` and `.status` (`control::FeedbackLinearization`) is re-evaluated
+/// that way at the output times: when the integration succeeded but the controller reported a status
+/// other than `success` at some output time (e.g. `singular_decoupling`), the first such status becomes
+/// `status` (`ok()` is then false), with `message` naming it and the time; all samples are kept.
 /// \throws ctrlkit::invalid_argument for bad arguments; rethrows exceptions from model, controller or
 /// disturbance.
 template <ControlAffineModel Model, class C, class D = NoDisturbance>
@@ -163,7 +176,22 @@ requires Controller<C, Model::state_dim, Model::input_dim>
   detail::check_disturbance<Model, D>();
   const detail::StaticLoopRhs<Model, C, D> rhs{model, controller, disturbance};
   auto r = detail::with_inputs<Model::state_dim, Model::input_dim>(integrate(rhs, x0, grid, options));
-  for (std::size_t k = 0; k < r.t.size(); ++k) r.u.push_back(controller(r.t[k], r.x[k]));
+  if constexpr (detail::ReportingController<C, Model::state_dim>) {
+    for (std::size_t k = 0; k < r.t.size(); ++k) {
+      const auto step = controller.evaluate(r.t[k], r.x[k]);
+      r.u.push_back(step.u);
+      // A command the controller itself flagged (e.g. u = 0 at a singular decoupling matrix) is not a
+      // successful closed loop: the first such output time becomes the trajectory's status.
+      if (step.status != Status::success && r.status == Status::success) {
+        r.status = step.status;
+        r.message = ::ctrlkit::detail::concat(
+            "ctrlkit::simulation::simulate_closed_loop: the controller reported ", to_string(step.status),
+            " at t = ", r.t[k], " (the samples are kept; its command there is its policy's)");
+      }
+    }
+  } else {
+    for (std::size_t k = 0; k < r.t.size(); ++k) r.u.push_back(controller(r.t[k], r.x[k]));
+  }
   return r;
 }
 

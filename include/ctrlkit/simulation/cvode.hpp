@@ -503,11 +503,15 @@ void run_output_loop(CvodeIntegrator<N, F>& cv, std::span<const double> grid, Re
 }  // namespace detail
 
 /// `count` equally spaced times from `t0` to `tf` (both included).
-/// \throws ctrlkit::invalid_argument if `count < 2` or `tf <= t0`.
+/// \throws ctrlkit::invalid_argument if `count < 2`, t0 or tf is not finite, `tf <= t0`, or tf - t0
+/// overflows.
 template <class CompiledOnUse = void>
 [[nodiscard]] std::vector<double> time_grid(double t0, double tf, int count) {
-  CTRLKIT_REQUIRE(count >= 2 && tf > t0, "ctrlkit::simulation::time_grid",
-                  "need count >= 2 and tf > t0, got count = ", count, ", t0 = ", t0, ", tf = ", tf);
+  // tf - t0 must be finite too: an overflowing span made the times Inf and NaN (t0 + inf * 0).
+  CTRLKIT_REQUIRE(count >= 2 && std::isfinite(t0) && std::isfinite(tf) && tf > t0 && std::isfinite(tf - t0),
+                  "ctrlkit::simulation::time_grid",
+                  "need count >= 2 and finite t0 < tf with a finite span tf - t0, got count = ", count,
+                  ", t0 = ", t0, ", tf = ", tf);
   std::vector<double> g(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) g[static_cast<std::size_t>(k)] = t0 + (tf - t0) * k / (count - 1);
   g.back() = tf;
@@ -544,7 +548,8 @@ requires OdeRhs<F, N>
 
 /// Integrates `dx/dt = F(t, x)` from `x(t0) = x0` to `tf` and returns the state after every internal
 /// CVODE step (CVODE's own step selection: the cheapest faithful record of the solution).
-/// \return samples at `t0`, every internal step, and `tf` (CVODE stops exactly there).
+/// \return samples at `t0`, every internal step that advanced the time, and `tf` (CVODE stops exactly
+/// there); on a failure, the state where CVODE stopped if it is later than the last sample and finite.
 /// \param rhs right-hand side `F(t, x)`.
 /// \param t0 initial time.
 /// \param x0 initial state.
@@ -566,11 +571,21 @@ requires OdeRhs<F, N>
   while (cv.time() < tf) {
     const int flag = cv.advance(tf, tf, true);
     r.cvode_flag = flag;
-    r.t.push_back(cv.time());
-    r.x.push_back(cv.state());
     if (flag < 0) {
+      // As run_output_loop: the state where CVODE stopped only if it is later and finite.
+      if (cv.time() > r.t.back() && cv.state().allFinite()) {
+        r.t.push_back(cv.time());
+        r.x.push_back(cv.state());
+      }
       detail::record_failure(r, cv, flag, func);
+      r.t_reached = r.t.back();
       break;
+    }
+    // Near a finite escape CVODE can take steps with t + h == t ("t + h = t" warnings): the times must
+    // still increase, so such a step adds no sample.
+    if (cv.time() > r.t.back()) {
+      r.t.push_back(cv.time());
+      r.x.push_back(cv.state());
     }
   }
   if (r.ok()) r.t_reached = cv.time();

@@ -82,13 +82,19 @@ template <ControlAffineModel Model, class C, class D = NoDisturbance>
     if (t_next > tf - 1e-9 * sample_time) t_next = tf;  // no sliver of an interval at the end
     const int flag = cv.advance(t_next, t_next);
     r.cvode_flag = flag;
-    r.t.push_back(cv.time());
-    r.x.push_back(cv.state());
     if (flag < 0) {
-      r.u.push_back(u_held);
+      // As run_output_loop: the state where CVODE stopped only if it is later and finite.
+      if (cv.time() > r.t.back() && cv.state().allFinite()) {
+        r.t.push_back(cv.time());
+        r.x.push_back(cv.state());
+        r.u.push_back(u_held);
+      }
       detail::record_failure(r, cv, flag, func);
+      r.t_reached = r.t.back();
       break;
     }
+    r.t.push_back(cv.time());
+    r.x.push_back(cv.state());
     if (t_next >= tf) {
       r.u.push_back(u_held);
       r.t_reached = tf;

@@ -30,7 +30,7 @@ template <int N>
 struct Trajectory {
   std::vector<double> t;             ///< Output times, increasing; `t.front()` is the initial time.
   std::vector<Vector<double, N>> x;  ///< States at the output times.
-  Status status = Status::success;   ///< `success` or `integration_failure`.
+  Status status = Status::success;   ///< `success`, `integration_failure`, or see `simulate_closed_loop`.
   int cvode_flag = 0;           ///< CVODE's last return flag (>= 0 on success, e.g. `CV_TOO_MUCH_WORK` = -1).
   double t_reached = 0.0;       ///< Time the integrator reached (the final time on success).
   std::string message;          ///< On failure: "CVODE failed with <FLAG> (<flag>) at t = ...: <hint>".
