@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string_view>
 
 #include <gtest/gtest.h>
@@ -15,6 +16,7 @@
 #include <ctrlkit/core/types.hpp>
 #include <ctrlkit/simulation/receding_horizon.hpp>
 #include <optimization/qp_problems.hpp>
+#include <support/test_support.hpp>
 
 namespace {
 
@@ -184,6 +186,30 @@ TEST(RecedingHorizon, BadInputThrows) {
   StaticGain wrong{MatrixXd::Ones(2, 2), {}};  // returns u of size 2 for a 1-input plant
   EXPECT_THROW((void)sim::run_receding_horizon(wrong, plant, VectorXd::Ones(2), 5, VectorXd::Zero(2)),
                ctrlkit::invalid_argument);
+}
+
+// Gap 18 of docs/errors.md: the span and h are checked before the step records are reserved. A negative
+// span used to convert a negative double to size_t and a NaN end time likewise (undefined behaviour, in
+// practice std::length_error); now both are the documented error under the called function's name, and
+// a valid span still runs (10 steps of h = 0.1).
+TEST(RecedingHorizon, BadSpanOrSampleTimeIsRefusedBeforeAnyWork) {
+  StaticGain c{MatrixXd::Ones(1, 2), {}};
+  const ctrlkit::Vector<double, 2> x0(1.0, 0.0);
+  const VectorXd r = VectorXd::Zero(1);
+  CTRLKIT_EXPECT_INVALID(
+      (void)sim::run_receding_horizon(DoubleIntegrator{}, c, x0, 1.0, -1.0, 0.1, r, sim::StateMeasurement{}),
+      "ctrlkit::simulation::run_receding_horizon: need finite t0 < tf, got t0 = 1, tf = -1");
+  CTRLKIT_EXPECT_INVALID((void)sim::run_receding_horizon(DoubleIntegrator{}, c, x0, 0.0,
+                                                         std::numeric_limits<double>::quiet_NaN(), 0.1, r,
+                                                         sim::StateMeasurement{}),
+                         "ctrlkit::simulation::run_receding_horizon: need finite t0 < tf");
+  CTRLKIT_EXPECT_INVALID(
+      (void)sim::run_receding_horizon(DoubleIntegrator{}, c, x0, 0.0, 1.0, -0.1, r, sim::StateMeasurement{}),
+      "ctrlkit::simulation::run_receding_horizon: sample_time must be positive and finite, got -0.1");
+  const auto run =
+      sim::run_receding_horizon(DoubleIntegrator{}, c, x0, 0.0, 1.0, 0.1, r, sim::StateMeasurement{});
+  EXPECT_TRUE(run.trajectory.ok());
+  EXPECT_EQ(run.steps.size(), 10u);
 }
 
 }  // namespace

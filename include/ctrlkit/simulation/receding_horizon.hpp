@@ -8,6 +8,7 @@
 /// constraint activity. See docs/predictive-control.md.
 
 #include <algorithm>
+#include <cmath>
 #include <concepts>
 #include <cstddef>
 #include <string_view>
@@ -191,7 +192,9 @@ struct RecedingHorizonRun {
 /// sees (`StateMeasurement{}` for x, or e.g. y = C x).
 /// \param options integrator options.  \param disturbance w(t) of the model, or `NoDisturbance{}`.
 /// \return the trajectory and the per-step records.
-/// \throws as simulate_sampled; rethrows the controller's exceptions.
+/// \throws ctrlkit::invalid_argument (prefix `ctrlkit::simulation::run_receding_horizon`) when t0 or tf
+/// is not finite, tf <= t0, or h is not positive and finite; otherwise as simulate_sampled; rethrows
+/// the controller's exceptions.
 template <ControlAffineModel Model, RecedingHorizonController Ctrl, class R, class Meas,
           class D = NoDisturbance>
 [[nodiscard]] RecedingHorizonRun<Model::state_dim, Model::input_dim> run_receding_horizon(
@@ -200,8 +203,15 @@ template <ControlAffineModel Model, RecedingHorizonController Ctrl, class R, cla
     const D& disturbance = {}) {
   constexpr int n = Model::state_dim, m = Model::input_dim;
   constexpr const char* fn = "ctrlkit::simulation::run_receding_horizon";
+  // Checked here, before the reservation: a negative span or NaN made its size conversion undefined,
+  // a tiny h asked for an impossible reservation (std::length_error).
+  CTRLKIT_REQUIRE(std::isfinite(t0) && std::isfinite(tf) && tf > t0, fn, "need finite t0 < tf, got t0 = ", t0,
+                  ", tf = ", tf);
+  CTRLKIT_REQUIRE(sample_time > 0.0 && std::isfinite(sample_time), fn,
+                  "sample_time must be positive and finite, got ", sample_time);
   RecedingHorizonRun<n, m> run;
-  run.steps.reserve(static_cast<std::size_t>((tf - t0) / std::max(sample_time, 1e-300)) + 2);
+  // At most 65536 records up front (the vector grows past that); tf - t0 may overflow to +inf.
+  run.steps.reserve(static_cast<std::size_t>(std::min((tf - t0) / sample_time, 65536.0)) + 2);
   auto policy = [&](double t, const Vector<double, n>& x) -> Vector<double, m> {
     RecedingHorizonStep s;
     s.t = t;
