@@ -39,7 +39,9 @@ struct FitOptions {
   Eigen::Index chunk_rows = 4096;  ///< samples per library evaluation block (memory O(chunk p))
   /// Refit a target's final support by column-pivoted QR on Theta_S when the scaled normal matrix's
   /// reciprocal condition estimate is below this (cond(Theta_S)^2 > 1e10: the normal equations would
-  /// lose more than ~6 digits). 0 disables the refit. Only batch fits can refit (streams keep no data).
+  /// lose more than ~6 digits), or when its normal-equation solve is rank deficient (`solve_subset`); the
+  /// QR ranks then decide `rank_deficient`. 0 disables the refit. Only batch fits can refit (streams keep
+  /// no data).
   double qr_refit_rcond = 1e-10;
 };
 

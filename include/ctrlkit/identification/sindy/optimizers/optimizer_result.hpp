@@ -27,7 +27,8 @@ struct OptimizerResult {
   /// problem that decided the result had a scaled normal matrix with rcond <= 1e-10, too close to
   /// singular for its solution to be trusted: minimum-norm solution).
   Status status = Status::success;
-  double rcond = 1.0;  ///< smallest reciprocal condition estimate of the final (scaled) solves
+  double rcond =
+      1.0;  ///< smallest reciprocal condition estimate of the (scaled) solves that decided the result
 };
 
 namespace detail {
