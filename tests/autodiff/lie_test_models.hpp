@@ -51,6 +51,25 @@ struct VanishingGain {
   }
 };
 
+// L_g h = x1 with f = (0, -x2), g = (x1, 0), h = x1: x1' = x1 u keeps x1 = 0 where it starts there, so on
+// that axis the decoupling matrix A(x) = x1 vanishes along the whole trajectory and feedback
+// linearization has no command (u = 0 under the `report` policy); x2 = x2(0) e^{-t}.
+struct GainVanishesOnAxis {
+  static constexpr int state_dim = 2, input_dim = 1, output_dim = 1;
+  template <class S>
+  Vector<S, 2> drift(const Vector<S, 2>& x) const {
+    return Vector<S, 2>(S(0), -x(1));
+  }
+  template <class S>
+  Matrix<S, 2, 1> input_matrix(const Vector<S, 2>& x) const {
+    return Matrix<S, 2, 1>(x(0), S(0));
+  }
+  template <class S>
+  Vector<S, 1> output(const Vector<S, 2>& x) const {
+    return Vector<S, 1>(x(0));
+  }
+};
+
 // Two outputs that both see only u1 (each has relative degree 1, A = [1 0; 1 0] is singular).
 struct SingularDecoupling {
   static constexpr int state_dim = 2, input_dim = 2, output_dim = 2;

@@ -10,6 +10,7 @@
 #include <ctrlkit/models/atan_system.hpp>
 #include <ctrlkit/models/flexible_joint.hpp>
 
+#include "autodiff/lie_test_models.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -63,28 +64,11 @@ TEST(FeedbackLinearization, ClosedLoopOutputDerivativeEqualsVirtualInput) {
   }
 }
 
-// y = x1 with x1' = x1 u, x2' = -x2: L_g h = x1 vanishes at x1 = 0, so A(x) is singular there.
-struct VanishingGain {
-  static constexpr int state_dim = 2, input_dim = 1, output_dim = 1;
-  template <class S>
-  Vector<S, 2> drift(const Vector<S, 2>& x) const {
-    return Vector<S, 2>(S(0), -x(1));
-  }
-  template <class S>
-  Matrix<S, 2, 1> input_matrix(const Vector<S, 2>& x) const {
-    return Matrix<S, 2, 1>(x(0), S(0));
-  }
-  template <class S>
-  Vector<S, 1> output(const Vector<S, 2>& x) const {
-    return Vector<S, 1>(x(0));
-  }
-};
-
 TEST(FeedbackLinearization, SingularDecouplingIsReportedNotNaN) {
   const auto ref = control::ConstantReference<1>(Vector<double, 1>(1.0));
   const auto gains = TrackingGains::uniform(1, Vector<double, 1>(2.0), 1.0);
-  const FeedbackLinearization<1, VanishingGain, control::ConstantReference<1>> fl(
-      VanishingGain{}, Eigen::Matrix<int, 1, 1>(1), gains, ref);
+  const FeedbackLinearization<1, ctrlkit::testing::GainVanishesOnAxis, control::ConstantReference<1>> fl(
+      ctrlkit::testing::GainVanishesOnAxis{}, Eigen::Matrix<int, 1, 1>(1), gains, ref);
   const auto step = fl.evaluate(0.0, Eigen::Vector2d(0.0, 0.5));
   EXPECT_EQ(step.status, Status::singular_decoupling);
   EXPECT_TRUE(std::isinf(step.condition));
@@ -101,8 +85,9 @@ TEST(FeedbackLinearization, DampedLeastSquaresStaysBoundedAtTheSingularity) {
   options.singular_policy = control::SingularPolicy::damped_least_squares;
   options.max_condition = 1e6;
   options.damping = 1e-3;
-  const FeedbackLinearization<1, VanishingGain, control::ConstantReference<1>> fl(
-      VanishingGain{}, Eigen::Matrix<int, 1, 1>(1), TrackingGains::uniform(1, Vector<double, 1>(2.0), 1.0),
+  const FeedbackLinearization<1, ctrlkit::testing::GainVanishesOnAxis, control::ConstantReference<1>> fl(
+      ctrlkit::testing::GainVanishesOnAxis{}, Eigen::Matrix<int, 1, 1>(1),
+      TrackingGains::uniform(1, Vector<double, 1>(2.0), 1.0),
       control::ConstantReference<1>(Vector<double, 1>(1.0)), options);
   const double x1 =
       1e-9;  // cond = inf for a 1x1 A only at 0; 1e-9 is far beyond max_condition relative scale

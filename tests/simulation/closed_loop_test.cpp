@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include <autodiff/lie_test_models.hpp>
 #include <ctrlkit/control.hpp>
 #include <ctrlkit/models/concepts.hpp>
 #include <ctrlkit/simulation.hpp>
@@ -247,37 +248,19 @@ TEST(ContinuousPid, OutputLimitsHoldInTheLoopAndBackCalculationLimitsWindup) {
   EXPECT_LT(r.x[5](1), 0.0);  // I = v - kp e < 0 at the balance: kp e = 7.5 > 1 + ki e / kb
 }
 
-/// y = x1 with x1' = x1 u, x2' = -x2: the decoupling matrix A(x) = x1 vanishes on x1 = 0, where
-/// feedback linearization has no command (u = 0 under the `report` policy), and x1 stays 0.
-struct GainVanishesOnAxis {
-  static constexpr int state_dim = 2, input_dim = 1, output_dim = 1;
-  template <class S>
-  Vector<S, 2> drift(const Vector<S, 2>& x) const {
-    return Vector<S, 2>(S(0), -x(1));
-  }
-  template <class S>
-  Matrix<S, 2, 1> input_matrix(const Vector<S, 2>& x) const {
-    return Matrix<S, 2, 1>(x(0), S(0));
-  }
-  template <class S>
-  Vector<S, 1> output(const Vector<S, 2>& x) const {
-    return Vector<S, 1>(x(0));
-  }
-};
-
 // Gap 13 of docs/errors.md: a closed loop whose controller reports `singular_decoupling` at every output
 // time (u = 0 from x1 = 0) used to come back as `success`. Now the controller's status is the
 // trajectory's, with the time in the message, and the samples are kept: x1 = 0 and x2 = 0.5 e^{-t}
 // (the exact solution with u = 0; tight tolerances, 1e-8). From x1 = 0.5 the same loop is a success.
 TEST(SimulateClosedLoop, ControllerStatusIsTheTrajectorysStatus) {
-  using Fl =
-      ctrlkit::control::FeedbackLinearization<1, GainVanishesOnAxis, ctrlkit::control::ConstantReference<1>>;
-  const Fl fl(GainVanishesOnAxis{}, Eigen::Matrix<int, 1, 1>(1),
+  using Fl = ctrlkit::control::FeedbackLinearization<1, ctrlkit::testing::GainVanishesOnAxis,
+                                                     ctrlkit::control::ConstantReference<1>>;
+  const Fl fl(ctrlkit::testing::GainVanishesOnAxis{}, Eigen::Matrix<int, 1, 1>(1),
               ctrlkit::control::TrackingGains::uniform(1, Vector<double, 1>(2.0), 1.0),
               ctrlkit::control::ConstantReference<1>(Vector<double, 1>(1.0)));
   const std::vector<double> grid = sim::time_grid(0.0, 1.0, 11);
-  const auto r =
-      sim::simulate_closed_loop(GainVanishesOnAxis{}, fl, Eigen::Vector2d(0.0, 0.5), grid, tight());
+  const auto r = sim::simulate_closed_loop(ctrlkit::testing::GainVanishesOnAxis{}, fl,
+                                           Eigen::Vector2d(0.0, 0.5), grid, tight());
   EXPECT_EQ(r.status, ctrlkit::Status::singular_decoupling);
   EXPECT_FALSE(r.ok());
   EXPECT_NE(r.message.find("the controller reported singular_decoupling at t = 0"), std::string::npos)
@@ -288,8 +271,8 @@ TEST(SimulateClosedLoop, ControllerStatusIsTheTrajectorysStatus) {
     EXPECT_NEAR(r.x[k](1), 0.5 * std::exp(-r.t[k]), 1e-8);
     EXPECT_EQ(r.u[k](0), 0.0);
   }
-  const auto ok =
-      sim::simulate_closed_loop(GainVanishesOnAxis{}, fl, Eigen::Vector2d(0.5, 0.5), grid, tight());
+  const auto ok = sim::simulate_closed_loop(ctrlkit::testing::GainVanishesOnAxis{}, fl,
+                                            Eigen::Vector2d(0.5, 0.5), grid, tight());
   EXPECT_EQ(ok.status, ctrlkit::Status::success);
 }
 
