@@ -291,7 +291,8 @@ TEST(CertifyConvergence, ZeroDynamicsUseTheTwoByTwoMatrixOfTheorem1) {
   EXPECT_NEAR(c.P12, -1.5 * 0.7 / std::sqrt(2 * k * 0.5 * c.lambda_min_star), 1e-13);
   Eigen::Matrix2d P;
   P << c.P11, c.P12, c.P12, c.P;
-  const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(P).eigenvalues()(0);
+  // The dynamic-size solver: the suite instantiates it anyway, a 2 x 2 one would cost seconds more.
+  const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Eigen::MatrixXd(P)).eigenvalues()(0);
   EXPECT_NEAR(c.alpha_s, 0.5 * lmin, 1e-10 * std::abs(c.P));
   EXPECT_EQ(c.P_positive, lmin > 0);
 }

@@ -74,7 +74,8 @@ TEST(SolveLyapunov, PaperCompanionMatrixGivesClosedFormEL) {
   EXPECT_TRUE(near(r.X, E, 1e-12));
   EXPECT_EQ(r.X(0, 1), r.X(1, 0));
   // Eigenvalues of E: about 5.0025e-4 and 1.00050025 (PAPER-NOTES), not (116)-(117)'s 0.005.
-  const Eigen::Vector2d lam = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(E).eigenvalues();
+  const Eigen::Vector2d lam =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Eigen::MatrixXd(E)).eigenvalues();
   const Eigen::Vector2d lam_x = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(r.X).eigenvalues();
   EXPECT_NEAR(lam_x(0), lam(0), 1e-15);
   EXPECT_NEAR(lam_x(1), lam(1), 1e-12);

@@ -101,7 +101,8 @@ TYPED_TEST(MechanicalModel, MassMatrixIsSymmetricPositiveDefinite) {
     const Matrix<double, n, n> M = this->model.mass_matrix(this->random_q());
     // The AD Hessian is symmetric only up to rounding of the two mixed-derivative orders.
     EXPECT_TRUE(ctrlkit::testing::near(M, M.transpose(), 1e-13));
-    const Eigen::SelfAdjointEigenSolver<Matrix<double, n, n>> es(M);
+    // Dynamic size: one solver for the three models, not one instantiation per size (seconds each).
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Eigen::MatrixXd(M), Eigen::EigenvaluesOnly);
     // Smallest eigenvalue: biped ~0.07 kg m², arm ~0.005 kg m²; far from zero at every state.
     EXPECT_GT(es.eigenvalues().minCoeff(), 1e-3);
   }

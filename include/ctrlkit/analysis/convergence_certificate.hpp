@@ -24,7 +24,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 
 #include <ctrlkit/analysis/lyapunov.hpp>
 #include <ctrlkit/analysis/stability.hpp>
@@ -320,7 +319,16 @@ template <class CompiledOnUse = void>
       Matrix F = design.disturbance_gains[i];
       double scale = 1.0;
       for (Eigen::Index j = 0; j < F.rows(); ++j, scale *= eps) F.row(j) *= scale;
-      psi = Eigen::JacobiSVD<Matrix>(F).singularValues()(0);
+      // ‖F‖₂ from the largest eigenvalue of G Gᵀ, G = F / max|F_ij| (no under- or overflow in the
+      // square): accurate to a few ε relative, and one eigensolver type per program instead of an SVD.
+      const double largest = F.cwiseAbs().maxCoeff();
+      if (largest > 0.0) {
+        const Matrix G = F / largest;
+        const Matrix GGt = G * G.transpose();
+        psi = largest *
+              std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Matrix>(GGt, Eigen::EigenvaluesOnly)
+                                          .eigenvalues()(F.rows() - 1)));
+      }
     }
     const double phi = eps * psi;
     const double e_norm = c.lambda_max[i];  // ‖E‖₂ of a symmetric positive definite E
