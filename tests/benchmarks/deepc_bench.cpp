@@ -150,6 +150,18 @@ void BM_Deepc_Construct(benchmark::State& state) {
   t.report(state);
 }
 
+// Times cold steps of `deepc` on the reference instance (reset: no warm start).
+void time_cold_steps(benchmark::State& state, Deepc& deepc, const Data& x) {
+  Samples t;
+  for (auto _ : state) {
+    t.time([&] {
+      deepc.reset();
+      benchmark::DoNotOptimize(deepc.step(x.d.uini, x.d.yini, x.d.r).u.data());
+    });
+  }
+  t.report(state);
+}
+
 // Cold solve of the reference instance with the Hessian already factorised (reset: no warm start).
 void BM_Deepc_ColdSolve(benchmark::State& state) {
   if (!load_or_skip(state)) return;
@@ -166,14 +178,7 @@ void BM_Deepc_ColdSolve(benchmark::State& state) {
     state.SkipWithError("cold solve: ‖g − g_ref‖∞ or ‖u − u_ref‖∞ above 1e-8");
     return;
   }
-  Samples t;
-  for (auto _ : state) {
-    t.time([&] {
-      deepc.reset();
-      benchmark::DoNotOptimize(deepc.step(x.d.uini, x.d.yini, x.d.r).u.data());
-    });
-  }
-  t.report(state);
+  time_cold_steps(state, deepc, x);
   state.counters["iterations"] = deepc.result().iterations;
   state.counters["error_g"] = eg;
   state.counters["error_u"] = eu;
@@ -252,14 +257,7 @@ void BM_DeepcL1_ColdSolve(benchmark::State& state, ctrlkit::control::DeepcSlack 
     return;
   }
   const int iterations = r.iterations;
-  Samples t;
-  for (auto _ : state) {
-    t.time([&] {
-      deepc.reset();
-      benchmark::DoNotOptimize(deepc.step(x.d.uini, x.d.yini, x.d.r).u.data());
-    });
-  }
-  t.report(state);
+  time_cold_steps(state, deepc, x);
   state.counters["iterations"] = iterations;
   state.counters["polished"] = deepc.solver().result().polished ? 1 : 0;
   state.counters["error_u"] = eu;

@@ -4,6 +4,7 @@
 // conditions checked), at default settings; the KKT conditions of the ℓ1 problem recomputed from the
 // raw data at the returned point; what a failed first step returns.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -81,6 +82,19 @@ Instance small_instance(const std::string& name, DeepcSlack slack) {
   return x;
 }
 
+// The subgradient condition of λ‖z‖₁ at z with subgradient ξ: ξ = sign(z) on the support (violation
+// weighted by `weight`), |ξ| ≤ 1 off it. Returns the largest violation.
+double l1_subgradient_violation(const Eigen::VectorXd& z, const Eigen::VectorXd& xi, double weight) {
+  double v = 0.0;
+  for (Eigen::Index i = 0; i < z.size(); ++i) {
+    if (std::abs(z(i)) > 1e-10)
+      v = std::max(v, std::abs(xi(i) - (z(i) > 0 ? 1.0 : -1.0)) * weight);
+    else
+      v = std::max(v, std::abs(xi(i)) - 1.0);
+  }
+  return v;
+}
+
 // KKT conditions of  min ‖Yf g − r‖²_Q̄ + ‖Uf g‖²_R̄ + λ_g‖g‖₁ + λ_y‖σ‖₁  s.t.  Up g = u_ini,
 // Yp g − σ = y_ini, u_min ≤ Uf g ≤ u_max  at the returned (g, σ), recomputed from the Hankel blocks. The
 // multipliers are the QP solver's (rows: Up, Yp, then the input bounds; y_i > 0 at an upper bound), the
@@ -107,21 +121,9 @@ double kkt_violation(const Instance& x, const Deepc& deepc, const DeepcResult& r
       std::max({1.0, grad_f.lpNorm<Eigen::Infinity>(), (d.Yp.transpose() * nu2).lpNorm<Eigen::Infinity>()});
   double v = 0.0;
   const double lg = x.settings.lambda_g, ly = x.settings.lambda_y;
-  for (Eigen::Index i = 0; i < g.size(); ++i) {  // lag + λ_g ξ = 0
-    const double xi = -lag(i) / lg;
-    if (std::abs(g(i)) > 1e-10)
-      v = std::max(v, std::abs(xi - (g(i) > 0 ? 1.0 : -1.0)) * lg / scale);
-    else
-      v = std::max(v, std::max(0.0, std::abs(xi) - 1.0));
-  }
+  v = std::max(v, l1_subgradient_violation(g, -lag / lg, lg / scale));  // lag + λ_g ξ = 0
   if (x.settings.slack == DeepcSlack::l1) {
-    for (Eigen::Index i = 0; i < ns; ++i) {  // −ν2 + λ_y ζ = 0
-      const double zeta = nu2(i) / ly, s = res.sigma_y(i);
-      if (std::abs(s) > 1e-10)
-        v = std::max(v, std::abs(zeta - (s > 0 ? 1.0 : -1.0)) * ly / scale);
-      else
-        v = std::max(v, std::max(0.0, std::abs(zeta) - 1.0));
-    }
+    v = std::max(v, l1_subgradient_violation(res.sigma_y, nu2 / ly, ly / scale));  // −ν2 + λ_y ζ = 0
   } else {  // 2 λ_y σ − ν2 = 0
     v = std::max(v, (2.0 * ly * res.sigma_y - nu2).lpNorm<Eigen::Infinity>() / scale);
   }

@@ -49,6 +49,18 @@ enum class DeepcSlack {
   l2_squared,  ///< λ_y ‖σ_y‖₂².
 };
 
+/// The default QP settings of `Deepc` (warm start on). Two differ from `QpSettings`'s, for the ADMM that
+/// solves the ℓ1 formulations (their P is singular): no Ruiz equilibration (it slows ADMM 2-4x there,
+/// more with the ℓ1 slack: the split variables share one unit and one weight, which the equilibration
+/// unbalances) and 20 000 iterations (the reference ℓ1 problems need 1 200-9 400;
+/// docs/predictive-control.md, "ℓ1 regularisation"). The ℓ2 formulations use the active-set method.
+inline optimization::QpSettings deepc_qp_settings() {
+  optimization::QpSettings q;
+  q.scaling_iterations = 0;
+  q.max_iterations = 20000;
+  return q;
+}
+
 /// Settings of `Deepc`. Sizes: m inputs, p outputs.
 struct DeepcSettings {
   Eigen::Index t_ini = 4;     ///< T_ini >= 1: samples that fix the initial state (>= the lag of the system).
@@ -71,17 +83,8 @@ struct DeepcSettings {
   double lambda_y = 1e3;          ///< λ_y > 0 (ignored for `DeepcSlack::none`).
   Eigen::Index state_dim = -1;    ///< n for the excitation check (-1: estimated, see `DeepcDiagnostics`).
   double rank_tolerance = 1e-10;  ///< Relative threshold of the rank decisions (PE test, row space of H_L).
-  /// Settings of the QP solver (warm start on). Two defaults differ from `QpSettings`'s, for the ADMM
-  /// that solves the ℓ1 formulations (their P is singular): no Ruiz equilibration (it slows ADMM 2-4x
-  /// there, more with the ℓ1 slack: the split variables share one unit and one weight, which the
-  /// equilibration unbalances) and 20 000 iterations (the reference ℓ1 problems need 1 200-9 400;
-  /// docs/predictive-control.md, "ℓ1 regularisation"). The ℓ2 formulations use the active-set method.
-  optimization::QpSettings qp = [] {
-    optimization::QpSettings q;
-    q.scaling_iterations = 0;
-    q.max_iterations = 20000;
-    return q;
-  }();
+  /// Settings of the QP solver: `deepc_qp_settings()`.
+  optimization::QpSettings qp = deepc_qp_settings();
 };
 
 /// What `Deepc` found about its data at construction.
@@ -477,16 +480,15 @@ class BasicDeepc {
     q_.noalias() += Fb_ * b_;
     l_.head(ne) = b_;
     u_.head(ne) = b_;
-    solver_.update_bounds(l_, u_);
-    DeepcResult& r = res_;
     solver_.update_q(q_);
+    solver_.update_bounds(l_, u_);
     const optimization::QpResult& qr = solver_.solve();
+    DeepcResult& r = res_;
     r.status = qr.status;
     r.iterations = qr.iterations;
-    const Vector& x = qr.x;
-    r.fallback = r.status != optimization::QpStatus::solved;
+    r.fallback = qr.status != optimization::QpStatus::solved;
     if (!r.fallback) {
-      zg_ = x.head(nzg_);
+      zg_ = qr.x.head(nzg_);
       if (set_.regularization == DeepcRegularization::l2_squared)
         r.g.noalias() = W_ * zg_;
       else
@@ -494,12 +496,12 @@ class BasicDeepc {
       r.u_plan.noalias() = Uf_ * zg_;
       r.y_plan.noalias() = Yf_ * zg_;
       if (set_.slack == DeepcSlack::l2_squared)
-        r.sigma_y = x.segment(nzg_, nsy);
+        r.sigma_y = qr.x.segment(nzg_, nsy);
       else if (set_.slack == DeepcSlack::l1)
-        r.sigma_y = x.segment(nzg_, nsy) - x.segment(nzg_ + nsy, nsy);
+        r.sigma_y = qr.x.segment(nzg_, nsy) - qr.x.segment(nzg_ + nsy, nsy);
       else
         r.sigma_y.setZero();
-      r.output_slack = nsoft_ > 0 ? std::max(0.0, x.tail(nsoft_).maxCoeff()) : 0.0;
+      r.output_slack = nsoft_ > 0 ? std::max(0.0, qr.x.tail(nsoft_).maxCoeff()) : 0.0;
       const bool l1g = set_.regularization == DeepcRegularization::l1;
       r.g_norm = l1g ? r.g.lpNorm<1>() : r.g.norm();
       r.slack_norm = r.sigma_y.lpNorm<1>();
@@ -511,8 +513,8 @@ class BasicDeepc {
       if (set_.slack == DeepcSlack::l1) r.cost += set_.lambda_y * r.slack_norm;
       if (set_.slack == DeepcSlack::l2_squared) r.cost += set_.lambda_y * r.sigma_y.squaredNorm();
       if (nsoft_ > 0)
-        r.cost += set_.y_soft_linear * x.tail(nsoft_).sum() +
-                  0.5 * set_.y_soft_quadratic * x.tail(nsoft_).squaredNorm();
+        r.cost += set_.y_soft_linear * qr.x.tail(nsoft_).sum() +
+                  0.5 * set_.y_soft_quadratic * qr.x.tail(nsoft_).squaredNorm();
       r.u = r.u_plan.head(m_);
       plan_ = r.u_plan;
       has_plan_ = true;
