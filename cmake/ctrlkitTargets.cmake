@@ -4,6 +4,14 @@ set(CTRLKIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 option(CTRLKIT_UNITY_TESTS "Compile each test suite as one translation unit (faster cold builds)" ON)
 option(CTRLKIT_EXAMPLE_COMPILE_COST
        "Compile the examples and the one-call programs of tests/compile_cost at -O2, as a user would, and record each one's compile CPU time and memory" OFF)
+# The compiler of a user's program. The examples and the compile-cost programs (when measured) and the
+# package consumers are compiled with it, whichever compiler builds the unit tests: the dev preset builds
+# the tests with clang, which compiles them 2-2.5x faster, and the compile-cost budgets are g++ figures
+# (docs/contributing.md, "Build cost").
+find_program(CTRLKIT_USER_CXX NAMES g++ DOC "Compiler of the example, compile-cost and package-consumer programs (default: g++)")
+if(NOT CTRLKIT_USER_CXX)
+  set(CTRLKIT_USER_CXX ${CMAKE_CXX_COMPILER} CACHE FILEPATH "" FORCE)
+endif()
 set(CTRLKIT_SANITIZE "" CACHE STRING
     "Sanitizers for the unit-test executables (-fsanitize=<list>, e.g. address,undefined; the dev preset sets it)")
 
@@ -54,13 +62,15 @@ function(ctrlkit_add_test_suite module)
   gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
 endfunction()
 
-# ctrlkit_measure_compile_cost(<target>): compiles <target> at -O2, as a user would, through a launcher
-# that records each compile's CPU time and peak memory; tests/compile_cost/check.sh --from reads these
-# figures instead of compiling the program a second time (docs/contributing.md, "Build cost").
+# ctrlkit_measure_compile_cost(<target>): compiles <target> at -O2 with the user's compiler
+# (CTRLKIT_USER_CXX), as a user would, through a launcher that records each compile's CPU time and peak
+# memory; tests/compile_cost/check.sh --from reads these figures instead of compiling the program a
+# second time (docs/contributing.md, "Build cost").
 function(ctrlkit_measure_compile_cost target)
   target_compile_options(${target} PRIVATE -O2)
-  set_target_properties(${target} PROPERTIES CXX_COMPILER_LAUNCHER
-                                             ${PROJECT_SOURCE_DIR}/tests/compile_cost/measure_compile.sh)
+  set_target_properties(
+    ${target} PROPERTIES CXX_COMPILER_LAUNCHER
+                         "${PROJECT_SOURCE_DIR}/tests/compile_cost/measure_compile.sh;--compiler;${CTRLKIT_USER_CXX}")
 endfunction()
 
 # ctrlkit_add_example(<name> SOURCES <files...> [SIMULATION] [DEMO] [ARGS <args...>])

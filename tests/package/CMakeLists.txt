@@ -32,6 +32,7 @@ if(TARGET ctrlkit::simulation AND simulation_units)
 endif()
 
 # ---- install into a temporary prefix, then build a consumer both ways ------------------------------
+# The consumers are built with the user's compiler (CTRLKIT_USER_CXX, g++), as a user would.
 set(prefix ${CMAKE_CURRENT_BINARY_DIR}/install-prefix)
 set(with_simulation OFF)
 if(TARGET ctrlkit::simulation)
@@ -48,7 +49,7 @@ add_test(NAME package.find_package
                  --build-generator ${CMAKE_GENERATOR}
                  --build-options -DCMAKE_PREFIX_PATH=${prefix} -DCONSUMER_USE=find_package
                                  -DCONSUMER_WITH_SIMULATION=${with_simulation}
-                                 -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                                 -DCMAKE_CXX_COMPILER=${CTRLKIT_USER_CXX}
                  --test-command consumer)
 set_tests_properties(package.find_package PROPERTIES FIXTURES_REQUIRED ctrlkit_installed LABELS package)
 
@@ -58,7 +59,7 @@ add_test(NAME package.add_subdirectory
                  --build-generator ${CMAKE_GENERATOR}
                  --build-options -DCONSUMER_USE=add_subdirectory -DCTRLKIT_SOURCE=${PROJECT_SOURCE_DIR}
                                  -DCONSUMER_WITH_SIMULATION=${with_simulation}
-                                 -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                                 -DCMAKE_CXX_COMPILER=${CTRLKIT_USER_CXX}
                  --test-command consumer)
 set_tests_properties(package.add_subdirectory PROPERTIES LABELS package)
 
@@ -75,7 +76,7 @@ set_tests_properties(package.readme_example_in_sync PROPERTIES LABELS package)
 
 # pkg-config: the installed ctrlkit.pc compiles the consumer against the install tree.
 add_test(NAME package.pkg_config
-         COMMAND ${CMAKE_COMMAND} -DPREFIX=${prefix} -DCXX=${CMAKE_CXX_COMPILER} -DVERSION=${PROJECT_VERSION}
+         COMMAND ${CMAKE_COMMAND} -DPREFIX=${prefix} -DCXX=${CTRLKIT_USER_CXX} -DVERSION=${PROJECT_VERSION}
                  -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer/main.cpp
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer-pkg-config
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/pkg_config_check.cmake)
