@@ -124,7 +124,7 @@ double kkt_violation(const Instance& x, const Deepc& deepc, const DeepcResult& r
   v = std::max(v, l1_subgradient_violation(g, -lag / lg, lg / scale));  // lag + λ_g ξ = 0
   if (x.settings.slack == DeepcSlack::l1) {
     v = std::max(v, l1_subgradient_violation(res.sigma_y, nu2 / ly, ly / scale));  // −ν2 + λ_y ζ = 0
-  } else {  // 2 λ_y σ − ν2 = 0
+  } else {                                                                         // 2 λ_y σ − ν2 = 0
     v = std::max(v, (2.0 * ly * res.sigma_y - nu2).lpNorm<Eigen::Infinity>() / scale);
   }
   v = std::max(v, (d.Up * g - d.uini).lpNorm<Eigen::Infinity>());

@@ -279,7 +279,8 @@ class BasicDeepc {
     CTRLKIT_REQUIRE(s.state_dim >= -1, fn, "state_dim: expected >= 0 or -1 (estimate), got ", s.state_dim);
 
     // Hankel blocks of depth L.
-    const Matrix hu = identification::subspace::block_hankel(ud, L), hy = identification::subspace::block_hankel(yd, L);
+    const Matrix hu = identification::subspace::block_hankel(ud, L),
+                 hy = identification::subspace::block_hankel(yd, L);
     const Eigen::Index ng = hu.cols();
     Matrix H(L * (m_ + p_), ng);  // [U_p; Y_p; U_f; Y_f]
     H << hu.topRows(tini_ * m_), hy.topRows(tini_ * p_), hu.bottomRows(N_ * m_), hy.bottomRows(N_ * p_);
