@@ -45,6 +45,9 @@ struct LibraryTerm {
   int derivative_field = -1;  ///< field differentiated in d, -1 if d = 1
   int derivative_order = 0;   ///< order of d (0 if d = 1)
   std::string name;           ///< e.g. "u u_x", "u^2 u_xx", "|u|^2 u", "V u", "1"
+  /// Weak-form library only (`build_weak_system`): if > 0, the term is d^outer_order/dx^outer_order of
+  /// the monomial `powers` (e.g. "(u^2)_xx"), with derivative_field = -1.
+  int outer_order = 0;
 };
 
 namespace detail {
