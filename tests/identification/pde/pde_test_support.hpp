@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -63,6 +64,30 @@ inline double exp_sin(double s, int order) {
     default:
       return (c * c * c * c - 6.0 * n * c * c - 4.0 * c * c + 3.0 * n * n + n) * f;
   }
+}
+
+inline constexpr double alpha_true = -0.5, beta_true = 0.05, gamma_true = -0.02;
+
+// u = sum_k a_k exp(-beta k^2 t) cos(k x + (alpha k - gamma k^3) t + phi_k) solves
+// u_t = alpha u_x + beta u_xx + gamma u_xxx exactly (each mode e^{ikx + lambda t} with
+// lambda = alpha (ik) + beta (ik)^2 + gamma (ik)^3). x: 64 points of [0, 2 pi) (periodic: spectral
+// derivatives exact to rounding for wavenumbers < 32); t: 61 points of [0, 0.6].
+inline pde::FieldData manufactured_linear_field() {
+  const Eigen::Index nx = 64, nt = 61;
+  const Eigen::VectorXd x =
+      Eigen::VectorXd::LinSpaced(nx, 0.0, 2.0 * std::numbers::pi * double(nx - 1) / double(nx));
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(nt, 0.0, 0.6);
+  const double a[3] = {1.0, 0.6, 0.3}, phi[3] = {0.0, 1.0, 2.0};
+  const int k[3] = {1, 2, 4};
+  Eigen::MatrixXd u = Eigen::MatrixXd::Zero(nx, nt);
+  for (Eigen::Index i = 0; i < nx; ++i)
+    for (Eigen::Index j = 0; j < nt; ++j)
+      for (int m = 0; m < 3; ++m) {
+        const double km = k[m];
+        u(i, j) += a[m] * std::exp(-beta_true * km * km * t(j)) *
+                   std::cos(km * x(i) + (alpha_true * km - gamma_true * km * km * km) * t(j) + phi[m]);
+      }
+  return pde::FieldData(x, t, {u});
 }
 
 }  // namespace pde_test
