@@ -8,8 +8,8 @@
 // TrainSTRidge; the result is checked (terms u u_x, u_xxx, coefficients within 5 %: measured 0.8 % and
 // 3.0 %, the finite-difference truncation error of the narrower soliton) before timing.
 //
-// Table 1 (`pde_bench --table1 DIR [--seeds N]`, DIR = the folder of the paper's burgers / kdv /
-// schrodinger CSVs, ../shared/reference/pdefind/): identifies each data set on its full grid with no
+// Table 1 (`pde_bench --table1 DIR [--seeds N] [--method weak]`, DIR = the folder of the paper's burgers /
+// kdv / schrodinger CSVs, ../shared/reference/pdefind/): identifies each data set on its full grid with no
 // noise and with 1 % Gaussian noise (N seeds, default 10) and prints the Markdown rows.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 -O3 -march=native, inside Eigen
 // GCC 12 at -O3 reports false -Wrestrict warnings inside std::string (GCC bug 105329) for string
@@ -34,6 +34,7 @@
 
 #include <benchmarks/fail_on_error_main.hpp>
 #include <ctrlkit/identification/pde.hpp>
+#include <ctrlkit/identification/pde/weak_form.hpp>
 
 namespace {
 
@@ -92,9 +93,22 @@ void BM_PdeFind_KdvStrongForm(benchmark::State& state) {
   }
 }
 
+// The weak form (defaults: 1000 windows of 41 x 21 points, p = 8, q = 4) on the same field: the
+// weak library (9 terms), its window integrals, then TrainSTRidge.
+void BM_PdeFind_KdvWeakForm(benchmark::State& state) {
+  const pde::FieldData u = kdv_two_soliton();
+  if (!kdv_correct(pde::identify(pde::build_weak_system(u, pde::LibrarySpec{}), pde::TrainStRidge{})))
+    state.SkipWithError("KdV not identified by the weak form");
+  for (auto _ : state) {
+    pde::PdeModel m = pde::identify(pde::build_weak_system(u, pde::LibrarySpec{}), pde::TrainStRidge{});
+    benchmark::DoNotOptimize(m.coefficients.data());
+  }
+}
+
 BENCHMARK(BM_PdeFind_KdvDerivativesAndLibrary)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeFind_KdvTrainStRidge)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeFind_KdvStrongForm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeFind_KdvWeakForm)->Unit(benchmark::kMillisecond);
 
 // ---- Table 1 ----
 
@@ -218,12 +232,85 @@ int table1(const std::string& dir, int seeds) {
   return 0;
 }
 
+// `--table1 DIR --method weak`: the KdV, Burgers and Schrodinger rows by the weak form
+// (`build_weak_system`, default windows: 1000 of 41 x 21 points, p = 8, q = 4; TrainSTRidge with
+// PDE-FIND's defaults), with no noise and at 1 % noise (seeds 1..N, the strong rows' noise).
+int table1_weak(const std::string& dir, int seeds) {
+  struct WeakRow {
+    const char *name, *file;
+    bool complex_field;
+    int order;
+    Truth truth;
+    const char* paper;
+  };
+  const WeakRow rows[3] = {
+      {"KdV", "kdv", false, 3, {{"u u_x", -6.0}, {"u_xxx", -1.0}}, "1 ± 0.2 %, 7 ± 5 %"},
+      {"Burgers", "burgers", false, 3, {{"u u_x", -1.0}, {"u_xx", 0.1}}, "0.15 ± 0.06 %, 0.8 ± 0.6 %"},
+      {"Schrödinger",
+       "schrodinger",
+       true,
+       2,
+       {{"u_xx", {0.0, 0.5}}, {"V u", {0.0, -1.0}}},
+       "0.25 ± 0.01 %, 10 ± 7 %"}};
+  std::printf(
+      "| PDE | identified (weak, 1 %% noise, seed 1) | error, no noise | error, 1 %% noise (%d seeds) | "
+      "correct "
+      "terms | paper | grid, windows | CPU time per fit |\n|---|---|---|---|---|---|---|---|\n",
+      seeds);
+  for (const WeakRow& row : rows) {
+    const std::string base = dir + "/" + row.file;
+    const Eigen::VectorXd x = read_csv(base + "_x.csv").col(0), t = read_csv(base + "_t.csv").col(0);
+    std::vector<Eigen::MatrixXd> parts;
+    pde::LibrarySpec spec;
+    spec.derivative_order = row.order;
+    if (row.complex_field) {
+      parts = {read_csv(base + "_u_re.csv"), read_csv(base + "_u_im.csv")};
+      spec.known.push_back({"V", 0.5 * x.array().square().matrix()});
+    } else {
+      parts = {read_csv(base + "_u.csv")};
+    }
+    double seconds = 0.0;
+    Eigen::Index windows = 0;
+    const auto fit = [&](const pde::FieldData& u) {
+      const std::clock_t c0 = std::clock();
+      const pde::LinearSystem s = pde::build_weak_system(u, spec);
+      pde::PdeModel m = pde::identify(s, pde::TrainStRidge{});
+      seconds += double(std::clock() - c0) / CLOCKS_PER_SEC;
+      windows = s.points();
+      return m;
+    };
+    const pde::PdeModel m0 = fit(with_noise(x, t, parts, row.complex_field, 0.0, 0));
+    const std::vector<double> e0 = pde::relative_errors(m0, row.truth);
+    std::vector<double> e1;
+    std::string first;
+    int correct = 0;
+    for (int k = 0; k < seeds; ++k) {
+      const pde::PdeModel m = fit(with_noise(x, t, parts, row.complex_field, 0.01, std::uint64_t(k + 1)));
+      if (m.active_terms() == int(row.truth.size())) ++correct;
+      for (double e : pde::relative_errors(m, row.truth)) e1.push_back(e);
+      if (k == 0) first = m.equation(0, 4);
+      std::fprintf(stderr, "%s weak seed %d: %s\n", row.name, k + 1, m.equation(0, 4).c_str());
+    }
+    std::printf("| %s | `%s` | %s | %s | %d / %d | %s | %lld x %lld, %lld | %.0f ms |\n", row.name,
+                first.c_str(), mean_std(e0).c_str(), mean_std(e1).c_str(), correct, seeds, row.paper,
+                static_cast<long long>(x.size()), static_cast<long long>(t.size()),
+                static_cast<long long>(windows), 1e3 * seconds / double(seeds + 1));
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc >= 3 && std::strcmp(argv[1], "--table1") == 0) {
-    const int seeds = argc >= 5 && std::strcmp(argv[3], "--seeds") == 0 ? std::atoi(argv[4]) : 10;
-    return table1(argv[2], seeds);
+    int seeds = 10;
+    bool weak = false;
+    for (int a = 3; a + 1 < argc; ++a) {
+      if (std::strcmp(argv[a], "--seeds") == 0) seeds = std::atoi(argv[a + 1]);
+      if (std::strcmp(argv[a], "--method") == 0) weak = std::strcmp(argv[a + 1], "weak") == 0;
+    }
+    return weak ? table1_weak(argv[2], seeds) : table1(argv[2], seeds);
   }
   return ctrlkit::bench::run(argc, argv);
 }
