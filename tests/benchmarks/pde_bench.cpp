@@ -34,7 +34,6 @@
 
 #include <benchmarks/fail_on_error_main.hpp>
 #include <ctrlkit/identification/pde.hpp>
-#include <ctrlkit/identification/pde/weak_form.hpp>
 
 namespace {
 

@@ -11,3 +11,4 @@
 #include <ctrlkit/identification/pde/linear_system.hpp>
 #include <ctrlkit/identification/pde/model.hpp>
 #include <ctrlkit/identification/pde/train_stridge.hpp>
+#include <ctrlkit/identification/pde/weak_form.hpp>

@@ -13,7 +13,6 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/identification/pde.hpp>
-#include <ctrlkit/identification/pde/weak_form.hpp>
 #include <ctrlkit/identification/sindy/optimizers/stlsq.hpp>
 
 #include "identification/pde/pde_test_support.hpp"
@@ -209,7 +208,7 @@ void expect_weak_identified(const char* name, const pde::FieldData& u, const pde
   for (std::size_t k = 0; k < e.size(); ++k) EXPECT_LT(e[k], tol) << truth[k].first;
 }
 
-// Bounds: 1 %, about 3x the largest error over noise seeds 1..10 with these settings (Burgers 0.24 %,
+// Bounds: 1 %, 2-5x the largest error over noise seeds 1..10 with these settings (Burgers 0.19 %,
 // KdV 0.43 %), far below the strong form at this noise (Table 1: 0.8 % and 7 %) and far below the
 // error of a wrong or missing term (100 %). The KdV block has 31 times, so its windows are 15 times
 // long; with 21 (the default) TrainSTRidge's L0 penalty picks u u_x alone (docs/pde-find.md).
