@@ -159,18 +159,28 @@ void fill_weak_system(const FieldData& u, const LibrarySpec& spec, const WeakFor
       m(row, col) = v;
     }
   };
-  Vec b(2 * hx + 1);
-  for (Eigen::Index w = 0; w < k_count; ++w) {
-    const Eigen::Index i0 = s.x_index[std::size_t(w)] - hx, j0 = s.t_index[std::size_t(w)] - ht;
-    for (std::size_t m = 0; m < mono.size(); ++m) {
-      b.noalias() = g[m].block(i0, j0, 2 * hx + 1, 2 * ht + 1) * at0;  // integrate along t first
+  // Windows grouped by their t centre: the integral along t of each monomial is taken once per
+  // distinct t centre for every x node (one product nx x (2 ht + 1) times a vector), then each
+  // window of that group is a dot product along x.
+  std::vector<Eigen::Index> by_t(static_cast<std::size_t>(k_count));
+  std::iota(by_t.begin(), by_t.end(), Eigen::Index(0));
+  std::stable_sort(by_t.begin(), by_t.end(), [&](Eigen::Index a, Eigen::Index b) {
+    return s.t_index[std::size_t(a)] < s.t_index[std::size_t(b)];
+  });
+  std::vector<Vec> gt(mono.size()), ut(static_cast<std::size_t>(c));
+  for (std::size_t q = 0; q < by_t.size();) {
+    const Eigen::Index j0 = s.t_index[std::size_t(by_t[q])] - ht;
+    for (std::size_t m = 0; m < mono.size(); ++m) gt[m].noalias() = g[m].middleCols(j0, 2 * ht + 1) * at0;
+    for (int i = 0; i < c; ++i)
+      ut[std::size_t(i)].noalias() = field[std::size_t(i)].middleCols(j0, 2 * ht + 1) * at1;
+    for (; q < by_t.size() && s.t_index[std::size_t(by_t[q])] - ht == j0; ++q) {
+      const Eigen::Index w = by_t[q], i0 = s.x_index[std::size_t(w)] - hx;
       for (int j = 0; j < p; ++j)
-        if (monomial[std::size_t(j)] == int(m))
-          put(s.theta, w, j, p, S(scale[std::size_t(j)]) * ax[std::size_t(order[std::size_t(j)])].dot(b));
-    }
-    for (int i = 0; i < c; ++i) {
-      b.noalias() = field[std::size_t(i)].block(i0, j0, 2 * hx + 1, 2 * ht + 1) * at1;
-      put(s.rhs, w, i, 0, ax[0].dot(b));
+        put(s.theta, w, j, p,
+            S(scale[std::size_t(j)]) *
+                ax[std::size_t(order[std::size_t(j)])].dot(
+                    gt[std::size_t(monomial[std::size_t(j)])].segment(i0, 2 * hx + 1)));
+      for (int i = 0; i < c; ++i) put(s.rhs, w, i, 0, ax[0].dot(ut[std::size_t(i)].segment(i0, 2 * hx + 1)));
     }
   }
   for (int i = 0; i < c; ++i) s.targets.push_back(u.name(i) + "_t");
@@ -185,6 +195,8 @@ void fill_weak_system(const FieldData& u, const LibrarySpec& spec, const WeakFor
 /// window's edges with its derivatives below power_x along x and below power_t along t),
 ///   -int_W phi_t u = sum_j xi_j (-1)^k_j int_W (d_x^k_j phi) g_j(u),
 /// one row per window, each integral by the trapezoidal rule on the grid (separable: along t, then x).
+/// Cost O(M (T nx (2 half_width_t + 1) + K (2 half_width_x + 1))) for M monomials, K windows and T
+/// distinct window centres in t.
 ///
 /// The library is that of `spec` written as derivatives of monomials: every d_x^k m with m a
 /// monomial of `library_terms` (degree <= spec.degree, with |u|^2 and the known factors) and
