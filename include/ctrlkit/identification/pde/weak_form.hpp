@@ -120,30 +120,6 @@ void fill_weak_system(const FieldData& u, const LibrarySpec& spec, const WeakFor
     ax.push_back(((k % 2 == 0 ? 1.0 : -1.0) / zx * test_function_weights<S>(hx, u.x().step, opt.power_x, k))
                      .template cast<S>());
 
-  std::vector<Mat> field, factor;
-  for (int i = 0; i < c; ++i) {
-    if constexpr (is_complex) {
-      Mat f(nx, nt);
-      f.real() = u.real(i);
-      f.imag() = u.imag(i);
-      field.push_back(std::move(f));
-    } else {
-      field.push_back(u.real(i));
-    }
-  }
-  factor = field;
-  if constexpr (is_complex)
-    if (spec.abs_squared)
-      for (int i = 0; i < c; ++i) factor.push_back(field[std::size_t(i)].cwiseAbs2().template cast<S>());
-  for (const KnownFactor& k : spec.known) factor.push_back(k.values.template cast<S>().replicate(1, nt));
-  std::vector<Mat> g;  // each monomial on the whole grid
-  for (const LibraryTerm& m : mono) {
-    Mat v = Mat::Ones(nx, nt);
-    for (std::size_t f = 0; f < m.powers.size(); ++f)
-      for (int k = 0; k < m.powers[f]; ++k) v.array() *= factor[f].array();
-    g.push_back(std::move(v));
-  }
-
   s.theta.resize(is_complex ? 2 * k_count : k_count, is_complex ? 2 * p : p);
   s.rhs.resize(s.theta.rows(), c);
   const auto put = [&](Eigen::MatrixXd& m, Eigen::Index row, Eigen::Index col, Eigen::Index cols, S v) {
@@ -167,12 +143,35 @@ void fill_weak_system(const FieldData& u, const LibrarySpec& spec, const WeakFor
   std::stable_sort(by_t.begin(), by_t.end(), [&](Eigen::Index a, Eigen::Index b) {
     return s.t_index[std::size_t(a)] < s.t_index[std::size_t(b)];
   });
+  // The factors (fields, |u|^2, known functions of x) and monomials are formed on the slab of the
+  // group's 2 ht + 1 times only, so the memory is O(nx ht) per factor, not O(nx nt).
+  const Eigen::Index lt = 2 * ht + 1;
+  std::vector<Mat> factor;
   std::vector<Vec> gt(mono.size()), ut(static_cast<std::size_t>(c));
+  Mat slab(nx, lt);
   for (std::size_t q = 0; q < by_t.size();) {
     const Eigen::Index j0 = s.t_index[std::size_t(by_t[q])] - ht;
-    for (std::size_t m = 0; m < mono.size(); ++m) gt[m].noalias() = g[m].middleCols(j0, 2 * ht + 1) * at0;
-    for (int i = 0; i < c; ++i)
-      ut[std::size_t(i)].noalias() = field[std::size_t(i)].middleCols(j0, 2 * ht + 1) * at1;
+    factor.clear();
+    for (int i = 0; i < c; ++i) {
+      if constexpr (is_complex) {
+        slab.real() = u.real(i).middleCols(j0, lt);
+        slab.imag() = u.imag(i).middleCols(j0, lt);
+      } else {
+        slab = u.real(i).middleCols(j0, lt);
+      }
+      factor.push_back(slab);
+      ut[std::size_t(i)].noalias() = slab * at1;
+    }
+    if constexpr (is_complex)
+      if (spec.abs_squared)
+        for (int i = 0; i < c; ++i) factor.push_back(factor[std::size_t(i)].cwiseAbs2().template cast<S>());
+    for (const KnownFactor& k : spec.known) factor.push_back(k.values.template cast<S>().replicate(1, lt));
+    for (std::size_t m = 0; m < mono.size(); ++m) {
+      slab.setOnes();
+      for (std::size_t f = 0; f < mono[m].powers.size(); ++f)
+        for (int k = 0; k < mono[m].powers[f]; ++k) slab.array() *= factor[f].array();
+      gt[m].noalias() = slab * at0;
+    }
     for (; q < by_t.size() && s.t_index[std::size_t(by_t[q])] - ht == j0; ++q) {
       const Eigen::Index w = by_t[q], i0 = s.x_index[std::size_t(w)] - hx;
       for (int j = 0; j < p; ++j)
