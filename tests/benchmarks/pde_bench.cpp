@@ -290,7 +290,7 @@ int table1_weak(const std::string& dir, int seeds) {
       if (k == 0) first = m.equation(0, 4);
       std::fprintf(stderr, "%s weak seed %d: %s\n", row.name, k + 1, m.equation(0, 4).c_str());
     }
-    std::printf("| %s | `%s` | %s | %s | %d / %d | %s | %lld x %lld, %lld | %.0f ms |\n", row.name,
+    std::printf("| %s | `%s` | %s | %s | %d / %d | %s | %lld x %lld, %lld | %.1f ms |\n", row.name,
                 first.c_str(), mean_std(e0).c_str(), mean_std(e1).c_str(), correct, seeds, row.paper,
                 static_cast<long long>(x.size()), static_cast<long long>(t.size()),
                 static_cast<long long>(windows), 1e3 * seconds / double(seeds + 1));
