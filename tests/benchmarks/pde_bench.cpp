@@ -22,6 +22,7 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <numbers>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -34,6 +35,7 @@
 
 #include <benchmarks/fail_on_error_main.hpp>
 #include <ctrlkit/identification/pde.hpp>
+#include <ctrlkit/identification/pde/solvers.hpp>
 
 namespace {
 
@@ -96,6 +98,49 @@ BENCHMARK(BM_PdeFind_KdvDerivativesAndLibrary)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeFind_KdvTrainStRidge)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeFind_KdvStrongForm)->Unit(benchmark::kMillisecond);
 
+// ---- The solvers: Table 1's NLS and Kuramoto-Sivashinsky data ----
+
+// NLS u_t = i (0.5 u_xx + |u|^2 u) on Table 1's grid: 512 points of [-5, 5), 501 times of [0, pi]. The
+// table gives no initial data; u0 = 2 sech x (the N = 2 soliton, a breather of period pi / 2, so the
+// samples cover two periods). Step pi / 5000 (10 per sample): Strang's O(h^2) error is ~1e-5 of |u|.
+pde::Simulation nls_table_data() {
+  const pde::PeriodicDomain d{-5.0, 10.0, 512};
+  const Eigen::VectorXd x = d.nodes();
+  Eigen::VectorXcd u0(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) u0(i) = 2.0 / std::cosh(x(i));
+  return pde::simulate_nls(d, u0, Eigen::VectorXd::LinSpaced(501, 0.0, std::numbers::pi),
+                           std::numbers::pi / 5000.0);
+}
+
+// Kuramoto-Sivashinsky u_t = -u u_x - u_xx - u_xxxx on Table 1's grid: 1024 points of [0, 32 pi)
+// (the table's "[0, 100]"), 251 times of [0, 100], from Kassam & Trefethen's u0 = cos(x/16)
+// (1 + sin(x/16)) (the data of PDE-FIND's kuramoto_sivishinky.mat). Step 0.025 (16 per sample).
+pde::Simulation ks_table_data() {
+  const pde::PeriodicDomain d{0.0, 32.0 * std::numbers::pi, 1024};
+  const Eigen::VectorXd x = d.nodes();
+  const Eigen::VectorXd u0 = (x.array() / 16.0).cos() * (1.0 + (x.array() / 16.0).sin());
+  return pde::simulate_kuramoto_sivashinsky(d, u0, Eigen::VectorXd::LinSpaced(251, 0.0, 100.0), 0.025);
+}
+
+void BM_PdeSolver_NlsSplitStep(benchmark::State& state) {  // 5000 steps of 2 complex FFTs, 512 points
+  for (auto _ : state) {
+    pde::Simulation s = nls_table_data();
+    if (s.status != ctrlkit::Status::success) state.SkipWithError("NLS simulation failed");
+    benchmark::DoNotOptimize(s.steps);
+  }
+}
+
+void BM_PdeSolver_KsEtdrk4(benchmark::State& state) {  // 4000 steps of 4 real FFT pairs, 1024 points
+  for (auto _ : state) {
+    pde::Simulation s = ks_table_data();
+    if (s.status != ctrlkit::Status::success) state.SkipWithError("KS simulation failed");
+    benchmark::DoNotOptimize(s.steps);
+  }
+}
+
+BENCHMARK(BM_PdeSolver_NlsSplitStep)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeSolver_KsEtdrk4)->Unit(benchmark::kMillisecond);
+
 // ---- Table 1 ----
 
 Eigen::MatrixXd read_csv(const std::string& path) {
@@ -122,21 +167,30 @@ struct Row {
   Truth truth;
   pde::SystemOptions noisy;  // derivative schemes at 1 % noise (noiseless: finite differences)
   std::string paper;         // the table's errors
+  pde::TrainStRidge optimizer{};
+  // Complex noise as PDE-FIND's NLS notebook: level / sqrt(2) std(Re u) on Re u, level / sqrt(2) std(Im u)
+  // on Im u (complex rms ~ level std); otherwise level times the complex std on each part.
+  bool per_part_noise = false;
 };
 
 // Gaussian noise of standard deviation level * std(u) (for complex u: the complex std, on each of
-// the real and imaginary parts).
+// the real and imaginary parts; with `per_part`, level / sqrt(2) times each part's own std).
 pde::FieldData with_noise(const Eigen::VectorXd& x, const Eigen::VectorXd& t,
                           const std::vector<Eigen::MatrixXd>& parts, bool complex_field, double level,
-                          std::uint64_t seed) {
-  double var = 0.0;
-  for (const Eigen::MatrixXd& p : parts) var += (p.array() - p.mean()).square().mean();
-  const double sigma = level * std::sqrt(var);
+                          std::uint64_t seed, bool per_part = false) {
+  std::vector<double> var;
+  double total = 0.0;
+  for (const Eigen::MatrixXd& p : parts) {
+    var.push_back((p.array() - p.mean()).square().mean());
+    total += var.back();
+  }
   std::mt19937_64 gen(seed);
   std::normal_distribution<double> normal;
   std::vector<Eigen::MatrixXd> noisy = parts;
-  for (Eigen::MatrixXd& p : noisy)
-    for (Eigen::Index k = 0; k < p.size(); ++k) p.data()[k] += sigma * normal(gen);
+  for (std::size_t c = 0; c < noisy.size(); ++c) {
+    const double sigma = per_part ? level / std::sqrt(2.0) * std::sqrt(var[c]) : level * std::sqrt(total);
+    for (Eigen::Index k = 0; k < noisy[c].size(); ++k) noisy[c].data()[k] += sigma * normal(gen);
+  }
   if (complex_field) return pde::FieldData::complex(x, t, {noisy[0]}, {noisy[1]});
   return pde::FieldData(x, t, {noisy[0]});
 }
@@ -149,6 +203,48 @@ std::string mean_std(const std::vector<double>& v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.3g ± %.2g %%", 100.0 * m, 100.0 * s);
   return buf;
+}
+
+void print_table_header(int seeds) {
+  std::printf(
+      "| PDE | identified (no noise) | error, no noise | error, 1 %% noise (%d seeds) | correct terms | "
+      "paper | grid | CPU time per fit (no noise, noise) |\n|---|---|---|---|---|---|---|---|\n",
+      seeds);
+}
+
+// One row: the fit of the clean field (finite differences) and of `seeds` noisy copies.
+void table_row(const Row& row, const Eigen::VectorXd& x, const Eigen::VectorXd& t,
+               const std::vector<Eigen::MatrixXd>& parts, int seeds) {
+  const auto fit = [&](const pde::FieldData& u, const pde::SystemOptions& opt, double& seconds) {
+    const std::clock_t c0 = std::clock();  // CPU time: the reference machine is shared
+    pde::PdeModel m = pde::identify(pde::build_linear_system(u, row.spec, opt), row.optimizer);
+    seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
+    return m;
+  };
+  double sec0 = 0.0, sec1 = 0.0, s = 0.0;
+  const pde::FieldData clean = row.complex_field ? pde::FieldData::complex(x, t, {parts[0]}, {parts[1]})
+                                                 : pde::FieldData(x, t, {parts[0]});
+  const pde::PdeModel m0 = fit(clean, pde::SystemOptions{}, sec0);
+  const std::vector<double> e0 = pde::relative_errors(m0, row.truth);
+  std::vector<double> e1;
+  int correct = 0;
+  for (int k = 0; k < seeds; ++k) {
+    const pde::PdeModel m =
+        fit(with_noise(x, t, parts, row.complex_field, 0.01, std::uint64_t(k + 1), row.per_part_noise),
+            row.noisy, s);
+    sec1 += s / double(seeds);
+    bool right = m.active_terms() == int(row.truth.size());
+    for (const auto& term : row.truth) right = right && m.coefficient(term.first) != 0.0;
+    if (right) ++correct;
+    for (double e : pde::relative_errors(m, row.truth)) e1.push_back(e);
+    std::fprintf(stderr, "%s seed %d: %s\n", row.name.c_str(), k + 1, m.equation(0, 4).c_str());
+  }
+  std::string equation;  // a '|' (of |u|^2) would end the Markdown table's cell
+  for (const char ch : m0.equation(0, 4)) equation += ch == '|' ? std::string("\\|") : std::string(1, ch);
+  std::printf("| %s | `%s` | %s | %s | %d / %d | %s | %lld x %lld | %.0f ms, %.0f ms |\n", row.name.c_str(),
+              equation.c_str(), mean_std(e0).c_str(), mean_std(e1).c_str(), correct, seeds, row.paper.c_str(),
+              static_cast<long long>(x.size()), static_cast<long long>(t.size()), 1e3 * sec0, 1e3 * sec1);
+  std::fflush(stdout);
 }
 
 int table1(const std::string& dir, int seeds) {
@@ -172,10 +268,7 @@ int table1(const std::string& dir, int seeds) {
   rows[2].noisy.space = {pde::DerivativeMethod::polynomial, false, 5, 20};
   rows[2].noisy.time = {pde::DerivativeMethod::polynomial, false, 4, 10};
   const char* files[3] = {"kdv", "burgers", "schrodinger"};
-  std::printf(
-      "| PDE | identified (no noise) | error, no noise | error, 1 %% noise (%d seeds) | correct terms | "
-      "paper | grid | CPU time per fit (no noise, noise) |\n|---|---|---|---|---|---|---|---|\n",
-      seeds);
+  print_table_header(seeds);
   for (int r = 0; r < 3; ++r) {
     Row& row = rows[std::size_t(r)];
     const std::string base = dir + "/" + files[r];
@@ -188,32 +281,46 @@ int table1(const std::string& dir, int seeds) {
     } else {
       parts = {read_csv(base + "_u.csv")};
     }
-    const auto fit = [&](const pde::FieldData& u, const pde::SystemOptions& opt, double& seconds) {
-      const std::clock_t c0 = std::clock();  // CPU time: the reference machine is shared
-      pde::PdeModel m = pde::identify(pde::build_linear_system(u, row.spec, opt), pde::TrainStRidge{});
-      seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
-      return m;
-    };
-    double sec0 = 0.0, sec1 = 0.0, s = 0.0;
-    const pde::FieldData clean = row.complex_field ? pde::FieldData::complex(x, t, {parts[0]}, {parts[1]})
-                                                   : pde::FieldData(x, t, {parts[0]});
-    const pde::PdeModel m0 = fit(clean, pde::SystemOptions{}, sec0);
-    const std::vector<double> e0 = pde::relative_errors(m0, row.truth);
-    std::vector<double> e1;
-    int correct = 0;
-    for (int k = 0; k < seeds; ++k) {
-      const pde::PdeModel m =
-          fit(with_noise(x, t, parts, row.complex_field, 0.01, std::uint64_t(k + 1)), row.noisy, s);
-      sec1 += s / double(seeds);
-      if (m.active_terms() == int(row.truth.size())) ++correct;
-      for (double e : pde::relative_errors(m, row.truth)) e1.push_back(e);
-      std::fprintf(stderr, "%s seed %d: %s\n", row.name.c_str(), k + 1, m.equation(0, 4).c_str());
-    }
-    std::printf("| %s | `%s` | %s | %s | %d / %d | %s | %lld x %lld | %.0f ms, %.0f ms |\n", row.name.c_str(),
-                m0.equation(0, 4).c_str(), mean_std(e0).c_str(), mean_std(e1).c_str(), correct, seeds,
-                row.paper.c_str(), static_cast<long long>(x.size()), static_cast<long long>(t.size()),
-                1e3 * sec0, 1e3 * sec1);
-    std::fflush(stdout);
+    table_row(row, x, t, parts, seeds);
+  }
+  return 0;
+}
+
+// The NLS and KS rows from ctrlkit's own simulations (`--simulate`).
+int table1_simulated(int seeds) {
+  std::vector<Row> rows(2);
+  rows[0] = {"NLS", "u_t = 0.5 i u_xx + i |u|^2 u", true, {}, {{"u_xx", {0.0, 0.5}}, {"|u|^2 u", {0.0, 1.0}}},
+             {},    "0.05 ± 0.01 %, 3 ± 1 %"};
+  // PDE-FIND's NLS library: monomials in u, |u| of degree <= 3 times 1, u_x, u_xx, u_xxx.
+  rows[0].spec.degree = 3;
+  rows[0].noisy.space = {pde::DerivativeMethod::polynomial, false, 4, 10};  // PDE-FIND's deg 4, width 10
+  rows[0].noisy.time = {pde::DerivativeMethod::polynomial, false, 4, 10};
+  rows[0].optimizer.tolerance_step = 500.0;  // PDE-FIND's d_tol for NLS
+  rows[0].per_part_noise = true;             // PDE-FIND's NLS noise
+  rows[1] = {
+      "KS", "u_t = -u u_x - u_xx - u_xxxx", false, {}, {{"u u_x", -1.0}, {"u_xx", -1.0}, {"u_xxxx", -1.0}},
+      {},   "1.3 ± 1.3 %, 52 ± 1.4 %"};
+  rows[1].spec.degree = 5;            // PDE-FIND: P = 5
+  rows[1].spec.derivative_order = 4;  // PDE-FIND: D = 5; ctrlkit's derivatives stop at 4
+  // PDE-FIND's deg 6, width 20 (both axes) finds a spurious u u_xxx in 8 seeds of 10 here (46 %); a
+  // wider, higher-degree x window (12, 40) finds the three terms in all 10 (docs/pde-find.md).
+  rows[1].noisy.space = {pde::DerivativeMethod::polynomial, false, 12, 40};
+  rows[1].noisy.time = {pde::DerivativeMethod::polynomial, false, 3, 4};
+  rows[1].optimizer.tolerance_step = 5.0;  // PDE-FIND's d_tol for KS
+  print_table_header(seeds);
+  for (int r = 0; r < 2; ++r) {
+    const std::clock_t c0 = std::clock();
+    const pde::Simulation sim = r == 0 ? nls_table_data() : ks_table_data();
+    std::fprintf(stderr, "%s: simulation %s, %lld steps, %.0f ms CPU\n", rows[std::size_t(r)].name.c_str(),
+                 std::string(ctrlkit::to_string(sim.status)).c_str(), static_cast<long long>(sim.steps),
+                 1e3 * double(std::clock() - c0) / CLOCKS_PER_SEC);
+    if (sim.status != ctrlkit::Status::success) return 1;
+    const pde::FieldData& f = *sim.field;
+    const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(f.x().size, f.x()[0], f.x()[f.x().size - 1]);
+    const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(f.t().size, f.t()[0], f.t()[f.t().size - 1]);
+    std::vector<Eigen::MatrixXd> parts{f.real(0)};
+    if (f.is_complex()) parts.push_back(f.imag(0));
+    table_row(rows[std::size_t(r)], x, t, parts, seeds);
   }
   return 0;
 }
@@ -224,6 +331,10 @@ int main(int argc, char** argv) {
   if (argc >= 3 && std::strcmp(argv[1], "--table1") == 0) {
     const int seeds = argc >= 5 && std::strcmp(argv[3], "--seeds") == 0 ? std::atoi(argv[4]) : 10;
     return table1(argv[2], seeds);
+  }
+  if (argc >= 2 && std::strcmp(argv[1], "--simulate") == 0) {
+    const int seeds = argc >= 4 && std::strcmp(argv[2], "--seeds") == 0 ? std::atoi(argv[3]) : 10;
+    return table1_simulated(seeds);
   }
   return ctrlkit::bench::run(argc, argv);
 }
