@@ -32,6 +32,7 @@
 
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
+#include <unsupported/Eigen/FFT>
 
 #include <benchmarks/fail_on_error_main.hpp>
 #include <ctrlkit/identification/pde.hpp>
@@ -138,8 +139,38 @@ void BM_PdeSolver_KsEtdrk4(benchmark::State& state) {  // 4000 steps of 4 real F
   }
 }
 
+// Baselines of the same run: the FFTs alone that the solvers need (5000 complex 512-point forward +
+// inverse pairs for NLS; 4000 steps x 4 nonlinear evaluations = 16 000 real 1024-point pairs for KS).
+void BM_PdeSolver_NlsFftFloor(benchmark::State& state) {
+  Eigen::FFT<double> fft;
+  std::vector<std::complex<double>> u(512, 1.0), spec;
+  for (auto _ : state) {
+    for (int k = 0; k < 5000; ++k) {
+      fft.fwd(spec, u);
+      fft.inv(u, spec);
+    }
+    benchmark::DoNotOptimize(u.data());
+  }
+}
+
+void BM_PdeSolver_KsFftFloor(benchmark::State& state) {
+  Eigen::FFT<double> fft;
+  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  std::vector<double> u(1024, 1.0);
+  std::vector<std::complex<double>> spec;
+  for (auto _ : state) {
+    for (int k = 0; k < 16000; ++k) {
+      fft.fwd(spec, u);
+      fft.inv(u, spec, 1024);
+    }
+    benchmark::DoNotOptimize(u.data());
+  }
+}
+
 BENCHMARK(BM_PdeSolver_NlsSplitStep)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeSolver_NlsFftFloor)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeSolver_KsEtdrk4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeSolver_KsFftFloor)->Unit(benchmark::kMillisecond);
 
 // ---- Table 1 ----
 
