@@ -199,6 +199,28 @@ TEST(PdeSolvers, KuramotoSivashinskyConservesTheMeanAndConvergesAtFourthOrder) {
   EXPECT_LT(d2, 2e-8);                          // max|u| = 2.6
 }
 
+TEST(PdeSolvers, KdvDataIsIdentifiedByPdeFind) {
+  // Two solitons (heights 0.5 and 1, so they collide) on 128 points of [-20, 20), 41 samples of [0, 4]:
+  // the solver's data must give back the PDE it integrated. Spectral x, degree-6 polynomial t.
+  const pde::PeriodicDomain d{-20.0, 40.0, 128};
+  const VectorXd x = d.nodes();
+  VectorXd u0(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    u0(i) = 0.5 * std::pow(solver_sech(0.5 * (x(i) + 5.0)), 2) +
+            std::pow(solver_sech(std::sqrt(2.0) / 2.0 * (x(i) + 10.0)), 2);
+  const pde::Simulation s = pde::simulate_kdv(d, u0, VectorXd::LinSpaced(41, 0.0, 4.0), 0.01);
+  ASSERT_EQ(s.status, ctrlkit::Status::success);
+  pde::SystemOptions opt;
+  opt.space.method = pde::DerivativeMethod::spectral;
+  opt.time = pde::Differentiation{pde::DerivativeMethod::polynomial, false, 6, 6};
+  const pde::PdeModel m =
+      pde::identify(pde::build_linear_system(*s.field, pde::LibrarySpec{}, opt), pde::TrainStRidge{});
+  EXPECT_EQ(m.active_terms(), 2) << m.equation(0, 6);
+  // Measured -6.00018 and -1.00071: the t polynomial's truncation error at the 0.1 sampling step.
+  EXPECT_NEAR(m.coefficient("u u_x").real(), -6.0, 6e-3);
+  EXPECT_NEAR(m.coefficient("u_xxx").real(), -1.0, 3e-3);
+}
+
 TEST(PdeSolvers, BlowUpIsAStatusNotNaNData) {
   // u_t = u_xxxx - u u_x: L = k^4 > 0, so exp(h L) overflows at once on 256 modes.
   pde::SemilinearPde unstable;
