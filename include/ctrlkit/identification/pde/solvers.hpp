@@ -7,9 +7,11 @@
 /// Kuramoto-Sivashinsky) and Strang split-step Fourier for the nonlinear Schroedinger equation
 /// u_t = i (alpha u_xx + beta |u|^2 u). Not part of the `pde.hpp` umbrella: include this header directly.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
+#include <initializer_list>
 #include <numbers>
 #include <optional>
 #include <vector>
@@ -122,6 +124,8 @@ class Etdrk4 {
       l_(m) = l;
       keep_(m) = !dealias || 3 * m < n_ ? 1.0 : 0.0;
     }
+    derivative_ = (0.5 * pde.advection) * keep_.template cast<std::complex<double>>().cwiseProduct(ik_);
+    for (Spectrum* b : {&nv_, &na_, &nb_, &nc_, &a_, &b_, &c_}) b->resize(m_);
   }
 
   /// The spectrum of real values u (the 2/3 rule's projection applied).
@@ -143,24 +147,26 @@ class Etdrk4 {
   /// One step of size h (coefficients recomputed when h changes).
   void step(Spectrum& v, double h) {
     if (h != h_) coefficients(h);
-    const Spectrum nv = nonlinear(v);
-    const Spectrum a = e2_.cwiseProduct(v) + q_.cwiseProduct(nv);
-    const Spectrum na = nonlinear(a);
-    const Spectrum b = e2_.cwiseProduct(v) + q_.cwiseProduct(na);
-    const Spectrum nb = nonlinear(b);
-    const Spectrum c = e2_.cwiseProduct(a) + q_.cwiseProduct(2.0 * nb - nv);
-    const Spectrum nc = nonlinear(c);
-    v = e_.cwiseProduct(v) + f1_.cwiseProduct(nv) + 2.0 * f2_.cwiseProduct(na + nb) + f3_.cwiseProduct(nc);
+    // Member buffers: a step allocates nothing (4 nonlinear evaluations of 2 FFTs each).
+    nonlinear(v, nv_);
+    a_ = e2_.cwiseProduct(v) + q_.cwiseProduct(nv_);
+    nonlinear(a_, na_);
+    b_ = e2_.cwiseProduct(v) + q_.cwiseProduct(na_);
+    nonlinear(b_, nb_);
+    c_ = e2_.cwiseProduct(a_) + q_.cwiseProduct(2.0 * nb_ - nv_);
+    nonlinear(c_, nc_);
+    v = e_.cwiseProduct(v) + f1_.cwiseProduct(nv_) + 2.0 * f2_.cwiseProduct(na_ + nb_) +
+        f3_.cwiseProduct(nc_);
   }
 
  private:
-  // N(v) = advection (u^2 / 2)_x in Fourier space, with the 2/3 rule's mask.
-  Spectrum nonlinear(const Spectrum& v) {
-    on_use_t<Eigen::VectorXd, CompiledOnUse> u = inverse(v);
-    u = u.cwiseProduct(u);
-    Spectrum w = forward(u);
-    for (Eigen::Index m = 0; m < m_; ++m) w(m) *= 0.5 * pde_.advection * ik_(m);
-    return w;
+  // out = N(v) = advection (u^2 / 2)_x in Fourier space, with the 2/3 rule's mask.
+  void nonlinear(const Spectrum& v, Spectrum& out) {
+    spec_.assign(v.data(), v.data() + v.size());
+    fft_.inv(real_, spec_, n_);
+    for (double& r : real_) r *= r;
+    fft_.fwd(spec_, real_);
+    for (Eigen::Index m = 0; m < m_; ++m) out(m) = spec_[std::size_t(m)] * derivative_(m);
   }
 
   // E = e^{hL}, E2 = e^{hL/2}, and Q, f1, f2, f3 of Kassam & Trefethen's eq. (2.5)-(2.6), each phi-function
@@ -196,6 +202,8 @@ class Etdrk4 {
   std::vector<double> real_;
   std::vector<std::complex<double>> spec_;
   Spectrum ik_, l_, e_, e2_, q_, f1_, f2_, f3_;
+  Spectrum derivative_;                     // keep * advection / 2 * ik
+  Spectrum nv_, na_, nb_, nc_, a_, b_, c_;  // step buffers
   on_use_t<Eigen::VectorXd, CompiledOnUse> keep_;
   double h_ = -1.0;
 };
@@ -225,8 +233,11 @@ Simulation run_etdrk4(const char* fn, const SemilinearPde& pde, const PeriodicDo
   for (Eigen::Index j = 0; j < tg.size; ++j) {
     const double target = tg[j];
     if (target > now) {
-      const Eigen::Index k = detail::steps_for(target - now, options.dt);
-      const double h = (target - now) / double(k);
+      // Every interval after the first spans the grid's step exactly, so h is the same bit pattern
+      // and the coefficients (32 exponentials a mode) are computed twice at most, not once a sample.
+      const double span = j == 0 ? target - now : tg.step;
+      const Eigen::Index k = detail::steps_for(span, options.dt);
+      const double h = span / double(k);
       for (Eigen::Index s = 0; s < k; ++s) {
         solver.step(v, h);
         ++out.steps;
@@ -249,13 +260,14 @@ Simulation run_etdrk4(const char* fn, const SemilinearPde& pde, const PeriodicDo
 
 /// Integrates the semilinear PDE `pde` from u(x, 0) = u0 (values at `domain.nodes()`) by ETDRK4
 /// (Kassam & Trefethen, SIAM J. Sci. Comput. 26(4), 2005: 4th order in the step) and samples it at
-/// `times` (uniform, first time >= 0). Between two sample times it takes equal steps no larger than
-/// `options.dt`. With `options.dealias` (default) the 2/3 rule is applied (the sampled field then
-/// holds only the modes |m| < points / 3; u0's other modes are removed at t = 0).
-/// \return the field (x = domain.nodes(), t = times), or status integration_failure if the state
-/// became non-finite (`reached`: the last finite time).
-/// \throws ctrlkit::invalid_argument on a non-positive domain length or dt, an odd number of points or
-/// fewer than 8, u0 of the wrong size or non-finite, or times not uniform, fewer than 2 or before 0.
+/// `times` (uniform, first time >= 0; sampled at t_0 + j step of its grid, which `FieldData` takes it
+/// for). Between two sample times it takes equal steps no larger than `options.dt`, the same number
+/// for every interval after the first. With `options.dealias` (default) the 2/3 rule is applied (the sampled
+/// field then holds only the modes |m| < points / 3; u0's other modes are removed at t = 0). \return the
+/// field (x = domain.nodes(), t = times), or status integration_failure if the state became non-finite
+/// (`reached`: the last finite time). \throws ctrlkit::invalid_argument on a non-positive domain length or
+/// dt, an odd number of points or fewer than 8, u0 of the wrong size or non-finite, or times not uniform,
+/// fewer than 2 or before 0.
 template <class CompiledOnUse = void>
 [[nodiscard]] Simulation etdrk4(const SemilinearPde& pde, const PeriodicDomain& domain,
                                 const Eigen::Ref<const on_use_t<Eigen::VectorXd, CompiledOnUse>>& u0,
@@ -336,8 +348,9 @@ template <class CompiledOnUse = void>
   }
   std::vector<std::complex<double>> linear(static_cast<std::size_t>(n));
   double h_linear = -1.0;
-  const auto half_nonlinear = [&](double h) {
-    for (std::complex<double>& z : u) z *= std::polar(1.0, pde.nonlinearity * std::norm(z) * h / 2.0);
+  // The exact nonlinear flow over time tau: |u| does not change, so two half steps are one full step.
+  const auto nonlinear = [&](double tau) {
+    for (std::complex<double>& z : u) z *= std::polar(1.0, pde.nonlinearity * std::norm(z) * tau);
   };
   on_use_t<Eigen::MatrixXd, CompiledOnUse> re(n, tg.size), im(n, tg.size);
   Simulation out;
@@ -345,18 +358,21 @@ template <class CompiledOnUse = void>
   for (Eigen::Index j = 0; j < tg.size; ++j) {
     const double target = tg[j];
     if (target > now) {
-      const Eigen::Index steps = detail::steps_for(target - now, dt);
-      const double h = (target - now) / double(steps);
+      const double span = j == 0 ? target - now : tg.step;  // one h for every interval (see etdrk4)
+      const Eigen::Index steps = detail::steps_for(span, dt);
+      const double h = span / double(steps);
       if (h != h_linear) {
         h_linear = h;
         for (std::size_t m = 0; m < k2.size(); ++m) linear[m] = std::polar(1.0, -pde.dispersion * k2[m] * h);
       }
       for (Eigen::Index s = 0; s < steps; ++s) {
-        half_nonlinear(h);
+        // Strang: N(h/2) L(h) N(h/2); the closing half step of one step and the opening one of the
+        // next are merged into N(h) inside a sampling interval.
+        if (s == 0) nonlinear(h / 2.0);
         fft.fwd(spec, u);
         for (std::size_t m = 0; m < spec.size(); ++m) spec[m] *= linear[m];
         fft.inv(u, spec);
-        half_nonlinear(h);
+        nonlinear(s + 1 < steps ? h : h / 2.0);
         ++out.steps;
         bool finite = true;
         for (const std::complex<double>& z : u)
