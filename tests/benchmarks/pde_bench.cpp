@@ -151,6 +151,8 @@ void BM_PdeSolver_NlsFftFloor(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(u.data());
   }
+  // The round trips are the identity (to rounding): otherwise the floor timed something else.
+  if (std::abs(u[7] - 1.0) > 1e-9) state.SkipWithError("complex FFT round trip is not the identity");
 }
 
 void BM_PdeSolver_KsFftFloor(benchmark::State& state) {
@@ -165,6 +167,7 @@ void BM_PdeSolver_KsFftFloor(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(u.data());
   }
+  if (std::abs(u[7] - 1.0) > 1e-9) state.SkipWithError("real FFT round trip is not the identity");
 }
 
 BENCHMARK(BM_PdeSolver_NlsSplitStep)->Unit(benchmark::kMillisecond);
