@@ -143,8 +143,9 @@ Shape synthetic(Eigen::Index m, Eigen::Index p, Eigen::Index n, Eigen::Index sam
   return out;
 }
 
-// Args: m, p, s, N, stage (0 whole identification, 1 factor, 2 subspace step, 3 B/D/x0, 4 noise model,
-// 5 whole identification with CVA).
+// Args: m, p, s, N, stage (0 whole identification, 1 factor, 2 subspace step, 3 B/D/x0 by the whole-record
+// regression, 4 noise model, 5 whole identification with CVA, 6 whole identification with
+// InputEstimator::factor, 7 B/D from the factor plus x0 over the record's prefix).
 void BM_Subspace_Shape(benchmark::State& state) {
   const Eigen::Index m = state.range(0), p = state.range(1), s = state.range(2), samples = state.range(3);
   const int stage = int(state.range(4));
@@ -154,6 +155,7 @@ void BM_Subspace_Shape(benchmark::State& state) {
   o.order = n;
   o.block_rows = s;
   if (stage == 5) o.method = id::SubspaceMethod::cva;
+  if (stage == 6) o.input_estimator = id::InputEstimator::factor;
   const id::HankelFactor f = id::hankel_factor(d.u, d.y, s, o.factorization, o.cholesky_tolerance);
   const id::SubspaceStep st = id::subspace_step(f, o);
   id::SubspaceResult res;
@@ -163,8 +165,16 @@ void BM_Subspace_Shape(benchmark::State& state) {
     switch (stage) {
       case 0:
       case 5:
+      case 6:
         benchmark::DoNotOptimize(id::identify_subspace(d.u, d.y, o));
         break;
+      case 7: {
+        id::InputMatrices bd = id::detail::input_matrices_from_factor(f, st, true, o.rank_tolerance);
+        id::detail::add_initial_state(bd, st.A, st.C, o.rank_tolerance,
+                                      [&](id::InitialStateAccumulator& acc) { acc.push(d.u, d.y); });
+        benchmark::DoNotOptimize(bd.x0.data());
+        break;
+      }
       case 1:
         benchmark::DoNotOptimize(id::hankel_factor(d.u, d.y, s, o.factorization, o.cholesky_tolerance));
         break;
@@ -183,13 +193,16 @@ void BM_Subspace_Shape(benchmark::State& state) {
   if (!(r.spectral_radius < 1.0) || r.order != n) state.SkipWithError("identified model is off");
 }
 BENCHMARK(BM_Subspace_Shape)
-    ->ArgsProduct({{2}, {6}, {15}, {1000, 10000}, {0, 1, 2, 3, 4}})  // 6 outputs, s = 15
-    ->Args({2, 6, 10, 4000, 0})                                      // 6 outputs, s = 10
-    ->Args({2, 6, 10, 4000, 5})                                      // the same, CVA
-    ->Args({2, 6, 15, 1000, 5})                                      // 6 outputs, s = 15, CVA
-    ->Args({2, 2, 15, 1024, 0})                                      // CD arm
-    ->Args({1, 1, 10, 500, 0})                                       // dryer
-    ->Args({1, 1, 10, 512, 0})                                       // robot arm
+    ->ArgsProduct({{2}, {6}, {15}, {1000, 10000}, {0, 1, 2, 3, 4, 6, 7}})  // 6 outputs, s = 15
+    ->Args({2, 6, 10, 4000, 0})                                            // 6 outputs, s = 10
+    ->Args({2, 6, 10, 4000, 5})                                            // the same, CVA
+    ->Args({2, 6, 15, 1000, 5})                                            // 6 outputs, s = 15, CVA
+    ->Args({2, 2, 15, 1024, 0})                                            // CD arm
+    ->Args({1, 1, 10, 500, 0})                                             // dryer
+    ->Args({1, 1, 10, 512, 0})                                             // robot arm
+    ->Args({2, 6, 10, 4000, 6})  // 6 outputs, s = 10, B/D from the factor
+    ->Args({2, 2, 15, 1024, 6})  // CD arm, B/D from the factor
+    ->Args({1, 1, 10, 500, 6})   // dryer, B/D from the factor
     ->ArgNames({"m", "p", "s", "N", "stage"})
     ->Unit(benchmark::kMillisecond);
 

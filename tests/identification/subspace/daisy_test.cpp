@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -26,8 +27,10 @@ Split split(const Eigen::MatrixXd& t, Eigen::Index m) {
   return {e.leftCols(m), e.rightCols(t.cols() - m), v.leftCols(m), v.rightCols(t.cols() - m)};
 }
 
-Eigen::VectorXd validation_fit(const Split& d, SubspaceMethod method, Eigen::Index n, Eigen::Index s) {
+Eigen::VectorXd validation_fit(const Split& d, SubspaceMethod method, Eigen::Index n, Eigen::Index s,
+                               id::InputEstimator estimator = id::InputEstimator::regression) {
   id::SubspaceOptions o;
+  o.input_estimator = estimator;
   o.method = method;
   o.order = n;
   o.block_rows = s;
@@ -99,6 +102,30 @@ TEST(DaisyRobotArm, ValidationFitTiesOrBeatsSlicot) {
   const Split own = split(id::read_table(file), 1);
   for (auto method : {SubspaceMethod::moesp, SubspaceMethod::cva})
     EXPECT_GE(validation_fit(own, method, 4, 10)(0), 95.5 - 0.2) << "method " << int(method);
+}
+
+// `InputEstimator::factor` is SLICOT's estimator of B and D (from the triangular factor, METH = 'N' of
+// IB01BD, which Octave's `n4sid` calls), so with SLICOT's weighting (MOESP) it reproduces SLICOT's fits
+// (tools/slicot_compare, own means): measured dryer 92.1 (SLICOT 91.9), CD arm 65.9 / 78.0 (64.8 / 78.3),
+// robot arm 95.5 % (95.5). It is not least-squares optimal for the simulation error, which is why the
+// default (`regression`) fits better on the CD and robot arms (70.1 / 78.4, 96.7 %). Bound: SLICOT's
+// figure - 0.5 points (the same estimator on ctrlkit's own factor, Γ and A, not SLICOT's arithmetic).
+TEST(DaisyRecords, FactorInputEstimatorTiesSlicot) {
+  struct Case {
+    const char* file;
+    Eigen::Index m, s;
+    std::vector<double> slicot;
+  };
+  for (const Case& c :
+       {Case{"daisy/dryer.dat", 1, 10, {91.9}}, Case{"daisy/CD_player_arm.dat", 2, 15, {64.8, 78.3}},
+        Case{"daisy/robot_arm.dat", 1, 10, {95.5}}}) {
+    const std::string file = ctrlkit::testing::data_file(c.file);
+    if (file.empty()) GTEST_SKIP() << c.file << " not found under CTRLKIT_DATA_DIR";
+    const Eigen::VectorXd fit = validation_fit(split(id::read_table(file), c.m), SubspaceMethod::moesp, 4,
+                                               c.s, id::InputEstimator::factor);
+    for (Eigen::Index i = 0; i < fit.size(); ++i)
+      EXPECT_GE(fit(i), c.slicot[std::size_t(i)] - 0.5) << c.file << " output " << i;
+  }
 }
 
 // The one-step-ahead predictor with the identified K fits at least as well as simulation on every output

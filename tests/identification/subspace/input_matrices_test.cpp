@@ -136,4 +136,88 @@ TEST(InputMatrices, IdentifyReportsTheRegressionRank) {
   EXPECT_EQ(r.regression_singular_values.size(), 16);
 }
 
+// InputEstimator::factor (B, D from the triangular factor, x0 over the record's prefix) against the
+// whole-record regression on noise-free data: both are exact solutions of consistent equations, so they
+// must agree with each other and with the true system's Markov parameters (basis-free) to rounding
+// amplified by the conditioning of Γ_s, L11 and the QR of the record. Measured while writing the test:
+// differences of about 1e-14 in B, D and 1e-13 in x0 (relative to O(1) entries); the tolerance 1e-9
+// leaves a factor of 10⁴. With D not estimated (a system whose D is zero) D stays exactly zero.
+TEST(InputMatrices, FactorEstimatorAgreesWithTheRegressionOnNoiselessData) {
+  const int m = 2, p = 3, n = 4, samples = 1500;
+  auto gen = ctrlkit::testing::rng(11);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  lti::StateSpaceModel sys;
+  sys.A = Eigen::MatrixXd::Zero(n, n);
+  sys.A.block(0, 0, 2, 2) << 0.7, 0.4, -0.4, 0.7;
+  sys.A.block(2, 2, 2, 2) << 0.5, 0.6, -0.6, 0.5;
+  sys.B = Eigen::MatrixXd::NullaryExpr(n, m, [&] { return nd(gen); });
+  sys.C = Eigen::MatrixXd::NullaryExpr(p, n, [&] { return nd(gen); });
+  sys.D = Eigen::MatrixXd::NullaryExpr(p, m, [&] { return nd(gen); });
+  const Eigen::VectorXd x0 = Eigen::VectorXd::NullaryExpr(n, [&] { return nd(gen); });
+  const Eigen::MatrixXd u = Eigen::MatrixXd::NullaryExpr(samples, m, [&] { return nd(gen); });
+  for (const bool with_d : {true, false}) {
+    lti::StateSpaceModel truth = sys;
+    if (!with_d) truth.D.setZero();
+    const Eigen::MatrixXd y = lti::simulate(truth, u, x0);
+    for (auto method : {id::SubspaceMethod::n4sid, id::SubspaceMethod::moesp, id::SubspaceMethod::cva}) {
+      id::SubspaceOptions o;
+      o.method = method;
+      o.order = n;
+      o.block_rows = 8;
+      o.estimate_d = with_d;
+      o.input_estimator = id::InputEstimator::regression;
+      const auto reg = id::identify_subspace(u, y, o);
+      o.input_estimator = id::InputEstimator::factor;
+      const auto fac = id::identify_subspace(u, y, o);
+      SCOPED_TRACE(::testing::Message() << "method " << int(method) << ", estimate_d " << with_d);
+      EXPECT_EQ(fac.status, ctrlkit::Status::success);
+      EXPECT_EQ(fac.regression_unknowns, n + n * m + (with_d ? p * m : 0));
+      EXPECT_EQ(fac.regression_rank, fac.regression_unknowns);
+      EXPECT_TRUE(ctrlkit::testing::near_rel(fac.model.B, reg.model.B, 1e-9));
+      EXPECT_TRUE(ctrlkit::testing::near_rel(fac.model.D, reg.model.D, 1e-9));
+      EXPECT_TRUE(ctrlkit::testing::near_rel(fac.model.x0, reg.model.x0, 1e-9));
+      EXPECT_TRUE(ctrlkit::testing::near_rel(lti::markov_parameters(fac.model, 12),
+                                             lti::markov_parameters(truth, 12), 1e-9));
+      if (!with_d) {
+        EXPECT_EQ(fac.model.D.cwiseAbs().maxCoeff(), 0.0);
+      }
+    }
+  }
+}
+
+// The streamed identification with the factor's B, D reads the record a second time only for x0, and
+// gives the in-memory result (same correlation up to summation order, so the same model to ~1e-9 as in
+// IdentifySubspaceStreamed.EqualsTheBatchIdentification); without x0 it reads the record once.
+TEST(InputMatrices, FactorEstimatorStreamedEqualsInMemory) {
+  const auto est = ctrlkit::testing::sys4_record("est_1e4.csv");
+  id::SubspaceOptions o;
+  o.order = 4;
+  o.factorization = id::Factorization::cholesky;
+  o.input_estimator = id::InputEstimator::factor;
+  const auto batch = id::identify_subspace(est.u, est.y, o);
+  ASSERT_FALSE(batch.used_qr);
+  for (const bool with_x0 : {true, false}) {
+    o.estimate_x0 = with_x0;
+    const auto ref = with_x0 ? batch : id::identify_subspace(est.u, est.y, o);
+    int passes = 0;
+    const auto streamed = id::identify_subspace_streamed(
+        2, 2,
+        [&](const id::ChunkSink& sink) {
+          ++passes;
+          for (Eigen::Index k = 0, len = 1; k < est.u.rows(); k += len, len = len * 3 + 1) {
+            const Eigen::Index rows = std::min(len, est.u.rows() - k);
+            sink(est.u.middleRows(k, rows), est.y.middleRows(k, rows));
+          }
+        },
+        o);
+    EXPECT_EQ(passes, with_x0 ? 2 : 1);
+    EXPECT_TRUE(ctrlkit::testing::near_rel(streamed.model.B, ref.model.B, 1e-9));
+    EXPECT_TRUE(ctrlkit::testing::near_rel(streamed.model.D, ref.model.D, 1e-9));
+    EXPECT_TRUE(ctrlkit::testing::near_rel(streamed.model.x0, ref.model.x0, 1e-9));
+    if (!with_x0) {
+      EXPECT_EQ(streamed.model.x0.cwiseAbs().maxCoeff(), 0.0);
+    }
+  }
+}
+
 }  // namespace

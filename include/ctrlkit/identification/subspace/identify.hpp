@@ -43,18 +43,33 @@ enum class SubspaceMethod {
   slicot_n4sid = moesp,  ///< The weighting of SLICOT IB01AD and Octave's `n4sid` (= `moesp`).
 };
 
+/// How `identify_subspace` estimates B, D (and x0) once A and C are known.
+enum class InputEstimator {
+  /// B, D from the triangular factor, as SLICOT's IB01BD with METH = 'N' (what Octave's `n4sid` calls):
+  /// the state-sequence residuals of `estimate_noise` are linear in B, D
+  /// (`detail::input_matrices_from_factor`),
+  /// a small least squares whose cost does not depend on N; then x0 by least squares over the record's
+  /// prefix where C A^k has not decayed (`InitialStateAccumulator`). Fits as SLICOT's; not least-squares
+  /// optimal for the simulation error (on real records 0–4 points below `regression`, docs/subspace.md).
+  factor,
+  /// B, D, x0 by least squares on the simulation error over the whole record (`estimate_bd_x0`): the best
+  /// simulation fit for the given A, C, at a cost of O(N p q²) (q = n + n m + p m unknowns).
+  regression,
+};
+
 /// Options of `identify_subspace`.
 struct SubspaceOptions {
-  SubspaceMethod method = SubspaceMethod::moesp;           ///< weighting
-  Eigen::Index block_rows = 10;                            ///< s: past and future horizon (block rows each)
-  Eigen::Index order = 0;                                  ///< n; 0 chooses it from the singular values
-  bool estimate_d = true;                                  ///< false forces D = 0
-  bool estimate_x0 = true;                                 ///< estimate the initial state with B and D
-  bool estimate_noise = true;                              ///< Kalman gain K and noise covariances
-  bool enforce_stability = false;                          ///< if A is not Schur, re-estimate it stably
-  Factorization factorization = Factorization::automatic;  ///< how the triangular factor is formed
-  double cholesky_tolerance = 1e-8;                        ///< min normalised pivot before the QR fallback
-  double rank_tolerance = 1e-10;                           ///< relative threshold of pseudo-inverses
+  SubspaceMethod method = SubspaceMethod::moesp;  ///< weighting
+  Eigen::Index block_rows = 10;                   ///< s: past and future horizon (block rows each)
+  Eigen::Index order = 0;                         ///< n; 0 chooses it from the singular values
+  bool estimate_d = true;                         ///< false forces D = 0
+  bool estimate_x0 = true;                        ///< estimate the initial state with B and D
+  InputEstimator input_estimator = InputEstimator::regression;  ///< how B, D, x0 are estimated
+  bool estimate_noise = true;                                   ///< Kalman gain K and noise covariances
+  bool enforce_stability = false;                               ///< if A is not Schur, re-estimate it stably
+  Factorization factorization = Factorization::automatic;       ///< how the triangular factor is formed
+  double cholesky_tolerance = 1e-8;  ///< min normalised pivot before the QR fallback
+  double rank_tolerance = 1e-10;     ///< relative threshold of pseudo-inverses
   double sample_time =
       1.0;  ///< Ts > 0 of the record [s]; the identified model carries it (`model.sample_time`)
 };
@@ -417,7 +432,113 @@ void estimate_noise(const HankelFactor& f, const SubspaceStep& st, SubspaceResul
   res.noise_status = Status::success;
 }
 
-/// Steps (4) and (5) of `identify_subspace`; `bd` estimates B, D, x0 given A and C.
+/// B and D from the triangular factor (`InputEstimator::factor`), as SLICOT's IB01PX for N4SID (what
+/// Octave's `n4sid` runs; Van Overschee and De Moor 1996, §4.3.2). With the state sequences of
+/// `estimate_noise`, `X̂_s = Γ_s⁺ Z_s`, `X̂_{s+1} = Γ_{s-1}⁺ Z_{s+1}`, the model gives
+/// `[X̂_{s+1} - A X̂_s; Y_s - C X̂_s] = 𝒦(B, D) U_f + [w; v]` with
+/// `𝒦 = [[B, Γ_{s-1}⁺ H_{s-1}] - A Γ_s⁺ H_s; [D, 0] - C Γ_s⁺ H_s]`, linear in B and D (H_s: the block
+/// lower-triangular Toeplitz matrix of D, C B, C A B, ...). In the Q basis U_f = L11 Q1ᵀ and w, v are
+/// orthogonal to it, so the residual's first m s columns equal 𝒦(B, D) L11: (n + p) m s equations in the
+/// m (n + p) unknowns, solved by `StreamedLeastSquares` (column scaling, rank decision reported). Cost
+/// O((n + p)² m² s² + s² p n²), independent of N. Exact on noise-free data. x0 is zero here
+/// (`add_initial_state`).
+template <class CompiledOnUse = void>
+InputMatrices input_matrices_from_factor(const HankelFactor& f, const SubspaceStep& st, bool estimate_d,
+                                         double rtol) {
+  const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows, n = st.order;
+  const Eigen::Index ku = m * s, kw = (m + p) * s, ky = p * s, nd = estimate_d ? p : 0;
+  namespace cd = ::ctrlkit::detail;
+  const Eigen::MatrixXd g = cd::lstsq(st.gamma, Eigen::MatrixXd::Identity(ky, ky), rtol);  // Γ_s⁺, n x ps
+  const Eigen::MatrixXd g1 =
+      cd::lstsq(st.gamma.topRows(ky - p), Eigen::MatrixXd::Identity(ky - p, ky - p), rtol);  // Γ_{s-1}⁺
+  // The residual's U_f columns.
+  const Eigen::MatrixXd xs = cd::multiply(g, f.L.block(ku + kw, 0, ky, ku));
+  Eigen::MatrixXd res(n + p, ku);
+  res.topRows(n) = cd::multiply(g1, f.L.block(ku + kw + p, 0, ky - p, ku)) - cd::multiply(st.A, xs);
+  res.bottomRows(p) = f.L.block(ku + kw, 0, p, ku) - cd::multiply(st.C, xs);
+  Eigen::MatrixXd ob(std::max<Eigen::Index>(ky - p, 1), n);  // O_{s-1} = [C; C A; ...; C A^{s-2}]
+  ob.topRows(p) = st.C;
+  for (Eigen::Index i = 1; i + 1 < s; ++i)
+    ob.middleRows(i * p, p) = cd::multiply(ob.middleRows((i - 1) * p, p), st.A);
+  // T_c: block column c of 𝒦 as a function of one input column's (b, d): 𝒦(:, c m + j) = T_c [b_j; d_j].
+  const Eigen::Index nt = n + nd, h = n + p;
+  Eigen::MatrixXd t(h * s, nt);  // [T_0; ...; T_{s-1}]
+  for (Eigen::Index c = 0; c < s; ++c) {
+    // Γ_s⁺ H_s(:, c) = G_c D + N_c B with N_c = Γ_s⁺(:, blocks > c) O_{s-1-c}; the same for Γ_{s-1}⁺ H_{s-1}
+    // at block c - 1.
+    const Eigen::Index later = (s - 1 - c) * p;
+    Eigen::MatrixXd nb = Eigen::MatrixXd::Zero(n, n), nb1 = Eigen::MatrixXd::Zero(n, n);
+    if (later > 0) nb = cd::multiply(g.middleCols((c + 1) * p, later), ob.topRows(later));
+    if (c == 0) {
+      nb1.setIdentity();  // the B of [B, Γ_{s-1}⁺ H_{s-1}]
+    } else if (later > 0) {
+      nb1 = cd::multiply(g1.middleCols(c * p, later), ob.topRows(later));
+    }
+    t.block(c * h, 0, n, n) = nb1 - cd::multiply(st.A, nb);
+    t.block(c * h + n, 0, p, n) = -cd::multiply(st.C, nb);
+    if (nd > 0) {
+      const Eigen::MatrixXd gc = g.middleCols(c * p, p);
+      Eigen::MatrixXd top = -cd::multiply(st.A, gc), bottom = -cd::multiply(st.C, gc);
+      if (c > 0) top += g1.middleCols((c - 1) * p, p);
+      if (c == 0) bottom.diagonal().array() += 1.0;
+      t.block(c * h, n, n, p) = top;
+      t.block(c * h + n, n, p, p) = bottom;
+    }
+  }
+  // The equations 𝒦(B, D) L11 = residual in the data's own coordinates (vec, column-major over h x m s):
+  // dividing by L11 first would weight weakly excited input directions as much as strong ones and
+  // amplify their noise by L11's condition number (it did: -500 % fits on the CD-player arm).
+  const Eigen::MatrixXd l11 = f.L.topLeftCorner(ku, ku);
+  Eigen::MatrixXd sys = Eigen::MatrixXd::Zero(h * ku, m * nt + 1);
+  for (Eigen::Index col = 0; col < ku; ++col) {
+    for (Eigen::Index c = 0; c < s; ++c)
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const double w = l11(c * m + j, col);  // lower triangular: zero for col > c m + j
+        if (w == 0.0) continue;
+        for (Eigen::Index k = 0; k < nt; ++k)
+          for (Eigen::Index r = 0; r < h; ++r) sys(col * h + r, j * nt + k) += w * t(c * h + r, k);
+      }
+    for (Eigen::Index r = 0; r < h; ++r) sys(col * h + r, m * nt) = res(r, col);
+  }
+  StreamedLeastSquares ls(m * nt);
+  ls.add(sys);
+  InputMatrices out;
+  Eigen::VectorXd v = ls.solve(rtol, out.rank, out.singular_values);
+  Eigen::MatrixXd theta = Eigen::Map<const Eigen::MatrixXd>(v.data(), nt, m);
+  out.unknowns = m * nt;
+  out.status = out.rank < out.unknowns ? Status::rank_deficient : Status::success;
+  if (!theta.allFinite()) {
+    theta.setZero();
+    out.rank = 0;
+    out.status = Status::not_hurwitz;
+  }
+  out.B = theta.topRows(n);
+  out.D = nd > 0 ? Eigen::MatrixXd(theta.bottomRows(p)) : Eigen::MatrixXd::Zero(p, m);
+  out.x0 = Eigen::VectorXd::Zero(n);
+  return out;
+}
+
+/// Adds x0 to the factor's B, D (`InputEstimator::factor`): `feed(acc)` pushes the record into an
+/// `InitialStateAccumulator`; the unknowns, rank and singular values of the x0 regression are appended
+/// to those of the B/D system.
+template <class Feed>
+void add_initial_state(InputMatrices& bd, const Eigen::MatrixXd& a, const Eigen::MatrixXd& c, double rtol,
+                       Feed&& feed) {
+  InitialStateAccumulator acc(a, bd.B, c, bd.D);
+  feed(acc);
+  Eigen::Index rank = 0;
+  Eigen::VectorXd sv;
+  bd.x0 = acc.solve(rtol, rank, sv);
+  const Eigen::Index n = a.rows();
+  bd.unknowns += n;
+  bd.rank += rank;
+  Eigen::VectorXd all(bd.singular_values.size() + sv.size());
+  all << bd.singular_values, sv;
+  bd.singular_values = all;
+  if (rank < n && bd.status == Status::success) bd.status = Status::rank_deficient;
+}
+
+/// Steps (4) and (5) of `identify_subspace`; `bd_of(step)` estimates B, D, x0 given A and C.
 template <class EstimateInputMatrices>
 SubspaceResult finish(const HankelFactor& f, const SubspaceOptions& o, EstimateInputMatrices&& bd_of) {
   const SubspaceStep st = subspace_step(f, o);
@@ -434,7 +555,7 @@ SubspaceResult finish(const HankelFactor& f, const SubspaceOptions& o, EstimateI
   res.model.sample_time = o.sample_time;
   res.model.A = st.A;
   res.model.C = st.C;
-  const InputMatrices bd = bd_of(st.A, st.C);
+  const InputMatrices bd = bd_of(st);
   res.model.B = bd.B;
   res.model.D = bd.D;
   res.model.x0 = bd.x0;
@@ -472,8 +593,15 @@ template <class CompiledOnUse = void>
   const HankelFactor f =
       hankel_factor(u, y, options.block_rows, options.factorization, options.cholesky_tolerance);
   detail::check_excitation(f, options.rank_tolerance, fn);
-  return detail::finish(f, options, [&](const Eigen::MatrixXd& a, const Eigen::MatrixXd& c) {
-    return estimate_bd_x0(a, c, u, y, options.estimate_d, options.estimate_x0, options.rank_tolerance);
+  return detail::finish(f, options, [&](const SubspaceStep& st) {
+    if (options.input_estimator == InputEstimator::regression)
+      return estimate_bd_x0(st.A, st.C, u, y, options.estimate_d, options.estimate_x0,
+                            options.rank_tolerance);
+    InputMatrices bd = detail::input_matrices_from_factor(f, st, options.estimate_d, options.rank_tolerance);
+    if (options.estimate_x0)
+      detail::add_initial_state(bd, st.A, st.C, options.rank_tolerance,
+                                [&](InitialStateAccumulator& acc) { acc.push(u, y); });
+    return bd;
   });
 }
 
@@ -558,8 +686,21 @@ requires std::invocable<ForEachChunk&, const ChunkSink&>
                   need, " (2s(m+p) + 2s - 1), got ", corr.samples());
   const HankelFactor f = hankel_factor(corr, options.cholesky_tolerance);
   detail::check_excitation(f, options.rank_tolerance, fn);
-  return detail::finish(f, options, [&](const Eigen::MatrixXd& a, const Eigen::MatrixXd& c) {
-    InputMatrixAccumulator acc(a, c, inputs, options.estimate_d, options.estimate_x0);
+  return detail::finish(f, options, [&](const SubspaceStep& st) {
+    if (options.input_estimator == InputEstimator::factor) {
+      // B, D from the factor; the second pass only for x0 (none when x0 is not estimated).
+      InputMatrices bd =
+          detail::input_matrices_from_factor(f, st, options.estimate_d, options.rank_tolerance);
+      if (options.estimate_x0)
+        detail::add_initial_state(bd, st.A, st.C, options.rank_tolerance, [&](InitialStateAccumulator& acc) {
+          for_each_chunk(ChunkSink([&](Eigen::Ref<const Eigen::MatrixXd> u,
+                                       Eigen::Ref<const Eigen::MatrixXd> y) { acc.push(u, y); }));
+          CTRLKIT_REQUIRE(acc.samples() == corr.samples(), fn, "for_each_chunk: the second pass delivered ",
+                          acc.samples(), " samples, the first ", corr.samples());
+        });
+      return bd;
+    }
+    InputMatrixAccumulator acc(st.A, st.C, inputs, options.estimate_d, options.estimate_x0);
     for_each_chunk(ChunkSink(
         [&](Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y) { acc.push(u, y); }));
     CTRLKIT_REQUIRE(acc.samples() == corr.samples(), fn, "for_each_chunk: the second pass delivered ",

@@ -346,6 +346,113 @@ class InputMatrixAccumulator {
   Eigen::Index samples_ = 0;
 };
 
+/// Streaming least squares for the initial state alone, given A, B, C, D: x0 minimises
+/// `Σ_k ||y_k - C A^k x0 - ŷ_k||²` (ŷ: the model's response from x0 = 0), with rows `[C A^k, y_k - ŷ_k]`
+/// reduced by the incremental QR of `detail::StreamedLeastSquares` (n unknowns) and its rank decision.
+/// For a stable A the rows vanish once C A^k has decayed (`detail::decayed_output_map`); from then on
+/// `push` only counts samples, so the cost is that of the record's prefix (a few hundred samples for
+/// |λ| <= 0.9), not of N. Chunks in time order, any sizes.
+class InitialStateAccumulator {
+ public:
+  /// \param A n x n, \param B n x m, \param C p x n, \param D p x m.
+  /// \throws ctrlkit::invalid_argument on inconsistent sizes or NaN/Inf.
+  InitialStateAccumulator(Eigen::Ref<const Eigen::MatrixXd> A, Eigen::Ref<const Eigen::MatrixXd> B,
+                          Eigen::Ref<const Eigen::MatrixXd> C, Eigen::Ref<const Eigen::MatrixXd> D)
+      : a_(A), b_(B), c_(C), d_(D), ls_(A.rows()) {
+    constexpr const char* fn = "ctrlkit::identification::subspace::InitialStateAccumulator";
+    const Eigen::Index n = A.rows();
+    CTRLKIT_REQUIRE_SIZE(A, n, n, fn, "A");
+    CTRLKIT_REQUIRE(B.rows() == n, fn, "B: expected ", n, " rows, got ", B.rows());
+    CTRLKIT_REQUIRE(C.cols() == n, fn, "C: expected ", n, " columns, got ", C.cols());
+    CTRLKIT_REQUIRE_SIZE(D, C.rows(), B.cols(), fn, "D");
+    CTRLKIT_REQUIRE_FINITE(A, fn, "A");
+    CTRLKIT_REQUIRE_FINITE(B, fn, "B");
+    CTRLKIT_REQUIRE_FINITE(C, fn, "C");
+    CTRLKIT_REQUIRE_FINITE(D, fn, "D");
+    x_ = Eigen::VectorXd::Zero(n);
+    cak_ = C;
+    cut_ = detail::decayed_output_map * C.cwiseAbs().maxCoeff();
+  }
+
+  /// Adds the next chunk. \param u rows x m, \param y rows x p (samples as rows).
+  /// \throws ctrlkit::invalid_argument on inconsistent sizes or NaN/Inf.
+  template <class CompiledOnUse = void>
+  void push(Eigen::Ref<const Eigen::MatrixXd> u, Eigen::Ref<const Eigen::MatrixXd> y) {
+    constexpr const char* fn = "ctrlkit::identification::subspace::InitialStateAccumulator::push";
+    CTRLKIT_REQUIRE(u.cols() == b_.cols(), fn, "u: expected ", b_.cols(), " columns, got ", u.cols());
+    CTRLKIT_REQUIRE_SIZE(y, u.rows(), c_.rows(), fn, "y");
+    CTRLKIT_REQUIRE_FINITE(u, fn, "u");
+    CTRLKIT_REQUIRE_FINITE(y, fn, "y");
+    const Eigen::Index n = a_.rows(), m = b_.cols(), p = c_.rows();
+    constexpr Eigen::Index chunk = 512;
+    Eigen::MatrixXd rows(chunk * p, n + 1);
+    Eigen::VectorXd next(n);
+    Eigen::MatrixXd cak_next(p, n);
+    Eigen::Index fill = 0;
+    // Plain loops: n, m, p are small, and Eigen's dynamic-size products would allocate per sample.
+    for (Eigen::Index k = 0; k < u.rows() && !decayed_; ++k) {
+      for (Eigen::Index i = 0; i < p; ++i) {  // [C A^k, y_k - C x_k - D u_k]
+        double e = y(k, i);
+        for (Eigen::Index l = 0; l < n; ++l) e -= c_(i, l) * x_(l);
+        for (Eigen::Index l = 0; l < m; ++l) e -= d_(i, l) * u(k, l);
+        for (Eigen::Index l = 0; l < n; ++l) rows(fill * p + i, l) = cak_(i, l);
+        rows(fill * p + i, n) = e;
+      }
+      for (Eigen::Index i = 0; i < n; ++i) {
+        double acc = 0.0;
+        for (Eigen::Index l = 0; l < n; ++l) acc += a_(i, l) * x_(l);
+        for (Eigen::Index l = 0; l < m; ++l) acc += b_(i, l) * u(k, l);
+        next(i) = acc;
+      }
+      x_.swap(next);
+      double big = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j)
+        for (Eigen::Index i = 0; i < p; ++i) {
+          double acc = 0.0;
+          for (Eigen::Index l = 0; l < n; ++l) acc += cak_(i, l) * a_(l, j);
+          cak_next(i, j) = acc;
+          big = std::max(big, std::abs(acc));
+        }
+      cak_.swap(cak_next);
+      decayed_ = !(big > cut_);  // the remaining rows are zero (see detail::decayed_output_map)
+      if (++fill == chunk) {
+        ls_.add(rows);
+        fill = 0;
+      }
+    }
+    ls_.add(rows.topRows(fill * p));
+    samples_ += u.rows();
+  }
+
+  /// Samples pushed so far.
+  [[nodiscard]] Eigen::Index samples() const noexcept { return samples_; }
+
+  /// True once C A^k has decayed: further samples do not change x0.
+  [[nodiscard]] bool decayed() const noexcept { return decayed_; }
+
+  /// The least-squares x0 (minimum norm on the kept directions), with the rank decision of
+  /// `detail::StreamedLeastSquares::solve`; `rank` and `singular_values` report it.
+  template <class CompiledOnUse = void>
+  [[nodiscard]] Eigen::VectorXd solve(double rank_tolerance, Eigen::Index& rank,
+                                      Eigen::VectorXd& singular_values) const {
+    Eigen::VectorXd x0 = ls_.solve(rank_tolerance, rank, singular_values);
+    if (!x0.allFinite()) {  // powers of an unstable A overflowed within the record
+      x0.setZero();
+      rank = 0;
+    }
+    return x0;
+  }
+
+ private:
+  Eigen::MatrixXd a_, b_, c_, d_;
+  detail::StreamedLeastSquares ls_;
+  Eigen::VectorXd x_;    // state of the x0 = 0 response at the next sample
+  Eigen::MatrixXd cak_;  // C A^k at the next sample
+  double cut_ = 0.0;
+  bool decayed_ = false;
+  Eigen::Index samples_ = 0;
+};
+
 /// B, D and x0 by linear least squares on the simulation error, given A and C, in one pass over the
 /// record (see `InputMatrixAccumulator`, which also serves records that do not fit in memory).
 /// \param A n x n, \param C p x n, \param u N x m, \param y N x p (samples as rows).
