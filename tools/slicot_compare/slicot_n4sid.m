@@ -13,7 +13,7 @@ function slicot_n4sid(daisy_dir, repetitions)
   end
   pkg load control
   v = ver('control');
-  printf('# Octave %s, control package %s (SLICOT IB01AD/BD, METH = M, ALG = C), %s UTC\n', ...
+  printf('# Octave %s, control package %s (SLICOT IB01AD/BD, n4sid = method 1 = METH N, ALG = C), %s UTC\n', ...
          version(), v.Version, datestr(now_utc(), 'yyyy-mm-dd HH:MM'));
   records = {'dryer.dat', 1, 4, 10; 'CD_player_arm.dat', 2, 4, 15; 'robot_arm.dat', 1, 4, 10};
   printf('record | preprocessing | n | s | simulation fit %% | predictor fit %% | n4sid time [ms]\n');
