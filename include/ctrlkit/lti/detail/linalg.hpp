@@ -84,7 +84,23 @@ bool cholesky(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& 
     for (Eigen::Index i = j; i < n; ++i) l(i, j) = a(i, j);
   for (Eigen::Index j = 0; j < n; ++j) {
     double* cj = l.data() + j * n;
-    for (Eigen::Index k = 0; k < j; ++k) {  // column j -= l(j, k) column k (rows j..n-1)
+    // column j -= l(j, k) column k (rows j..n-1), four columns k per sweep over column j: the same
+    // operations in the same order as one k at a time (bit-identical), with a quarter of the loads and
+    // stores of column j (the 240 x 240 factor of a 6-output, s = 15 record: 0.42 -> 0.26 ms).
+    Eigen::Index k = 0;
+    for (; k + 4 <= j; k += 4) {
+      const double *c0 = l.data() + k * n, *c1 = c0 + n, *c2 = c1 + n, *c3 = c2 + n;
+      const double f0 = c0[j], f1 = c1[j], f2 = c2[j], f3 = c3[j];
+      for (Eigen::Index i = j; i < n; ++i) {
+        double t = cj[i];
+        t -= f0 * c0[i];
+        t -= f1 * c1[i];
+        t -= f2 * c2[i];
+        t -= f3 * c3[i];
+        cj[i] = t;
+      }
+    }
+    for (; k < j; ++k) {
       const double* ck = l.data() + k * n;
       const double f = ck[j];
       for (Eigen::Index i = j; i < n; ++i) cj[i] -= f * ck[i];
