@@ -5,7 +5,8 @@
 %   tools/slicot_compare/run.sh /path/to/shared/data/daisy
 % Prints, per record and preprocessing, the validation fit % of the simulated model (x0 estimated on the
 % validation half by least squares, as ctrlkit's estimate_initial_state) and of the one-step predictor
-% with SLICOT's Kalman gain, and the median time of the n4sid call alone (iddata built beforehand).
+% with SLICOT's Kalman gain, and the median time of the n4sid call alone (iddata built beforehand; for the
+% benchmark shapes both wall and process CPU time).
 % SLICOT's n4sid computes the MOESP weighting (ctrlkit's SubspaceMethod::moesp = slicot_n4sid).
 function slicot_n4sid(daisy_dir, repetitions)
   if nargin < 2
@@ -45,13 +46,13 @@ function slicot_n4sid(daisy_dir, repetitions)
   end
   % The multi-output shapes of BM_Subspace_Shape: m = 2, p = 6, n = 6, 5 % output noise. SLICOT's time
   % depends on the shape, not on the values, so a seeded Octave record stands in for the benchmark's own.
-  printf('\nshape (m, p, s, N) | n4sid time [ms] (median of %d)\n', repetitions);
+  printf('\nshape (m, p, s, N) | n4sid wall time [ms] | n4sid CPU time [ms] (medians of %d)\n', repetitions);
   shapes = [2 6 15 1000; 2 6 15 10000; 2 6 10 4000; 2 2 15 1024; 1 1 10 500; 1 1 10 512];
   for k = 1:rows(shapes)
     [u, y] = synthetic(shapes(k, 1), shapes(k, 2), min(6, shapes(k, 2) * (shapes(k, 3) - 1)), shapes(k, 4));
     dat = iddata(y, u);
-    ms = time_n4sid(dat, min(6, shapes(k, 2) * (shapes(k, 3) - 1)), shapes(k, 3), repetitions);
-    printf('%d, %d, %d, %d | %.2f\n', shapes(k, :), ms);
+    [ms, cpu_ms] = time_n4sid(dat, min(6, shapes(k, 2) * (shapes(k, 3) - 1)), shapes(k, 3), repetitions);
+    printf('%d, %d, %d, %d | %.2f | %.2f\n', shapes(k, :), ms, cpu_ms);
   end
 end
 
@@ -68,14 +69,20 @@ function [sim_fit, pred_fit, ms] = identify(ue, ye, uv, yv, n, s, repetitions)
   pred_fit = fit_percent(yv, yp);
 end
 
-function ms = time_n4sid(dat, n, s, repetitions)
+function [ms, cpu_ms] = time_n4sid(dat, n, s, repetitions)
+  % Wall time (tic/toc) and process CPU time (cputime), medians; on a loaded machine the CPU time is the
+  % figure to compare with Google Benchmark's CPU column.
   t = zeros(repetitions, 1);
+  c = zeros(repetitions, 1);
   for i = 1:repetitions
+    c0 = cputime();
     tic;
     sys = n4sid(dat, n, 's', s, 'alg', 'C');
     t(i) = toc;
+    c(i) = cputime() - c0;
   end
   ms = 1e3 * median(t);
+  cpu_ms = 1e3 * median(c);
 end
 
 function y = simulate(a, b, c, d, u, x0)
