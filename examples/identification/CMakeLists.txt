@@ -67,3 +67,17 @@ endif()
 ctrlkit_add_example(sindy_fl SOURCES sindy_fl.cpp SIMULATION ARGS --no-plot)
 ctrlkit_example_contract_test(sindy_fl FILES sindy_fl.csv PNGS sindy_fl.png
                               BAD --train 0 | --dt 1 | --threshold -1 | --amplitude nan)
+# PDE-FIND on its own Burgers simulation (256 x 101; a second or so); the check: exactly the true terms.
+ctrlkit_add_example(pde_find SOURCES pde_find.cpp ARGS --pde burgers --no-plot)
+if(TARGET pde_find)
+  set(io_data ${PROJECT_SOURCE_DIR}/tests/io/data)
+  ctrlkit_example_contract_test(pde_find FILES pde_find_field.csv pde_find_residual.csv
+                                PNGS pde_find_field.png pde_find_residual.png
+                                BAD --pde heat | --noise -0.01 | --method lasso | --data ${io_data}/no_such_prefix
+                                    | --seed -1)
+  # The paper's Burgers data (the block of tests/data/pdefind) at 1 % noise by the weak form: the true terms.
+  add_test(NAME example.pde_find_burgers_weak_noise
+           COMMAND pde_find --data ${PROJECT_SOURCE_DIR}/tests/data/pdefind/burgers --method weak
+                   --noise 0.01 --no-plot --out ${CMAKE_CURRENT_BINARY_DIR}/pde_find_burgers_weak)
+  set_tests_properties(example.pde_find_burgers_weak_noise PROPERTIES LABELS example)
+endif()
