@@ -11,7 +11,7 @@
 // schrodinger the potential V = x^2 / 2 joins the library). Otherwise --pde simulates (default burgers):
 //   burgers  u_t = -u u_x + 0.1 u_xx,       256 points of [-8, 8),    101 times of [0, 10], u0 = e^-(x+2)^2
 //   kdv      u_t = -6 u u_x - u_xxx,        512 points of [-30, 30),  201 times of [0, 20], two solitons
-//   ks       u_t = -u u_x - u_xx - u_xxxx,  256 points of [0, 32 pi), 251 times of [0, 100],
+//   ks       u_t = -u u_x - u_xx - u_xxxx,  1024 points of [0, 32 pi), 251 times of [0, 100],
 //            u0 = cos(x/16) (1 + sin(x/16)) (Kassam & Trefethen)
 //   nls      u_t = 0.5 i u_xx + i |u|^2 u,  512 points of [-5, 5),    501 times of [0, pi], u0 = 2 sech x
 // by pseudo-spectral solvers (ETDRK4; split-step Fourier for NLS; pde/solvers.hpp).
@@ -113,6 +113,7 @@ void configure(Problem& p, const std::string& kind) {
     p.optimizer.tolerance_step = 500.0;  // PDE-FIND's d_tol for NLS
   } else if (kind == "ks") {
     p.truth = {{"u u_x", -1.0}, {"u_xx", -1.0}, {"u_xxxx", -1.0}};
+    p.spec.degree = 5;  // PDE-FIND: P = 5
     p.spec.derivative_order = 4;
     p.noisy.space = {M::polynomial, false, 12, 40};
     p.noisy.time = {M::polynomial, false, 3, 4};
@@ -140,7 +141,7 @@ pde::Simulation simulate(const std::string& kind) {
     return pde::simulate_kdv(d, u0, Eigen::VectorXd::LinSpaced(201, 0.0, 20.0), 1e-3);
   }
   if (kind == "ks") {
-    const pde::PeriodicDomain d{0.0, 32.0 * std::numbers::pi, 256};
+    const pde::PeriodicDomain d{0.0, 32.0 * std::numbers::pi, 1024};
     const Eigen::VectorXd x = d.nodes();
     const Eigen::VectorXd u0 = (x.array() / 16.0).cos() * (1.0 + (x.array() / 16.0).sin());
     return pde::simulate_kuramoto_sivashinsky(d, u0, Eigen::VectorXd::LinSpaced(251, 0.0, 100.0), 0.025);
