@@ -61,11 +61,14 @@ set output outfile
 set title title
 set xlabel "x"
 set ylabel "t"
+set autoscale fix
 set palette rgb 33,13,10
 plot datafile every ::1 using 1:2:(column(int(col))) with image notitle
 )gp";
 
-// The residual at the regression points (a scattered set for the weak form's windows).
+// The residual at the regression points on a logarithmic colour scale: an image where they fill a
+// grid (strong form), squares at the window centres (weak form). Variables: datafile, title, style
+// ("image" or "points"), outfile.
 constexpr std::string_view residual_script = R"gp(
 set datafile separator ","
 set terminal pngcairo size 1000,700 noenhanced
@@ -73,8 +76,17 @@ set output outfile
 set title title
 set xlabel "x"
 set ylabel "t"
+set cblabel "|u_t - Theta xi|"
+set autoscale fix
+set logscale cb
+set format cb "%.0e"
 set palette rgb 33,13,10
-plot datafile every ::1 using 1:2:3 with points pt 5 ps 0.5 palette notitle
+if (style eq "image") {
+  plot datafile every ::1 using 1:2:3 with image notitle
+} else {
+  set offsets graph 0.02, graph 0.02, graph 0.02, graph 0.02
+  plot datafile every ::1 using 1:2:3 with points pt 5 ps 1 palette notitle
+}
 )gp";
 
 // What is identified: the field, the library, the schemes, and the truth when known.
@@ -295,6 +307,7 @@ int run(int argc, char** argv) {
                        "pde_find_field.png", log) != example::PlotOutcome::failed;
     ok = example::plot(out, residual_script,
                        {{"datafile", residual_csv.string()},
+                        {"style", weak ? "points" : "image"},
                         {"title", fmt::format("|u_t - Theta xi| ({} form{}): {}", method,
                                               weak ? ", window centres" : "", eq)}},
                        "pde_find_residual.png", log) != example::PlotOutcome::failed &&
