@@ -10,7 +10,8 @@
 // schrodinger (the three sets of ../shared/reference/pdefind/) is compared with its known PDE (for
 // schrodinger the potential V = x^2 / 2 joins the library). Otherwise --pde simulates (default burgers):
 //   burgers  u_t = -u u_x + 0.1 u_xx,       256 points of [-8, 8),    101 times of [0, 10], u0 = e^-(x+2)^2
-//   kdv      u_t = -6 u u_x - u_xxx,        512 points of [-30, 30),  201 times of [0, 20], two solitons
+//   kdv      u_t = -6 u u_x - u_xxx,        512 points of [-30, 30),  201 times of [0, 20], the paper's
+//            two solitons (speeds 1 and 0.5, from x = -20 and 5)
 //   ks       u_t = -u u_x - u_xx - u_xxxx,  1024 points of [0, 32 pi), 251 times of [0, 100],
 //            u0 = cos(x/16) (1 + sin(x/16)) (Kassam & Trefethen)
 //   nls      u_t = 0.5 i u_xx + i |u|^2 u,  512 points of [-5, 5),    501 times of [0, pi], u0 = 2 sech x
@@ -97,7 +98,8 @@ struct Problem {
   pde::LibrarySpec spec;
   pde::SystemOptions noisy;  // derivative schemes with --noise (clean data: finite differences)
   pde::TrainStRidge optimizer{};
-  Truth truth;  // empty: unknown
+  double clean_l0_penalty = -1.0;  // TrainSTRidge's L0 weight on noiseless data, strong form (< 0: default)
+  Truth truth;                     // empty: unknown
 };
 
 // The settings of Table 1's rows (tests/benchmarks/pde_bench.cpp, docs/pde-find.md).
@@ -109,6 +111,11 @@ void configure(Problem& p, const std::string& kind) {
     p.noisy.time = {M::polynomial, false, 6, 10};
   } else if (kind == "kdv") {
     p.truth = {{"u u_x", -6.0}, {"u_xxx", -1.0}};
+    // Clean data: TrainSTRidge's default L0 weight, 0.001 cond(Theta), is 10.5 on the simulation (9.8
+    // on the paper's data) against a test residual |u_t| of 6.9, so the empty model can score best
+    // (it does on the simulation); 0.1 leaves the choice to the residual. At 1 % noise the default
+    // finds the true terms and 0.1 keeps three spurious ones.
+    p.clean_l0_penalty = 0.1;
     p.noisy.space = {M::polynomial, false, 5, 20};
     p.noisy.time = {M::polynomial, false, 4, 10};
   } else if (kind == "schrodinger") {
@@ -141,14 +148,16 @@ pde::Simulation simulate(const std::string& kind) {
     const Eigen::VectorXd u0 = (-(x.array() + 2.0).square()).exp();
     return pde::simulate_burgers(d, 0.1, u0, Eigen::VectorXd::LinSpaced(101, 0.0, 10.0), 0.01);
   }
-  if (kind == "kdv") {  // solitons (c / 2) sech^2(sqrt(c) / 2 (x - x0)) of speeds c = 2 and 1
+  if (kind == "kdv") {
+    // The paper's data: solitons (c / 2) sech^2(sqrt(c) / 2 (x - x0)) of speeds c = 1 at x0 = -20 and
+    // c = 0.5 at x0 = 5 (25 apart: their sum is a two-soliton state to ~1e-9).
     const pde::PeriodicDomain d{-30.0, 60.0, 512};
     const Eigen::VectorXd x = d.nodes();
     Eigen::VectorXd u0(x.size());
     for (Eigen::Index i = 0; i < x.size(); ++i) {
-      const double a = 1.0 / std::cosh(std::sqrt(2.0) / 2.0 * (x(i) + 20.0));
-      const double b = 1.0 / std::cosh(0.5 * (x(i) + 5.0));
-      u0(i) = a * a + 0.5 * b * b;
+      const double a = 1.0 / std::cosh(0.5 * (x(i) + 20.0));
+      const double b = 1.0 / std::cosh(std::sqrt(0.5) / 2.0 * (x(i) - 5.0));
+      u0(i) = 0.5 * a * a + 0.25 * b * b;
     }
     return pde::simulate_kdv(d, u0, Eigen::VectorXd::LinSpaced(201, 0.0, 20.0), 1e-3);
   }
@@ -197,6 +206,7 @@ int run(int argc, char** argv) {
   std::string data, kind = "burgers", method = "strong";
   double noise = 0.0;
   std::uint64_t seed = 1;
+  std::optional<double> l0_penalty;
   example::App app(
       "pde_find",
       "Identify a PDE u_t = Theta xi from field data (--data PREFIX, the PDE-FIND CSV format) or "
@@ -209,7 +219,10 @@ int run(int argc, char** argv) {
               example::Range::between(0, 10))
       .integer<std::uint64_t>("--seed", seed, "noise seed")
       .text("--method", "FORM", method, "strong (derivatives of the data) or weak (window integrals)",
-            {"strong", "weak"});
+            {"strong", "weak"})
+      .number("--l0-penalty", l0_penalty,
+              "TrainSTRidge's weight of the number of terms (< 0: 0.001 cond(Theta); unset: the PDE's own, "
+              "else 0.001 cond(Theta))");
   if (const auto code = app.parse(argc, argv)) return *code;
   const example::OutputDir out(app.out_dir());
   std::ostream& log = app.log();
@@ -245,10 +258,12 @@ int run(int argc, char** argv) {
     configure(p, kind);
   }
   const double data_ms = ms_since(t0);
+  const bool weak = method == "weak";
+  if (noise == 0.0 && !weak) p.optimizer.l0_penalty = p.clean_l0_penalty;
+  if (l0_penalty) p.optimizer.l0_penalty = *l0_penalty;
   const pde::FieldData u = noise > 0.0 ? with_noise(*p.u, p.x, p.t, noise, seed) : *p.u;
 
   t0 = std::chrono::steady_clock::now();
-  const bool weak = method == "weak";
   const pde::LinearSystem s =
       weak ? pde::build_weak_system(u, p.spec)
            : pde::build_linear_system(u, p.spec, noise > 0.0 ? p.noisy : pde::SystemOptions{});
