@@ -80,4 +80,9 @@ if(TARGET pde_find)
            COMMAND pde_find --data ${PROJECT_SOURCE_DIR}/tests/data/pdefind/burgers --method weak
                    --noise 0.01 --no-plot --out ${CMAKE_CURRENT_BINARY_DIR}/pde_find_burgers_weak)
   set_tests_properties(example.pde_find_burgers_weak_noise PROPERTIES LABELS example)
+  # The check itself: clean KdV with TrainSTRidge's default L0 weight finds u_t = 0, which it reports.
+  add_test(NAME example.pde_find_check_fails
+           COMMAND pde_find --pde kdv --l0-penalty -1 --no-plot --out ${CMAKE_CURRENT_BINARY_DIR}/pde_find_check_fails)
+  set_tests_properties(example.pde_find_check_fails PROPERTIES LABELS example
+                       PASS_REGULAR_EXPRESSION "sanity check failed: the identified PDE does not have the true terms")
 endif()
