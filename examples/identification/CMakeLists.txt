@@ -74,7 +74,8 @@ if(TARGET pde_find)
   ctrlkit_example_contract_test(pde_find FILES pde_find_field.csv pde_find_residual.csv
                                 PNGS pde_find_field.png pde_find_residual.png
                                 BAD --pde heat | --noise -0.01 | --method lasso | --data ${io_data}/no_such_prefix
-                                    | --seed -1)
+                                    | --seed -1
+                                    | --pde kdv --data ${PROJECT_SOURCE_DIR}/tests/data/pdefind/kdv)
   # The paper's Burgers data (the block of tests/data/pdefind) at 1 % noise by the weak form: the true terms.
   add_test(NAME example.pde_find_burgers_weak_noise
            COMMAND pde_find --data ${PROJECT_SOURCE_DIR}/tests/data/pdefind/burgers --method weak

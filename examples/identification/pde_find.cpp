@@ -203,7 +203,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }
 
 int run(int argc, char** argv) {
-  std::string data, kind = "burgers", method = "strong";
+  std::string data, kind, method = "strong";  // kind empty: burgers, unless --data
   double noise = 0.0;
   std::uint64_t seed = 1;
   std::optional<double> l0_penalty;
@@ -214,16 +214,21 @@ int run(int argc, char** argv) {
       "TrainSTRidge.");
   app.text("--data", "PREFIX", data,
            "PREFIX_x.csv, PREFIX_t.csv, PREFIX_u.csv (or PREFIX_u_re.csv, PREFIX_u_im.csv); none: --pde")
-      .text("--pde", "NAME", kind, "the PDE simulated without --data", {"burgers", "kdv", "ks", "nls"})
+      .text("--pde", "NAME", kind, "the PDE simulated (not with --data; none: burgers)",
+            {"burgers", "kdv", "ks", "nls"})
       .number("--noise", noise, "Gaussian noise, X times the field's standard deviation",
               example::Range::between(0, 10))
       .integer<std::uint64_t>("--seed", seed, "noise seed")
       .text("--method", "FORM", method, "strong (derivatives of the data) or weak (window integrals)",
             {"strong", "weak"})
       .number("--l0-penalty", l0_penalty,
-              "TrainSTRidge's weight of the number of terms (< 0: 0.001 cond(Theta); unset: the PDE's own, "
-              "else 0.001 cond(Theta))");
+              "TrainSTRidge's weight of the number of terms (< 0: 0.001 cond(Theta); unset: 0.1 on clean KdV "
+              "by the strong form, else 0.001 cond(Theta))");
   if (const auto code = app.parse(argc, argv)) return *code;
+  if (!data.empty() && !kind.empty())
+    throw example::UsageError(
+        fmt::format("--data and --pde: expected one of them, got both ('{}', '{}')", data, kind));
+  if (kind.empty()) kind = "burgers";
   const example::OutputDir out(app.out_dir());
   std::ostream& log = app.log();
 
