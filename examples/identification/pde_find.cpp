@@ -290,11 +290,13 @@ int run(int argc, char** argv) {
   // Errors against the known PDE, and the check: exactly the true terms.
   const bool known = !p.truth.empty();
   std::vector<double> errors;
-  double mean_error = 0.0;
+  double mean_error = 0.0, std_error = 0.0;  // Table 1's figure: mean ± std over the true coefficients
   bool terms_ok = true;
   if (known) {
     errors = pde::relative_errors(m, p.truth);
     for (double e : errors) mean_error += e / double(errors.size());
+    for (double e : errors) std_error += (e - mean_error) * (e - mean_error) / double(errors.size() - 1);
+    std_error = std::sqrt(std_error);
     terms_ok = m.active_terms() == int(p.truth.size());
     for (const auto& term : p.truth) terms_ok = terms_ok && m.coefficient(term.first) != 0.0;
   }
@@ -361,6 +363,7 @@ int run(int argc, char** argv) {
         err.push_back({{"term", p.truth[k].first}, {"relative_error", errors[k]}});
       result.set("errors", err);
       result.set("mean_relative_error", mean_error);
+      result.set("std_relative_error", std_error);
       result.set("terms_correct", terms_ok);
     }
     result.set("timings_ms", {{"data", data_ms}, {"system", system_ms}, {"fit", fit_ms}});
@@ -378,8 +381,8 @@ int run(int argc, char** argv) {
                    cplx ? fmt::format("{:.4f}{:+.4f}i", z.real(), z.imag()) : fmt::format("{:.4f}", z.real()),
                    100.0 * errors[k]);
       }
-      fmt::print("mean error {:.3f} % (Table 1's figure); terms {}\n", 100.0 * mean_error,
-                 terms_ok ? "correct" : "WRONG");
+      fmt::print("error {:.3g} ± {:.2g} % (Table 1's form: mean ± std); terms {}\n", 100.0 * mean_error,
+                 100.0 * std_error, terms_ok ? "correct" : "WRONG");
     }
     fmt::print("relative residual |u_t - Theta xi| / |u_t| = {:.3e}\n", relative_residual);
     fmt::print("timings: data {:.1f} ms, {} {:.1f} ms, TrainSTRidge {:.1f} ms; status {}\n", data_ms,
