@@ -8,7 +8,8 @@
 // PREFIX_u.csv, or PREFIX_u_re.csv / PREFIX_u_im.csv for a complex field; one row per grid point, one
 // column per time; read strictly by ctrlkit::io::read_table). A prefix whose file name is burgers, kdv or
 // schrodinger (the three sets of ../shared/reference/pdefind/) is compared with its known PDE (for
-// schrodinger the potential V = x^2 / 2 joins the library). Otherwise --pde simulates (default burgers):
+// schrodinger the potential V = x^2 / 2 joins the library). Otherwise --pde simulates (default burgers;
+// --data and --pde together are refused):
 //   burgers  u_t = -u u_x + 0.1 u_xx,       256 points of [-8, 8),    101 times of [0, 10], u0 = e^-(x+2)^2
 //   kdv      u_t = -6 u u_x - u_xxx,        512 points of [-30, 30),  201 times of [0, 20], the paper's
 //            two solitons (speeds 1 and 0.5, from x = -20 and 5)
@@ -18,10 +19,12 @@
 // by pseudo-spectral solvers (ETDRK4; split-step Fourier for NLS; pde/solvers.hpp).
 // --noise LEVEL adds Gaussian noise of LEVEL times the field's standard deviation (seed --seed) and
 // switches the strong form to PDE-FIND's local polynomial derivatives (the settings of Table 1's rows).
+// TrainSTRidge runs with PDE-FIND's settings per PDE (tolerance step; on clean KdV by the strong form an
+// L0 weight of 0.1, see configure(); --l0-penalty overrides it).
 //
 // Prints the identified equation and, where the PDE is known, each coefficient's relative error and
-// their mean (Table 1's figure). Writes DIR/pde_find_field.csv (x, t, u; complex: re, im, |u|) and
-// DIR/pde_find_residual.csv (x, t of each regression point, the residual u_t - Theta xi; weak form:
+// their mean ± standard deviation (Table 1's form). Writes DIR/pde_find_field.csv (x, t, u; complex: re, im,
+// |u|) and DIR/pde_find_residual.csv (x, t of each regression point, the residual u_t - Theta xi; weak form:
 // the window centres and the residual of the window integrals), and with gnuplot their heat maps
 // pde_find_field.png and pde_find_residual.png. Returns 1 if the identified PDE of known data does not
 // have exactly the true terms. Options, output and exit statuses follow docs/examples.md.
