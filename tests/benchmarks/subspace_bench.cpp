@@ -20,6 +20,7 @@
 #include <benchmark/benchmark.h>
 
 #include <benchmarks/fail_on_error_main.hpp>
+#include <ctrlkit/identification/behavioral.hpp>
 #include <ctrlkit/identification/subspace.hpp>
 
 namespace {
@@ -242,6 +243,73 @@ BENCHMARK(BM_Subspace_StepSvd)
     ->ArgsProduct({{2}, {2}, {15}, {1024}, {0, 1}})
     ->ArgsProduct({{1}, {1}, {10}, {500}, {0, 1}})
     ->ArgNames({"m", "p", "s", "N", "svd"})
+    ->Unit(benchmark::kMillisecond);
+
+// Data-driven simulation (behavioral::simulate_data_driven): a second-order SISO system, 1000 samples of
+// white-noise input, T_ini = 10, τ = 20 / 50 / 100, outputs exact or with noise (0.05, a few % of the
+// output's standard deviation). Baseline of the same run: one rank decision of H_L(u_d, y_d) (a pivoted
+// QR), which a call needs at least once; the diagnostics used to take one per depth 1..L + 1. Checked
+// first: the noise-free prediction equals the system's own future output (relative 1e-8).
+struct DataDrivenRecord {
+  Eigen::MatrixXd ud, y_exact, y_noisy;
+};
+const DataDrivenRecord& data_driven_record() {
+  static const DataDrivenRecord r = [] {
+    DataDrivenRecord d;
+    const Eigen::Index T = 1000;
+    d.ud.resize(T, 1);
+    d.y_exact.resize(T, 1);
+    d.y_noisy.resize(T, 1);
+    std::uint64_t seed = 1;
+    const auto uniform = [&seed] {  // a fixed LCG: the same record on every machine
+      seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+      return double(seed >> 11) * 0x1.0p-53 - 0.5;
+    };
+    double x1 = 0.0, x2 = 0.0;  // y_k = x1, x1' = 1.5 x1 - 0.7 x2 + u, x2' = x1
+    for (Eigen::Index k = 0; k < T; ++k) {
+      d.ud(k, 0) = uniform();
+      d.y_exact(k, 0) = x1;
+      d.y_noisy(k, 0) = x1 + 0.1 * uniform();
+      const double next = 1.5 * x1 - 0.7 * x2 + d.ud(k, 0);
+      x2 = x1;
+      x1 = next;
+    }
+    return d;
+  }();
+  return r;
+}
+
+void BM_DataDriven_Simulate(benchmark::State& state) {
+  namespace bh = ctrlkit::identification::behavioral;
+  const DataDrivenRecord& d = data_driven_record();
+  const Eigen::Index tini = 10, tau = state.range(0), start = 500;
+  const Eigen::MatrixXd& y = state.range(1) ? d.y_noisy : d.y_exact;
+  const auto call = [&] {
+    return bh::simulate_data_driven(d.ud, y, d.ud.middleRows(start, tini), y.middleRows(start, tini),
+                                    d.ud.middleRows(start + tini, tau));
+  };
+  const bh::DataDrivenResult check = call();
+  const Eigen::MatrixXd truth = d.y_exact.middleRows(start + tini, tau);
+  if (!state.range(1) && !((check.y - truth).norm() <= 1e-8 * truth.norm()))
+    state.SkipWithError("the noise-free prediction is off");
+  for (auto _ : state) benchmark::DoNotOptimize(call().y.data());
+  state.counters["estimated_lag"] = double(check.estimated_lag);
+}
+BENCHMARK(BM_DataDriven_Simulate)
+    ->ArgsProduct({{20, 50, 100}, {0, 1}})
+    ->ArgNames({"tau", "noisy"})
+    ->Unit(benchmark::kMillisecond);
+
+void BM_DataDriven_BaselineOneRank(benchmark::State& state) {
+  namespace bh = ctrlkit::identification::behavioral;
+  const DataDrivenRecord& d = data_driven_record();
+  const Eigen::Index depth = 10 + state.range(0);
+  const Eigen::MatrixXd& y = state.range(1) ? d.y_noisy : d.y_exact;
+  for (auto _ : state) benchmark::DoNotOptimize(bh::numerical_rank(bh::trajectory_hankel(d.ud, y, depth)));
+}
+BENCHMARK(BM_DataDriven_BaselineOneRank)
+    ->ArgsProduct({{20, 50, 100}, {0, 1}})
+    ->ArgNames({"tau", "noisy"})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -131,19 +131,23 @@ template <class CompiledOnUse = void>
   const on_use_t<Eigen::VectorXd, CompiledOnUse> yf = hy.bottomRows(tau * p) * res.g;
   res.y = Eigen::Map<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>(yf.data(), p, tau).transpose();
 
-  // Diagnostics from ranks of the data Hankel matrices.
-  std::vector<Eigen::Index> ranks(static_cast<std::size_t>(depth + 2), 0);
-  for (Eigen::Index k = 1; k <= depth + 1 && k <= ud.rows(); ++k)
-    ranks[std::size_t(k)] = numerical_rank<CompiledOnUse>(trajectory_hankel<CompiledOnUse>(ud, yd, k), rtol);
-  res.hankel_rank = ranks[std::size_t(depth)];
-  const bool full = res.hankel_rank == std::min(depth * (m + p), cols);
-  if (!full) {
+  // Diagnostics from ranks of the data Hankel matrices (one factorisation each, most of the cost of a
+  // call). Noisy data give a full-rank H_L, from which no order and no lag can be read: then no other
+  // rank is computed. Otherwise the depths are tried upwards only until the lag is found.
+  res.hankel_rank = numerical_rank<CompiledOnUse>(trajectory_hankel<CompiledOnUse>(ud, yd, depth), rtol);
+  if (res.hankel_rank < std::min(depth * (m + p), cols)) {
     res.estimated_order = res.hankel_rank - depth * m;
-    for (Eigen::Index k = 0; k <= depth && k + 1 <= ud.rows(); ++k)
-      if (ranks[std::size_t(k + 1)] - ranks[std::size_t(k)] == m) {
+    Eigen::Index previous = 0;  // rank H_0
+    for (Eigen::Index k = 0; k <= depth && k + 1 <= ud.rows(); ++k) {
+      const Eigen::Index next = k + 1 == depth ? res.hankel_rank
+                                               : numerical_rank<CompiledOnUse>(
+                                                     trajectory_hankel<CompiledOnUse>(ud, yd, k + 1), rtol);
+      if (next - previous == m) {
         res.estimated_lag = k;
         break;
       }
+      previous = next;
+    }
   }
   const Eigen::Index n = options.order >= 0 ? options.order : std::max<Eigen::Index>(res.estimated_order, 0);
   res.persistently_exciting =
