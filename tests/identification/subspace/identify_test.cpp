@@ -356,16 +356,8 @@ TEST(IdentifySubspaceStreamed, EqualsTheBatchIdentification) {
   const auto batch = id::identify_subspace(est.u, est.y, o);
   ASSERT_FALSE(batch.used_qr);
   int passes = 0;
-  const auto streamed = id::identify_subspace_streamed(
-      2, 2,
-      [&](const id::ChunkSink& sink) {
-        ++passes;
-        for (Eigen::Index k = 0, len = 1; k < est.u.rows(); k += len, len = len * 3 + 1) {
-          const Eigen::Index rows = std::min(len, est.u.rows() - k);
-          sink(est.u.middleRows(k, rows), est.y.middleRows(k, rows));
-        }
-      },
-      o);
+  const auto streamed =
+      id::identify_subspace_streamed(2, 2, ctrlkit::testing::growing_chunks(est, passes), o);
   EXPECT_EQ(passes, 2);
   // Markov parameters and K are similarity invariants up to the basis, which is the same here (same
   // SVD of nearly the same matrix): compare the model directly, relative to its O(1) entries.

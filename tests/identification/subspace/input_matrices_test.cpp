@@ -200,16 +200,8 @@ TEST(InputMatrices, FactorEstimatorStreamedEqualsInMemory) {
     o.estimate_x0 = with_x0;
     const auto ref = with_x0 ? batch : id::identify_subspace(est.u, est.y, o);
     int passes = 0;
-    const auto streamed = id::identify_subspace_streamed(
-        2, 2,
-        [&](const id::ChunkSink& sink) {
-          ++passes;
-          for (Eigen::Index k = 0, len = 1; k < est.u.rows(); k += len, len = len * 3 + 1) {
-            const Eigen::Index rows = std::min(len, est.u.rows() - k);
-            sink(est.u.middleRows(k, rows), est.y.middleRows(k, rows));
-          }
-        },
-        o);
+    const auto streamed =
+        id::identify_subspace_streamed(2, 2, ctrlkit::testing::growing_chunks(est, passes), o);
     EXPECT_EQ(passes, with_x0 ? 2 : 1);
     EXPECT_TRUE(ctrlkit::testing::near_rel(streamed.model.B, ref.model.B, 1e-9));
     EXPECT_TRUE(ctrlkit::testing::near_rel(streamed.model.D, ref.model.D, 1e-9));
