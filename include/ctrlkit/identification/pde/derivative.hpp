@@ -239,4 +239,43 @@ template <class CompiledOnUse = void>
   return derivative<CompiledOnUse>(f, axis, order, step, d, margin, n - margin);
 }
 
+/// A space axis of a 2-D field.
+enum class Axis2d { x, y };
+
+/// The order-th derivative (1..4) along `axis` of a 2-D field `f` ((nx ny) x nt, row i + nx j at
+/// (x_i, y_j), e.g. `FieldData2d::field(c)`), for grid spacing `step`: the 1-D `derivative` applied to
+/// every line of constant y (resp. x) and t. \return (nx ny) x nt; the lines' `margin(order)` nodes at
+/// each end, which the method does not compute, are 0 (`build_linear_system_2d` never samples them).
+/// \throws ctrlkit::invalid_argument if f.rows() != nx ny, and as `derivative`.
+template <class CompiledOnUse = void>
+[[nodiscard]] on_use_t<Eigen::MatrixXd, CompiledOnUse> derivative_2d(
+    const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& f, Eigen::Index nx, Eigen::Index ny,
+    Axis2d axis, int order, double step, const Differentiation& d = {}) {
+  using Matrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+  CTRLKIT_REQUIRE(nx >= 1 && ny >= 1 && f.rows() == nx * ny, "ctrlkit::identification::pde::derivative_2d",
+                  "rows: expected nx ny = ", nx * ny, " (nx ", nx, ", ny ", ny, "), got ", f.rows());
+  const Eigen::Index nt = f.cols(), n = axis == Axis2d::x ? nx : ny, other = axis == Axis2d::x ? ny : nx;
+  // The lines along the axis as the columns of an n x (other nt) matrix.
+  Matrix lines(n, other * nt);
+  for (Eigen::Index k = 0; k < nt; ++k)
+    for (Eigen::Index j = 0; j < ny; ++j)
+      for (Eigen::Index i = 0; i < nx; ++i) {
+        if (axis == Axis2d::x)
+          lines(i, j + ny * k) = f(i + nx * j, k);
+        else
+          lines(j, i + nx * k) = f(i + nx * j, k);
+      }
+  const Eigen::Index margin = std::min(d.margin(order), n / 2);
+  const Matrix dl = derivative<CompiledOnUse>(lines, Axis::x, order, step, d, margin, n - margin);
+  Matrix out = Matrix::Zero(f.rows(), nt);
+  for (Eigen::Index k = 0; k < nt; ++k)
+    for (Eigen::Index j = 0; j < ny; ++j)
+      for (Eigen::Index i = 0; i < nx; ++i) {
+        const Eigen::Index a = axis == Axis2d::x ? i : j;
+        if (a < margin || a >= n - margin) continue;
+        out(i + nx * j, k) = axis == Axis2d::x ? dl(i - margin, j + ny * k) : dl(j - margin, i + nx * k);
+      }
+  return out;
+}
+
 }  // namespace ctrlkit::identification::pde

@@ -2,7 +2,8 @@
 #pragma once
 
 /// \file
-/// `FieldData`: samples u(x, t) of one or several (real or complex) fields on a uniform 1-D grid.
+/// `FieldData`: samples u(x, t) of one or several (real or complex) fields on a uniform 1-D grid;
+/// `FieldData2d`: real fields u(x, y, t) on a uniform 2-D grid.
 
 #include <cmath>
 #include <string>
@@ -127,6 +128,57 @@ class FieldData {
   std::vector<Eigen::MatrixXd> re_, im_;
   std::vector<std::string> names_;
   bool complex_ = false;
+};
+
+/// Samples of C real fields u_c(x_i, y_j, t_k) on a uniform grid in x, y and t. Component c is an
+/// (nx ny) x nt matrix: row i + nx j holds the node (x_i, y_j) (x fastest), column k the time t_k; the
+/// layout `Simulation2d` (solvers_2d.hpp) returns.
+class FieldData2d {
+ public:
+  /// `components[c]` is (nx ny) x nt; `names` default to u, v, w, ...
+  /// \throws ctrlkit::invalid_argument on a non-uniform x, y or t, a component of another shape, a
+  /// non-finite value, or a names list of the wrong length.
+  FieldData2d(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& y,
+              const Eigen::Ref<const Eigen::VectorXd>& t, std::vector<Eigen::MatrixXd> components,
+              std::vector<std::string> names = {}, double grid_rtol = 1e-6)
+      : x_(make_uniform_grid(x, "ctrlkit::identification::pde::FieldData2d", "x", grid_rtol)),
+        y_(make_uniform_grid(y, "ctrlkit::identification::pde::FieldData2d", "y", grid_rtol)),
+        t_(make_uniform_grid(t, "ctrlkit::identification::pde::FieldData2d", "t", grid_rtol)),
+        u_(std::move(components)),
+        names_(std::move(names)) {
+    constexpr const char* fn = "ctrlkit::identification::pde::FieldData2d";
+    CTRLKIT_REQUIRE(!u_.empty(), fn, "need at least one field");
+    if (names_.empty()) {
+      static constexpr const char* defaults[] = {"u", "v", "w"};
+      for (std::size_t c = 0; c < u_.size(); ++c)
+        names_.push_back(c < 3 ? defaults[c] : "u" + std::to_string(c));
+    }
+    CTRLKIT_REQUIRE(names_.size() == u_.size(), fn, "expected ", u_.size(), " names, got ", names_.size());
+    for (std::size_t c = 0; c < u_.size(); ++c) {
+      CTRLKIT_REQUIRE(u_[c].rows() == x_.size * y_.size && u_[c].cols() == t_.size, fn, "field ", names_[c],
+                      ": expected ", x_.size * y_.size, "x", t_.size,
+                      " ((x points y points) x t points), got ", u_[c].rows(), "x", u_[c].cols());
+      CTRLKIT_REQUIRE_FINITE(u_[c], fn, "field ", names_[c], " (node index i + nx j, t index)");
+    }
+  }
+
+  /// Number of fields C.
+  [[nodiscard]] int components() const noexcept { return int(u_.size()); }
+  /// Field c, (nx ny) x nt.
+  [[nodiscard]] const Eigen::MatrixXd& field(int c) const { return u_.at(std::size_t(c)); }
+  /// Name of field c.
+  [[nodiscard]] const std::string& name(int c) const { return names_.at(std::size_t(c)); }
+  /// The x grid.
+  [[nodiscard]] const UniformGrid& x() const noexcept { return x_; }
+  /// The y grid.
+  [[nodiscard]] const UniformGrid& y() const noexcept { return y_; }
+  /// The t grid.
+  [[nodiscard]] const UniformGrid& t() const noexcept { return t_; }
+
+ private:
+  UniformGrid x_, y_, t_;
+  std::vector<Eigen::MatrixXd> u_;
+  std::vector<std::string> names_;
 };
 
 }  // namespace ctrlkit::identification::pde

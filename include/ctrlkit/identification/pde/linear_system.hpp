@@ -3,7 +3,8 @@
 
 /// \file
 /// `build_linear_system`: the regression u_t = Theta(u) xi of PDE-FIND at the sampled grid points
-/// (derivatives, then the library's terms), as a real least-squares problem.
+/// (derivatives, then the library's terms), as a real least-squares problem; `build_linear_system_2d`
+/// the same for fields u(x, y, t).
 
 #include <algorithm>
 #include <complex>
@@ -49,6 +50,7 @@ struct LinearSystem {
   bool is_complex = false;            ///< stacked complex system
   std::vector<Eigen::Index> x_index;  ///< x node of each point (N)
   std::vector<Eigen::Index> t_index;  ///< t node of each point (N)
+  std::vector<Eigen::Index> y_index;  ///< y node of each point (N; 2-D systems only, else empty)
   /// Number of sample points N.
   [[nodiscard]] Eigen::Index points() const noexcept { return Eigen::Index(x_index.size()); }
   /// Number of terms p.
@@ -224,6 +226,109 @@ template <class CompiledOnUse = void>
   }
   ne.add_weighted(s.theta, s.rhs, w);
   return ne;
+}
+
+/// The 2-D system u_t = Theta(u) xi at the points of the region every scheme computes (the margins of
+/// `opt.space` along x and y and of `opt.time` along t removed), or a random subset of `opt.samples` of
+/// them (Table 1 of PDE-FIND subsamples its 2-D rows). Mixed derivatives are taken one axis after the
+/// other (u_xy: along x, then along y), lap(u) = u_xx + u_yy. Every derivative a term needs is computed
+/// on the whole grid once ((nx ny) x nt doubles each), then gathered at the points. The returned system
+/// is real (theta N x p, rhs N x C) with x_index, y_index and t_index set, and serves `identify`.
+/// \throws ctrlkit::invalid_argument as `derivative_2d` and `library_terms_2d` do, if the region is
+/// empty, if `samples` is negative or exceeds the region's size, or if the library has more terms than
+/// there are points.
+template <class CompiledOnUse = void>
+[[nodiscard]] LinearSystem build_linear_system_2d(const FieldData2d& u, const LibrarySpec2d& spec,
+                                                  const SystemOptions& opt = {}) {
+  using Matrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+  constexpr const char* fn = "ctrlkit::identification::pde::build_linear_system_2d";
+  LinearSystem s;
+  s.terms = library_terms_2d<CompiledOnUse>(u, spec);
+  const int d = spec.derivative_order, p = int(s.terms.size()), c = u.components();
+  const Eigen::Index nx = u.x().size, ny = u.y().size, nt = u.t().size;
+  const Eigen::Index ms = d > 0 ? opt.space.margin(d) : 0, mt = opt.time.margin(1);
+  const Eigen::Index lx = nx - 2 * ms, ly = ny - 2 * ms, lt = nt - 2 * mt;
+  CTRLKIT_REQUIRE(lx > 0 && ly > 0 && lt > 0, fn, "no grid point left after the derivative margins (", ms,
+                  " x and y nodes and ", mt, " t nodes at each end) of a ", nx, "x", ny, "x", nt, " grid");
+  const Eigen::Index region = lx * ly * lt;
+  CTRLKIT_REQUIRE(opt.samples >= 0 && opt.samples <= region, fn, "samples must be in [0, ", region,
+                  "] (points of the region), got ", opt.samples);
+  std::vector<Eigen::Index> flat;
+  if (opt.samples == 0) {
+    flat.resize(static_cast<std::size_t>(region));
+    std::iota(flat.begin(), flat.end(), Eigen::Index(0));
+  } else {
+    // Floyd's algorithm: a uniform subset of distinct points without a region-sized index list.
+    std::mt19937_64 gen(opt.seed);
+    std::vector<Eigen::Index> chosen;
+    chosen.reserve(static_cast<std::size_t>(opt.samples));
+    std::vector<char> taken(static_cast<std::size_t>(region), 0);
+    for (Eigen::Index k = region - opt.samples; k < region; ++k) {
+      std::uniform_int_distribution<Eigen::Index> pick(0, k);
+      Eigen::Index q = pick(gen);
+      if (taken[std::size_t(q)]) q = k;
+      taken[std::size_t(q)] = 1;
+      chosen.push_back(q);
+    }
+    std::sort(chosen.begin(), chosen.end());
+    flat = std::move(chosen);
+  }
+  const Eigen::Index n = Eigen::Index(flat.size());
+  CTRLKIT_REQUIRE(n >= p, fn, "the library has ", p, " terms but there are only ", n,
+                  " sample points: the regression is underdetermined");
+  s.x_index.resize(static_cast<std::size_t>(n));
+  s.y_index.resize(static_cast<std::size_t>(n));
+  s.t_index.resize(static_cast<std::size_t>(n));
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const Eigen::Index q = flat[std::size_t(k)];
+    s.x_index[std::size_t(k)] = ms + q % lx;
+    s.y_index[std::size_t(k)] = ms + (q / lx) % ly;
+    s.t_index[std::size_t(k)] = mt + q / (lx * ly);
+  }
+  const auto gather = [&](const Matrix& m, Eigen::Index c0) {
+    Eigen::ArrayXd v(n);
+    for (Eigen::Index k = 0; k < n; ++k)
+      v(k) = m(s.x_index[std::size_t(k)] + nx * s.y_index[std::size_t(k)], s.t_index[std::size_t(k)] - c0);
+    return v;
+  };
+  // Derivatives, each once: key (field, order along x, order along y); lap as the sum.
+  std::vector<Eigen::ArrayXd> factor;
+  for (int i = 0; i < c; ++i) factor.push_back(gather(u.field(i), 0));
+  for (const KnownField2d& k : spec.known) factor.push_back(gather(k.values, 0));
+  std::vector<std::vector<Eigen::ArrayXd>> dvals(static_cast<std::size_t>(c),
+                                                 std::vector<Eigen::ArrayXd>(25));  // index 5 ox + oy
+  const auto partial = [&](int field, int ox, int oy) -> const Eigen::ArrayXd& {
+    Eigen::ArrayXd& slot = dvals[std::size_t(field)][std::size_t(5 * ox + oy)];
+    if (slot.size() == 0) {
+      Matrix m = u.field(field);
+      if (ox > 0) m = derivative_2d<CompiledOnUse>(m, nx, ny, Axis2d::x, ox, u.x().step, opt.space);
+      if (oy > 0) m = derivative_2d<CompiledOnUse>(m, nx, ny, Axis2d::y, oy, u.y().step, opt.space);
+      slot = gather(m, 0);
+    }
+    return slot;
+  };
+  s.theta.resize(n, p);
+  Eigen::ArrayXd value(n);
+  for (int j = 0; j < p; ++j) {
+    const LibraryTerm& t = s.terms[std::size_t(j)];
+    value.setOnes();
+    for (std::size_t f = 0; f < t.powers.size(); ++f)
+      for (int k = 0; k < t.powers[f]; ++k) value *= factor[f];
+    if (t.derivative_field >= 0) {
+      if (t.y_order < 0)
+        value *= partial(t.derivative_field, 2, 0) + partial(t.derivative_field, 0, 2);
+      else
+        value *= partial(t.derivative_field, t.derivative_order - t.y_order, t.y_order);
+    }
+    s.theta.col(j) = value.matrix();
+  }
+  s.rhs.resize(n, c);
+  for (int i = 0; i < c; ++i) {
+    const Matrix ut = derivative<CompiledOnUse>(u.field(i), Axis::t, 1, u.t().step, opt.time, mt, nt - mt);
+    s.rhs.col(i) = gather(ut, mt).matrix();
+    s.targets.push_back(u.name(i) + "_t");
+  }
+  return s;
 }
 
 }  // namespace ctrlkit::identification::pde
