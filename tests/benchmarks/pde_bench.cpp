@@ -37,6 +37,7 @@
 #include <benchmarks/fail_on_error_main.hpp>
 #include <ctrlkit/identification/pde.hpp>
 #include <ctrlkit/identification/pde/solvers.hpp>
+#include <ctrlkit/identification/pde/solvers_2d.hpp>
 
 namespace {
 
@@ -333,7 +334,9 @@ int table1(const std::string& dir, int seeds) {
   return 0;
 }
 
-// The NLS and KS rows from ctrlkit's own simulations (`--simulate`).
+int table1_2d(int seeds);
+
+// The NLS and KS rows from ctrlkit's own simulations (`--simulate`), then the 2-D rows.
 int table1_simulated(int seeds) {
   std::vector<Row> rows(2);
   rows[0] = {"NLS", "u_t = 0.5 i u_xx + i |u|^2 u", true, {}, {{"u_xx", {0.0, 0.5}}, {"|u|^2 u", {0.0, 1.0}}},
@@ -368,6 +371,228 @@ int table1_simulated(int seeds) {
     std::vector<Eigen::MatrixXd> parts{f.real(0)};
     if (f.is_complex()) parts.push_back(f.imag(0));
     table_row(rows[std::size_t(r)], x, t, parts, seeds);
+  }
+  return table1_2d(seeds);
+}
+
+// ---- Table 1, the two 2-D rows (`--simulate`) ----
+
+// The lambda-omega spiral of PDE-FIND's data script: u = tanh(r cos(phi - r)), v = tanh(r sin(phi - r)),
+// r, phi the polar coordinates of (x, y), on the periodic box [-10, 10)^2, t in [0, 10].
+pde::Simulation2d rd_table_data(Eigen::Index n, Eigen::Index nt) {
+  const pde::PeriodicDomain d{-10.0, 20.0, n};
+  const Eigen::VectorXd x = d.nodes();
+  Eigen::VectorXd u0(n * n), v0(n * n);
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double r = std::hypot(x(i), x(j)), phi = std::atan2(x(j), x(i));
+      u0(i + n * j) = std::tanh(r * std::cos(phi - r));
+      v0(i + n * j) = std::tanh(r * std::sin(phi - r));
+    }
+  return pde::simulate_reaction_diffusion(d, d, u0, v0, Eigen::VectorXd::LinSpaced(nt, 0.0, 10.0), 0.025);
+}
+
+// Decaying 2-D turbulence at nu = 0.01 on [0, 2 pi)^2 from a smooth random vorticity (modes |k| <= 4,
+// amplitude 0.5 / |k|, seed 3), t in [0, 30].
+pde::Simulation2d ns_table_data(Eigen::Index n, Eigen::Index nt) {
+  const pde::PeriodicDomain d{0.0, 2.0 * std::numbers::pi, n};
+  const Eigen::VectorXd x = d.nodes();
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> phase(0.0, 2.0 * std::numbers::pi);
+  Eigen::VectorXd w0 = Eigen::VectorXd::Zero(n * n);
+  for (int kx = -4; kx <= 4; ++kx)
+    for (int ky = 0; ky <= 4; ++ky) {
+      if ((ky == 0 && kx <= 0) || kx * kx + ky * ky > 16) continue;
+      const double a = 0.5 / std::hypot(kx, ky), ph = phase(gen);
+      for (Eigen::Index j = 0; j < n; ++j)
+        for (Eigen::Index i = 0; i < n; ++i) w0(i + n * j) += a * std::cos(kx * x(i) + ky * x(j) + ph);
+    }
+  return pde::simulate_vorticity(d, d, 0.01, w0, Eigen::VectorXd::LinSpaced(nt, 0.0, 30.0), 0.025);
+}
+
+// The velocity (psi_y, -psi_x), lap psi = -omega, of each sampled vorticity (spectral).
+std::pair<Eigen::MatrixXd, Eigen::MatrixXd> velocity(const Eigen::MatrixXd& w, Eigen::Index n,
+                                                     double length) {
+  Eigen::FFT<double> fft;
+  Eigen::MatrixXd u(w.rows(), w.cols()), v(w.rows(), w.cols());
+  const auto k = [&](Eigen::Index m) {
+    return m == n / 2 ? 0.0 : 2.0 * std::numbers::pi / length * double(m < n / 2 ? m : m - n);
+  };
+  std::vector<std::complex<double>> line, out;
+  for (Eigen::Index c = 0; c < w.cols(); ++c) {
+    Eigen::MatrixXcd h =
+        Eigen::Map<const Eigen::MatrixXd>(w.col(c).data(), n, n).cast<std::complex<double>>();
+    for (int pass = 0; pass < 2; ++pass)  // columns, then rows
+      for (Eigen::Index a = 0; a < n; ++a) {
+        line.resize(std::size_t(n));
+        for (Eigen::Index b = 0; b < n; ++b) line[std::size_t(b)] = pass == 0 ? h(b, a) : h(a, b);
+        fft.fwd(out, line);
+        for (Eigen::Index b = 0; b < n; ++b) (pass == 0 ? h(b, a) : h(a, b)) = out[std::size_t(b)];
+      }
+    Eigen::MatrixXcd hu(n, n), hv(n, n);
+    for (Eigen::Index j = 0; j < n; ++j)
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double kx = k(i), ky = k(j), k2 = kx * kx + ky * ky;
+        const std::complex<double> psi = k2 > 0.0 ? h(i, j) / k2 : 0.0;
+        hu(i, j) = std::complex<double>(0.0, ky) * psi;
+        hv(i, j) = -std::complex<double>(0.0, kx) * psi;
+      }
+    for (Eigen::MatrixXcd* g : {&hu, &hv}) {
+      for (int pass = 0; pass < 2; ++pass)
+        for (Eigen::Index a = 0; a < n; ++a) {
+          line.resize(std::size_t(n));
+          for (Eigen::Index b = 0; b < n; ++b) line[std::size_t(b)] = pass == 0 ? (*g)(b, a) : (*g)(a, b);
+          fft.inv(out, line);
+          for (Eigen::Index b = 0; b < n; ++b) (pass == 0 ? (*g)(b, a) : (*g)(a, b)) = out[std::size_t(b)];
+        }
+    }
+    u.col(c) = Eigen::Map<const Eigen::VectorXd>(Eigen::MatrixXd(hu.real()).data(), n * n);
+    v.col(c) = Eigen::Map<const Eigen::VectorXd>(Eigen::MatrixXd(hv.real()).data(), n * n);
+  }
+  return {u, v};
+}
+
+// Copies of `parts` with Gaussian noise of level * std of each part (seed).
+std::vector<Eigen::MatrixXd> noisy_parts(std::vector<Eigen::MatrixXd> parts, double level,
+                                         std::uint64_t seed) {
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> normal;
+  for (Eigen::MatrixXd& p : parts) {
+    const double sigma = level * std::sqrt((p.array() - p.mean()).square().mean());
+    for (Eigen::Index k = 0; k < p.size(); ++k) p.data()[k] += sigma * normal(gen);
+  }
+  return parts;
+}
+
+struct Row2d {
+  std::string name, paper, grid;
+  pde::LibrarySpec2d spec;
+  std::vector<Truth> truth;  // per target
+  Eigen::Index samples = 0;
+  pde::SystemOptions clean, noisy;
+  pde::TrainStRidge optimizer{};
+  double level = 0.01;
+};
+
+// One 2-D row: `fields` are regressed, `known` (named) enter the library; noise on both.
+void table_row_2d(const Row2d& row, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
+                  const Eigen::VectorXd& t, const std::vector<Eigen::MatrixXd>& fields,
+                  const std::vector<std::string>& names, const std::vector<Eigen::MatrixXd>& known,
+                  const std::vector<std::string>& known_names, int seeds) {
+  const auto fit = [&](const std::vector<Eigen::MatrixXd>& f, const std::vector<Eigen::MatrixXd>& k,
+                       pde::SystemOptions opt, std::uint64_t seed, double& seconds) {
+    const std::clock_t c0 = std::clock();
+    pde::LibrarySpec2d spec = row.spec;
+    for (std::size_t q = 0; q < k.size(); ++q) spec.known.push_back({known_names[q], k[q]});
+    opt.samples = row.samples;
+    opt.seed = seed;
+    pde::PdeModel m = pde::identify(
+        pde::build_linear_system_2d(pde::FieldData2d(x, y, t, f, names), spec, opt), row.optimizer);
+    seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
+    return m;
+  };
+  const auto errors = [&](const pde::PdeModel& m, std::vector<double>& e, bool& right) {
+    right = true;
+    for (std::size_t c = 0; c < row.truth.size(); ++c) {
+      right = right && m.active_terms(int(c)) == int(row.truth[c].size());
+      for (const auto& term : row.truth[c]) right = right && m.coefficient(term.first, int(c)) != 0.0;
+      for (double v : pde::relative_errors(m, row.truth[c], int(c))) e.push_back(v);
+    }
+  };
+  double sec0 = 0.0, sec1 = 0.0, s = 0.0;
+  const pde::PdeModel m0 = fit(fields, known, row.clean, 1, sec0);
+  std::vector<double> e0, e1;
+  bool right0 = false;
+  errors(m0, e0, right0);
+  int correct = 0;
+  for (int k = 0; k < seeds; ++k) {
+    std::vector<Eigen::MatrixXd> all = fields;
+    all.insert(all.end(), known.begin(), known.end());
+    all = noisy_parts(std::move(all), row.level, std::uint64_t(k + 1));
+    const std::vector<Eigen::MatrixXd> f(all.begin(), all.begin() + std::ptrdiff_t(fields.size()));
+    const std::vector<Eigen::MatrixXd> kn(all.begin() + std::ptrdiff_t(fields.size()), all.end());
+    const pde::PdeModel m = fit(f, kn, row.noisy, std::uint64_t(k + 1), s);
+    sec1 += s / double(seeds);
+    bool right = false;
+    errors(m, e1, right);
+    if (right) ++correct;
+    for (std::size_t c = 0; c < row.truth.size(); ++c)
+      std::fprintf(stderr, "%s seed %d: %s\n", row.name.c_str(), k + 1, m.equation(int(c), 4).c_str());
+  }
+  std::string equation;
+  for (std::size_t c = 0; c < row.truth.size(); ++c) equation += (c ? "`, `" : "") + m0.equation(int(c), 4);
+  std::printf("| %s | `%s` | %s%s | %s | %d / %d | %s | %s | %.0f ms, %.0f ms |\n", row.name.c_str(),
+              equation.c_str(), mean_std(e0).c_str(), right0 ? "" : " (wrong terms)", mean_std(e1).c_str(),
+              correct, seeds, row.paper.c_str(), row.grid.c_str(), 1e3 * sec0, 1e3 * sec1);
+  std::fflush(stdout);
+}
+
+int table1_2d(int seeds) {
+  const Eigen::Index n_rd = 128, nt_rd = 101, n_ns = 128, nt_ns = 151;
+  {
+    Row2d row;
+    row.name = "Reaction-diffusion";
+    row.paper = "0.02 ± 0.01 %, 3.8 ± 2.4 % (0.5 % noise)";
+    row.spec.degree = 3;
+    row.spec.derivative_order = 2;
+    row.truth = {{{"u_xx", 0.1},
+                  {"u_yy", 0.1},
+                  {"u", 1.0},
+                  {"u^3", -1.0},
+                  {"u v^2", -1.0},
+                  {"u^2 v", 1.0},
+                  {"v^3", 1.0}},
+                 {{"v_xx", 0.1},
+                  {"v_yy", 0.1},
+                  {"v", 1.0},
+                  {"u^2 v", -1.0},
+                  {"v^3", -1.0},
+                  {"u^3", -1.0},
+                  {"u v^2", -1.0}}};
+    row.samples = 20000;
+    row.clean.space.method = pde::DerivativeMethod::spectral;
+    row.clean.time = {pde::DerivativeMethod::polynomial, false, 6, 6};
+    row.noisy.space = {pde::DerivativeMethod::polynomial, false, 4, 15};
+    row.noisy.time = {pde::DerivativeMethod::polynomial, false, 4, 10};
+    row.level = 0.005;  // the table's reaction-diffusion noise
+    const std::clock_t c0 = std::clock();
+    const pde::Simulation2d sim = rd_table_data(n_rd, nt_rd);
+    std::fprintf(stderr, "RD: simulation %s, %lld steps, %.0f ms CPU\n",
+                 std::string(ctrlkit::to_string(sim.status)).c_str(), static_cast<long long>(sim.steps),
+                 1e3 * double(std::clock() - c0) / CLOCKS_PER_SEC);
+    if (sim.status != ctrlkit::Status::success) return 1;
+    char grid[160];
+    std::snprintf(grid, sizeof grid, "%lld^2 x %lld on [-10, 10)^2 x [0, 10], %lld points",
+                  static_cast<long long>(n_rd), static_cast<long long>(nt_rd),
+                  static_cast<long long>(row.samples));
+    row.grid = grid;
+    table_row_2d(row, sim.x, sim.y, sim.t, sim.components, {"u", "v"}, {}, {}, seeds);
+  }
+  {
+    Row2d row;
+    row.name = "Navier-Stokes (periodic)";
+    row.paper = "1 ± 0.2 %, 7 ± 6 % (cylinder wake)";
+    row.spec.degree = 2;
+    row.spec.derivative_order = 2;
+    row.truth = {{{"u w_x", -1.0}, {"v w_y", -1.0}, {"w_xx", 0.01}, {"w_yy", 0.01}}};
+    row.samples = 20000;
+    row.clean.space.method = pde::DerivativeMethod::spectral;
+    row.clean.time = {pde::DerivativeMethod::polynomial, false, 6, 6};
+    row.noisy.space = {pde::DerivativeMethod::polynomial, false, 5, 10};
+    row.noisy.time = {pde::DerivativeMethod::polynomial, false, 5, 10};
+    const std::clock_t c0 = std::clock();
+    const pde::Simulation2d sim = ns_table_data(n_ns, nt_ns);
+    std::fprintf(stderr, "NS: simulation %s, %lld steps, %.0f ms CPU\n",
+                 std::string(ctrlkit::to_string(sim.status)).c_str(), static_cast<long long>(sim.steps),
+                 1e3 * double(std::clock() - c0) / CLOCKS_PER_SEC);
+    if (sim.status != ctrlkit::Status::success) return 1;
+    const auto [u, v] = velocity(sim.components[0], n_ns, 2.0 * std::numbers::pi);
+    char grid[160];
+    std::snprintf(grid, sizeof grid, "%lld^2 x %lld on [0, 2 pi)^2 x [0, 30], %lld points",
+                  static_cast<long long>(n_ns), static_cast<long long>(nt_ns),
+                  static_cast<long long>(row.samples));
+    row.grid = grid;
+    table_row_2d(row, sim.x, sim.y, sim.t, sim.components, {"w"}, {u, v}, {"u", "v"}, seeds);
   }
   return 0;
 }
@@ -454,6 +679,7 @@ int main(int argc, char** argv) {
   }
   if (argc >= 2 && std::strcmp(argv[1], "--simulate") == 0) {
     const int seeds = argc >= 4 && std::strcmp(argv[2], "--seeds") == 0 ? std::atoi(argv[3]) : 10;
+    if (argc >= 3 && std::strcmp(argv[argc - 1], "--2d") == 0) return table1_2d(seeds);
     return table1_simulated(seeds);
   }
   return ctrlkit::bench::run(argc, argv);
