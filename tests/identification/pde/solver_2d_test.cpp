@@ -4,6 +4,7 @@
 // symmetries, and their bad-input messages.
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <string>
 
@@ -11,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <ctrlkit/core/assert.hpp>
+#include <ctrlkit/identification/pde.hpp>
 #include <ctrlkit/identification/pde/solvers_2d.hpp>
 
 namespace {
@@ -229,6 +231,52 @@ TEST(PdeSolvers2d, BlowUpIsAStatus) {
                                                                VectorXd::Constant(256, 0.0), times, 10.0);
   EXPECT_EQ(s.status, ctrlkit::Status::integration_failure);
   EXPECT_TRUE(s.components.empty());
+}
+
+}  // namespace
+
+namespace {
+
+TEST(PdeSolvers2d, VorticityDataIsIdentifiedByPdeFind) {
+  // The solver's data, with the velocity (psi_y, -psi_x) from the samples, identified with spectral x, y
+  // derivatives: the advection's sign and the viscosity are checked by a method independent of the solver.
+  const double nu = 0.05;
+  const pde::PeriodicDomain d{0.0, 2.0 * s2d_pi, 32};
+  const VectorXd times = VectorXd::LinSpaced(25, 0.0, 1.2);
+  const pde::Simulation2d s = pde::simulate_vorticity(d, d, nu, s2d_sample(d, d, s2d_vortex), times, 0.025);
+  ASSERT_EQ(s.status, ctrlkit::Status::success);
+  pde::detail::Etdrk4Box<> box(d, d, {nu});
+  Eigen::MatrixXd u(32 * 32, 25), v(32 * 32, 25);
+  for (Eigen::Index k = 0; k < 25; ++k) {
+    const Eigen::ArrayXXcd w = box.forward(s.components[0].col(k));
+    Eigen::ArrayXXcd hu(32, 32), hv(32, 32);
+    for (Eigen::Index j = 0; j < 32; ++j)
+      for (Eigen::Index i = 0; i < 32; ++i) {
+        const double k2 = box.k2()(i, j);
+        const std::complex<double> psi = k2 > 0.0 ? w(i, j) / k2 : 0.0;
+        hu(i, j) = std::complex<double>(0.0, box.ky()(j)) * psi;
+        hv(i, j) = -std::complex<double>(0.0, box.kx()(i)) * psi;
+      }
+    const Eigen::ArrayXXd ru = box.inverse(hu), rv = box.inverse(hv);
+    u.col(k) = Eigen::Map<const VectorXd>(ru.data(), 32 * 32);
+    v.col(k) = Eigen::Map<const VectorXd>(rv.data(), 32 * 32);
+  }
+  const pde::FieldData2d f(s.x, s.y, s.t, s.components, {"w"});
+  pde::LibrarySpec2d spec;
+  spec.degree = 2;
+  spec.known = {pde::KnownField2d{"u", u}, pde::KnownField2d{"v", v}};
+  pde::SystemOptions opt;
+  opt.space.method = pde::DerivativeMethod::spectral;
+  opt.time = pde::Differentiation{pde::DerivativeMethod::polynomial, false, 6, 6};
+  const pde::PdeModel m = pde::identify(pde::build_linear_system_2d(f, spec, opt), pde::TrainStRidge{});
+  EXPECT_EQ(m.active_terms(), 4) << m.equation(0, 6);
+  // Measured -0.999938, -0.999953, 0.0500115, 0.0499774 (the same at steps 0.01 and 0.025: what remains is
+  // the truncated advection's modes |m| >= n/3 and the polynomial u_t, not the solver's step). Bounds
+  // ~3x the measured errors.
+  EXPECT_NEAR(m.coefficient("u w_x").real(), -1.0, 2e-4);
+  EXPECT_NEAR(m.coefficient("v w_y").real(), -1.0, 2e-4);
+  EXPECT_NEAR(m.coefficient("w_xx").real(), nu, 6e-5);
+  EXPECT_NEAR(m.coefficient("w_yy").real(), nu, 6e-5);
 }
 
 }  // namespace
