@@ -270,8 +270,8 @@ TEST(PdeSolvers2d, VorticityDataIsIdentifiedByPdeFind) {
   opt.time = pde::Differentiation{pde::DerivativeMethod::polynomial, false, 6, 6};
   const pde::PdeModel m = pde::identify(pde::build_linear_system_2d(f, spec, opt), pde::TrainStRidge{});
   EXPECT_EQ(m.active_terms(), 4) << m.equation(0, 6);
-  // Measured -0.999938, -0.999953, 0.0500115, 0.0499774 (the same at steps 0.01 and 0.025: what remains is
-  // the truncated advection's modes |m| >= n/3 and the polynomial u_t, not the solver's step). Bounds
+  // Measured -0.999938, -0.999953, 0.0500115, 0.0499774 (the same to 7 digits at steps 0.01 and 0.025: the
+  // remaining error is not the solver's step). Bounds
   // ~3x the measured errors.
   EXPECT_NEAR(m.coefficient("u w_x").real(), -1.0, 2e-4);
   EXPECT_NEAR(m.coefficient("v w_y").real(), -1.0, 2e-4);

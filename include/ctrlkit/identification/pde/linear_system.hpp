@@ -258,7 +258,8 @@ template <class CompiledOnUse = void>
     flat.resize(static_cast<std::size_t>(region));
     std::iota(flat.begin(), flat.end(), Eigen::Index(0));
   } else {
-    // Floyd's algorithm: a uniform subset of distinct points without a region-sized index list.
+    // Floyd's algorithm: a uniform subset of distinct points with a region-sized byte mask, not a
+    // shuffled region-sized index list (8x the memory on a 2-D grid).
     std::mt19937_64 gen(opt.seed);
     std::vector<Eigen::Index> chosen;
     chosen.reserve(static_cast<std::size_t>(opt.samples));
