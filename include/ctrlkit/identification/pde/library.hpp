@@ -64,6 +64,37 @@ inline std::string derivative_name(const std::string& field, int order) {
 /// Exponent suffix "" or "^k".
 inline std::string power_suffix(int k) { return k == 1 ? std::string() : "^" + std::to_string(k); }
 
+/// Every exponent vector of the factors (of degrees `factor_degree`) with total degree <= `degree`, ordered
+/// by total degree and within a degree graded lexicographically (u^2, u v, v^2: higher powers of earlier
+/// factors first).
+template <class CompiledOnUse = void>
+[[nodiscard]] std::vector<std::vector<int>> monomial_exponents(const std::vector<int>& factor_degree,
+                                                               int degree) {
+  const int nf = int(factor_degree.size());
+  std::vector<std::vector<int>> monomials;
+  std::vector<int> p(std::size_t(nf), 0);
+  const auto recurse = [&](auto&& self, int f, int left) -> void {  // depth first, then sorted stably
+    if (f == nf) {
+      monomials.push_back(p);
+      return;
+    }
+    for (int k = left / factor_degree[std::size_t(f)]; k >= 0; --k) {
+      p[std::size_t(f)] = k;
+      self(self, f + 1, left - k * factor_degree[std::size_t(f)]);
+    }
+    p[std::size_t(f)] = 0;
+  };
+  recurse(recurse, 0, degree);
+  const auto degree_of = [&](const std::vector<int>& q) {
+    int d = 0;
+    for (int f = 0; f < nf; ++f) d += q[std::size_t(f)] * factor_degree[std::size_t(f)];
+    return d;
+  };
+  std::stable_sort(monomials.begin(), monomials.end(),
+                   [&](const auto& a, const auto& b) { return degree_of(a) < degree_of(b); });
+  return monomials;
+}
+
 }  // namespace detail
 
 /// The terms of `spec` for the fields of `u`, ordered by the degree of m, then graded
@@ -95,29 +126,8 @@ template <class CompiledOnUse = void>
   }
   for (std::size_t i = 0; i < spec.known.size(); ++i) fname[std::size_t(c + na) + i] = spec.known[i].name;
 
-  // Every power vector of total degree <= spec.degree, depth-first, then stably sorted by degree
-  // (graded lexicographic: u^2, u v, v^2).
-  std::vector<std::vector<int>> monomials;
-  std::vector<int> p(std::size_t(nf), 0);
-  const auto recurse = [&](auto&& self, int f, int left) -> void {
-    if (f == nf) {
-      monomials.push_back(p);
-      return;
-    }
-    for (int k = left / fdeg[std::size_t(f)]; k >= 0; --k) {  // higher powers of earlier factors first
-      p[std::size_t(f)] = k;
-      self(self, f + 1, left - k * fdeg[std::size_t(f)]);
-    }
-    p[std::size_t(f)] = 0;
-  };
-  recurse(recurse, 0, spec.degree);
-  const auto degree_of = [&](const std::vector<int>& q) {
-    int d = 0;
-    for (int f = 0; f < nf; ++f) d += q[std::size_t(f)] * fdeg[std::size_t(f)];
-    return d;
-  };
-  std::stable_sort(monomials.begin(), monomials.end(),
-                   [&](const auto& a, const auto& b) { return degree_of(a) < degree_of(b); });
+  const std::vector<std::vector<int>> monomials =
+      detail::monomial_exponents<CompiledOnUse>(fdeg, spec.degree);
 
   std::vector<LibraryTerm> terms;
   for (const std::vector<int>& m : monomials) {
@@ -191,27 +201,8 @@ template <class CompiledOnUse = void>
   std::vector<std::string> fname(static_cast<std::size_t>(nf));
   for (int i = 0; i < c; ++i) fname[std::size_t(i)] = u.name(i);
   for (std::size_t i = 0; i < spec.known.size(); ++i) fname[std::size_t(c) + i] = spec.known[i].name;
-  std::vector<std::vector<int>> monomials;
-  std::vector<int> p(std::size_t(nf), 0);
-  const auto recurse = [&](auto&& self, int f, int left) -> void {
-    if (f == nf) {
-      monomials.push_back(p);
-      return;
-    }
-    for (int k = left; k >= 0; --k) {
-      p[std::size_t(f)] = k;
-      self(self, f + 1, left - k);
-    }
-    p[std::size_t(f)] = 0;
-  };
-  recurse(recurse, 0, spec.degree);
-  const auto degree_of = [](const std::vector<int>& q) {
-    int d = 0;
-    for (const int k : q) d += k;
-    return d;
-  };
-  std::stable_sort(monomials.begin(), monomials.end(),
-                   [&](const auto& a, const auto& b) { return degree_of(a) < degree_of(b); });
+  const std::vector<std::vector<int>> monomials =
+      detail::monomial_exponents<CompiledOnUse>(std::vector<int>(std::size_t(nf), 1), spec.degree);
   std::vector<LibraryTerm> terms;
   for (const std::vector<int>& m : monomials) {
     std::string mname;
