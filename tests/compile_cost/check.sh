@@ -38,6 +38,7 @@ programs=(
   "solve_care|tests/compile_cost/care_call.cpp|30|1500"
   "solve_qp|tests/compile_cost/qp_call.cpp|30|1500"
   "pde_identify|tests/compile_cost/pde_call.cpp|30|1500"
+  "pde_simulate|tests/compile_cost/pde_solve_call.cpp|30|1500"
   "linear_mpc_step|tests/compile_cost/mpc_call.cpp|30|1500"
   "nonlinear_mpc_step|tests/compile_cost/nonlinear_mpc_call.cpp|30|1500"
 )
