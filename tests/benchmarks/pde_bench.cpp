@@ -26,6 +26,7 @@
 #include <numeric>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -96,6 +97,17 @@ void BM_PdeFind_KdvStrongForm(benchmark::State& state) {
   }
 }
 
+// The same fit without forming Theta (rows evaluated block by block and added to the statistics).
+void BM_PdeFind_KdvStrongFormStreamed(benchmark::State& state) {
+  const pde::FieldData u = kdv_two_soliton();
+  if (!kdv_correct(pde::identify(u, pde::LibrarySpec{}, pde::TrainStRidge{})))
+    state.SkipWithError("KdV not identified");
+  for (auto _ : state) {
+    pde::PdeModel m = pde::identify(u, pde::LibrarySpec{}, pde::TrainStRidge{});
+    benchmark::DoNotOptimize(m.coefficients.data());
+  }
+}
+
 // The weak form (defaults: 1000 windows of 41 x 21 points, p = 8, q = 4) on the same field: the
 // weak library (9 terms), its window integrals, then TrainSTRidge.
 void BM_PdeFind_KdvWeakForm(benchmark::State& state) {
@@ -111,6 +123,7 @@ void BM_PdeFind_KdvWeakForm(benchmark::State& state) {
 BENCHMARK(BM_PdeFind_KdvDerivativesAndLibrary)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeFind_KdvTrainStRidge)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeFind_KdvStrongForm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeFind_KdvStrongFormStreamed)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeFind_KdvWeakForm)->Unit(benchmark::kMillisecond);
 
 // ---- The solvers: Table 1's NLS and Kuramoto-Sivashinsky data ----
@@ -188,6 +201,108 @@ BENCHMARK(BM_PdeSolver_NlsSplitStep)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeSolver_NlsFftFloor)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeSolver_KsEtdrk4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeSolver_KsFftFloor)->Unit(benchmark::kMillisecond);
+
+// ---- The strong and weak form on Table 1's KS data (1024 x 251) ----
+
+// The KS field of `ks_table_data`, simulated once for all KS benchmarks (0.5 s).
+const pde::FieldData& ks_field() {
+  static const pde::FieldData f = [] {
+    pde::Simulation s = ks_table_data();
+    if (s.status != ctrlkit::Status::success) throw std::runtime_error("KS simulation failed");
+    return *s.field;
+  }();
+  return f;
+}
+
+// Table 1's KS library: degree 5 times derivatives to order 4 (30 terms).
+pde::LibrarySpec ks_spec() {
+  pde::LibrarySpec spec;
+  spec.degree = 5;
+  spec.derivative_order = 4;
+  return spec;
+}
+
+pde::TrainStRidge ks_optimizer() {
+  pde::TrainStRidge o;
+  o.tolerance_step = 5.0;  // PDE-FIND's d_tol for KS (as the Table 1 row)
+  return o;
+}
+
+bool ks_correct(const pde::PdeModel& m, double bound) {
+  if (m.active_terms() != 3) return false;
+  const std::vector<double> e = pde::relative_errors(m, {{"u u_x", -1.0}, {"u_xx", -1.0}, {"u_xxxx", -1.0}});
+  for (double v : e)
+    if (!(v < bound)) return false;
+  return true;
+}
+
+// Bytes of a system's arrays (Theta, u_t and the point indices), beyond the field.
+double system_bytes(const pde::LinearSystem& s) {
+  return double(sizeof(double)) * double(s.theta.size() + s.rhs.size()) +
+         double(sizeof(Eigen::Index)) * double(s.x_index.size() + s.t_index.size() + s.y_index.size());
+}
+
+void BM_PdeFind_KsDerivativesAndLibrary(benchmark::State& state) {
+  const pde::FieldData& u = ks_field();
+  double bytes = 0.0;
+  for (auto _ : state) {
+    pde::LinearSystem s = pde::build_linear_system(u, ks_spec());
+    bytes = system_bytes(s);
+    benchmark::DoNotOptimize(s.theta.data());
+  }
+  state.counters["system_MB"] = bytes / 1e6;
+}
+
+void BM_PdeFind_KsTrainStRidge(benchmark::State& state) {
+  const pde::LinearSystem s = pde::build_linear_system(ks_field(), ks_spec());
+  // Measured 0.99 % at most (u u_x, the finite-difference truncation error); 2 % bounds it.
+  if (!ks_correct(pde::identify(s, ks_optimizer()), 0.02)) state.SkipWithError("KS not identified");
+  for (auto _ : state) {
+    pde::TrainStRidge::Result r = ks_optimizer()(s);
+    benchmark::DoNotOptimize(r.fit.coefficients.data());
+  }
+}
+
+void BM_PdeFind_KsStrongForm(benchmark::State& state) {
+  const pde::FieldData& u = ks_field();
+  const pde::LinearSystem s0 = pde::build_linear_system(u, ks_spec());
+  if (!ks_correct(pde::identify(s0, ks_optimizer()), 0.02)) state.SkipWithError("KS not identified");
+  state.counters["system_MB"] = system_bytes(s0) / 1e6;
+  for (auto _ : state) {
+    pde::PdeModel m = pde::identify(pde::build_linear_system(u, ks_spec()), ks_optimizer());
+    benchmark::DoNotOptimize(m.coefficients.data());
+  }
+}
+
+// The same fit without forming Theta (`identify(field, spec, optimizer)`: rows evaluated block by block
+// of times and added to the training and test statistics at once).
+void BM_PdeFind_KsStrongFormStreamed(benchmark::State& state) {
+  const pde::FieldData& u = ks_field();
+  if (!ks_correct(pde::identify(u, ks_spec(), ks_optimizer()), 0.02))
+    state.SkipWithError("KS not identified");
+  for (auto _ : state) {
+    pde::PdeModel m = pde::identify(u, ks_spec(), ks_optimizer());
+    benchmark::DoNotOptimize(m.coefficients.data());
+  }
+}
+
+// The weak form (default windows: 1000 of 41 x 21 points, p = 8 > 4, q = 4) with the same library.
+void BM_PdeFind_KsWeakForm(benchmark::State& state) {
+  const pde::FieldData& u = ks_field();
+  const pde::LinearSystem s0 = pde::build_weak_system(u, ks_spec());
+  if (!ks_correct(pde::identify(s0, ks_optimizer()), 0.02)) state.SkipWithError("KS not identified (weak)");
+  state.counters["system_MB"] = system_bytes(s0) / 1e6;
+  for (auto _ : state) {
+    pde::PdeModel m = pde::identify(pde::build_weak_system(u, ks_spec()), ks_optimizer());
+    benchmark::DoNotOptimize(m.coefficients.data());
+  }
+}
+
+BENCHMARK(BM_PdeFind_KsDerivativesAndLibrary)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeFind_KsTrainStRidge)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeFind_KsStrongForm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeFind_KsStrongFormStreamed)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeFind_KsWeakForm)->Unit(benchmark::kMillisecond);
 
 // ---- Table 1 ----
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Fields u(x, y, t): derivatives along x and y against analytic ones, the 2-D library's terms and
 // values, exact recovery of a manufactured 2-D PDE (whole grid and a random subsample), bad input.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -215,6 +216,52 @@ TEST(PdeField2d, BadInputNamesTheProblem) {
   spec.known = {pde::KnownField2d{"a", MatrixXd::Zero(64, 3)}};
   CTRLKIT_EXPECT_INVALID((void)pde::library_terms_2d(u, spec),
                          "ctrlkit::identification::pde::library_terms_2d: known field a: expected 64x4");
+}
+
+// build_linear_system_2d differentiates block by block of times (12 times of 16 x 20 nodes here: 2
+// blocks) and gathers at the points: u_xy, lap(u) and u_t equal `derivative_2d` and `derivative` on the
+// whole grid at every point (the same arithmetic: bound 1e-14 relative is rounding; measured 0).
+// Spectral and finite-difference space derivatives, all points and a subsample.
+TEST(PdeField2d, BlockDerivativesEqualTheWholeGridOnes) {
+  const pde::FieldData2d u = f2d_manufactured_field();
+  const Eigen::Index nx = u.x().size, ny = u.y().size;
+  pde::SystemOptions opts[2] = {f2d_exact_derivatives(), {}};
+  opts[1].samples = 500;
+  opts[1].seed = 3;
+  for (const bool lap : {false, true})
+    for (const pde::SystemOptions& opt : opts) {
+      pde::LibrarySpec2d spec;
+      spec.degree = 1;
+      spec.laplacian = lap;
+      const pde::LinearSystem s = pde::build_linear_system_2d(u, spec, opt);
+      const MatrixXd& f = u.field(0);
+      const MatrixXd ux = pde::derivative_2d(f, nx, ny, pde::Axis2d::x, 1, u.x().step, opt.space);
+      const MatrixXd uxy = pde::derivative_2d(ux, nx, ny, pde::Axis2d::y, 1, u.y().step, opt.space);
+      const MatrixXd uxx = pde::derivative_2d(f, nx, ny, pde::Axis2d::x, 2, u.x().step, opt.space);
+      const MatrixXd uyy = pde::derivative_2d(f, nx, ny, pde::Axis2d::y, 2, u.y().step, opt.space);
+      const MatrixXd ut = pde::derivative(f, pde::Axis::t, 1, u.t().step, opt.time);
+      const Eigen::Index mt = opt.time.margin(1);
+      const auto column = [&](const std::string& name) {
+        for (int j = 0; j < s.features(); ++j)
+          if (s.terms[std::size_t(j)].name == name) return j;
+        ADD_FAILURE() << "no term " << name;
+        return 0;
+      };
+      const int c2 = lap ? column("u lap(u)") : column("u u_xy");
+      double worst = 0.0, scale = 0.0;
+      for (Eigen::Index k = 0; k < s.points(); ++k) {
+        const std::size_t q = std::size_t(k);
+        const Eigen::Index node = s.x_index[q] + nx * s.y_index[q], t = s.t_index[q];
+        const double second = lap ? uxx(node, t) + uyy(node, t) : uxy(node, t);
+        const double expected[2] = {ut(node, t - mt), f(node, t) * second};
+        const double got[2] = {s.rhs(k, 0), s.theta(k, c2)};
+        for (int e = 0; e < 2; ++e) {
+          worst = std::max(worst, std::abs(got[e] - expected[e]));
+          scale = std::max(scale, std::abs(expected[e]));
+        }
+      }
+      EXPECT_LE(worst, 1e-14 * scale) << (lap ? "lap" : "u_xy");
+    }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -157,6 +158,95 @@ TEST(TrainStRidge, RankDeficientLeastSquaresStartIsReported) {
   EXPECT_NEAR(r.fit.coefficients(0, 0), 0.5, 1e-8);
   EXPECT_NEAR(r.fit.coefficients(1, 0), 0.5, 1e-8);
   EXPECT_NEAR(r.fit.coefficients(2, 0), 1.0, 1e-8);
+}
+
+// ---- Block-by-block rows and the streamed fit ----
+
+// max |a - b| / max |b|.
+double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+}
+
+// The system's rows are evaluated block by block of times (8 times of the 512 x 31 KdV block here, so
+// 4 blocks, the first and last with the one-sided finite-difference stencils at the grid's ends): each
+// column equals the product of whole-grid derivatives at the points. The arithmetic is the same, so the
+// bound 1e-14 is rounding (measured: 0).
+TEST(PdeFind, BlockRowsEqualTheWholeGridDerivatives) {
+  const pde::FieldData u = pde_test::load_reference("kdv", false);
+  pde::SystemOptions opts[2];
+  opts[1].space = {pde::DerivativeMethod::polynomial, false, 5, 20};
+  opts[1].time = {pde::DerivativeMethod::polynomial, false, 4, 10};
+  opts[1].samples = 3000;
+  opts[1].seed = 5;
+  for (const pde::SystemOptions& opt : opts) {
+    const pde::LinearSystem s = pde::build_linear_system(u, pde::LibrarySpec{}, opt);
+    const Eigen::MatrixXd& f = u.real(0);
+    const Eigen::MatrixXd ut = pde::derivative(f, pde::Axis::t, 1, u.t().step, opt.time);
+    const Eigen::MatrixXd uxxx = pde::derivative(f, pde::Axis::x, 3, u.x().step, opt.space);
+    const Eigen::Index mt = opt.time.margin(1), mx = opt.space.margin(3);
+    Eigen::MatrixXd expected(s.points(), 2), got(s.points(), 2);
+    int col = -1;
+    for (int j = 0; j < s.features(); ++j)
+      if (s.terms[std::size_t(j)].name == "u^2 u_xxx") col = j;
+    ASSERT_GE(col, 0);
+    for (Eigen::Index k = 0; k < s.points(); ++k) {
+      const Eigen::Index x = s.x_index[std::size_t(k)], t = s.t_index[std::size_t(k)];
+      expected(k, 0) = ut(x, t - mt);
+      expected(k, 1) = f(x, t) * f(x, t) * uxxx(x - mx, t);
+      got(k, 0) = s.rhs(k, 0);
+      got(k, 1) = s.theta(k, col);
+    }
+    EXPECT_LE(relative_difference(got, expected), 1e-14);
+  }
+}
+
+// `identify(field, spec, TrainStRidge)` forms no Theta, and TrainStRidge on a system accumulates its
+// training and test statistics in one pass: both give the fit of TrainStRidge's search on the 0/1-weighted
+// statistics of the formed system (`normal_equations(s, &subset)`), up to the order of the sums. The
+// coefficients' bound 1e-9 (relative) is rounding amplified by the condition of the 2-term refit and of
+// the ridge solves on 12 columns (cond(Theta) ~ 1e4 here); measured below 1e-12. Real (KdV, finite
+// differences, and polynomials on a subsample) and complex (Schrodinger, V u) fields.
+TEST(TrainStRidge, StreamedAndOnePassFitsEqualTheWeightedStatisticsFit) {
+  struct Case {
+    pde::FieldData u;
+    pde::LibrarySpec spec;
+    pde::SystemOptions opt;
+  };
+  std::vector<Case> cases;
+  cases.push_back({pde_test::load_reference("kdv", false), {}, {}});
+  Case subsampled = cases[0];
+  cases.push_back(std::move(subsampled));
+  cases[1].opt.space = {pde::DerivativeMethod::polynomial, false, 5, 20};
+  cases[1].opt.time = {pde::DerivativeMethod::polynomial, false, 4, 10};
+  cases[1].opt.samples = 5000;
+  const pde::FieldData schr = pde_test::load_reference("schrodinger", true);
+  pde::LibrarySpec spec_s;
+  spec_s.derivative_order = 2;
+  Eigen::VectorXd v(schr.x().size);
+  for (Eigen::Index i = 0; i < v.size(); ++i) v(i) = 0.5 * schr.x()[i] * schr.x()[i];
+  spec_s.known.push_back({"V", v});
+  cases.push_back({schr, spec_s, {}});
+  for (const Case& c : cases) {
+    const pde::TrainStRidge opt{};
+    const pde::LinearSystem s = pde::build_linear_system(c.u, c.spec, c.opt);
+    const std::vector<char> mask = opt.training_mask(s.points());
+    std::vector<Eigen::Index> train, test;
+    for (Eigen::Index k = 0; k < s.points(); ++k) (mask[std::size_t(k)] ? train : test).push_back(k);
+    const pde::TrainStRidge::Result weighted =
+        opt.search(pde::normal_equations(s, &train), pde::normal_equations(s, &test));
+    const pde::TrainStRidge::Result one_pass = opt(s);
+    const pde::PdeModel streamed = pde::identify(c.u, c.spec, opt, c.opt);
+    const pde::PdeModel formed = pde::make_model(s, weighted.fit);
+    ASSERT_GE(formed.active_terms(), 2) << formed.equation(0, 6);
+    EXPECT_EQ(streamed.equation(0, 6), formed.equation(0, 6));
+    EXPECT_EQ((one_pass.fit.coefficients.array() != 0.0).count(),
+              (weighted.fit.coefficients.array() != 0.0).count());
+    EXPECT_LE(relative_difference(one_pass.fit.coefficients, weighted.fit.coefficients), 1e-9);
+    const Eigen::MatrixXcd& a = streamed.coefficients;
+    EXPECT_LE((a - formed.coefficients).cwiseAbs().maxCoeff() / formed.coefficients.cwiseAbs().maxCoeff(),
+              1e-9);
+    EXPECT_EQ(streamed.terms.size(), formed.terms.size());
+  }
 }
 
 }  // namespace

@@ -59,107 +59,64 @@ struct LinearSystem {
 
 namespace detail {
 
-/// Fills s.theta, s.rhs and s.targets at the points s.x_index, s.t_index of the region [xb, xb + lx) x
-/// [tb, tb + lt), in the scalar S of the fields (double, or std::complex<double> for complex fields).
-template <class S>
-void fill_system(const FieldData& u, const LibrarySpec& spec, const SystemOptions& opt, Eigen::Index xb,
-                 Eigen::Index lx, Eigen::Index tb, Eigen::Index lt, LinearSystem& s) {
-  using Values = Eigen::Array<S, Eigen::Dynamic, 1>;
-  constexpr bool is_complex = !std::is_same_v<S, double>;
-  const int c = u.components(), d = spec.derivative_order, p = s.features();
-  const Eigen::Index n = s.points();
-  // The values at the points of a matrix whose node (xb, tb) of the region sits at (r0, c0).
-  const auto gather_part = [&](const on_use_t<Eigen::MatrixXd, S>& m, Eigen::Index r0, Eigen::Index c0) {
-    on_use_t<Eigen::ArrayXd, S> v(n);
-    for (Eigen::Index k = 0; k < n; ++k)
-      v(k) = m(r0 + s.x_index[std::size_t(k)] - xb, c0 + s.t_index[std::size_t(k)] - tb);
-    return v;
-  };
-  // Applies `value_of(part matrix)` to the real (and imaginary) part of field i and gathers.
-  const auto gather = [&](int i, const auto& value_of, Eigen::Index r0, Eigen::Index c0) {
-    Values v(n);
-    if constexpr (is_complex) {
-      v.real() = gather_part(value_of(u.real(i)), r0, c0);
-      v.imag() = gather_part(value_of(u.imag(i)), r0, c0);
-    } else {
-      v = gather_part(value_of(u.real(i)), r0, c0);
-    }
-    return v;
-  };
-  std::vector<Values> factor, dt;
-  std::vector<std::vector<Values>> dx(static_cast<std::size_t>(c));
-  for (int i = 0; i < c; ++i) {
-    factor.push_back(gather(
-        i, [](const on_use_t<Eigen::MatrixXd, S>& f) -> const on_use_t<Eigen::MatrixXd, S>& { return f; }, xb,
-        tb));
-    dt.push_back(gather(
-        i,
-        [&](const on_use_t<Eigen::MatrixXd, S>& f) {
-          return derivative<on_use_t<void, S>>(f, Axis::t, 1, u.t().step, opt.time, tb, tb + lt);
-        },
-        xb, 0));
-    dx[std::size_t(i)].resize(static_cast<std::size_t>(d + 1));
-    for (int order = 1; order <= d; ++order)
-      dx[std::size_t(i)][std::size_t(order)] = gather(
-          i,
-          [&](const on_use_t<Eigen::MatrixXd, S>& f) {
-            return derivative<on_use_t<void, S>>(f, Axis::x, order, u.x().step, opt.space, xb, xb + lx);
-          },
-          0, tb);
-  }
-  // Factors after the fields: |u|^2 of complex fields, then the known functions of x.
-  if constexpr (is_complex)
-    if (spec.abs_squared)
-      for (int i = 0; i < c; ++i) factor.push_back(factor[std::size_t(i)].abs2().template cast<S>());
-  for (const KnownFactor& k : spec.known) {
-    Values v(n);
-    for (Eigen::Index q = 0; q < n; ++q) v(q) = S(k.values(s.x_index[std::size_t(q)]));
-    factor.push_back(std::move(v));
-  }
+/// Points of the system evaluated per block of times: about this many grid points (all x, or all x
+/// and y, times a few times) at once, so that no derivative is held on more than a block of the grid.
+inline constexpr Eigen::Index system_block_points = 4096;
 
-  s.theta.resize(is_complex ? 2 * n : n, is_complex ? 2 * p : p);
-  s.rhs.resize(s.theta.rows(), c);
-  Values value(n);
-  for (int j = 0; j < p; ++j) {
-    const LibraryTerm& t = s.terms[std::size_t(j)];
-    value.setOnes();
-    for (std::size_t f = 0; f < t.powers.size(); ++f)
-      for (int k = 0; k < t.powers[f]; ++k) value *= factor[f];
-    if (t.derivative_field >= 0)
-      value *= dx[std::size_t(t.derivative_field)][std::size_t(t.derivative_order)];
-    if constexpr (is_complex) {
-      s.theta.col(j).head(n) = value.real().matrix();
-      s.theta.col(j).tail(n) = value.imag().matrix();
-      s.theta.col(p + j).head(n) = -value.imag().matrix();
-      s.theta.col(p + j).tail(n) = value.real().matrix();
-    } else {
-      s.theta.col(j) = value.matrix();
-    }
-  }
-  for (int i = 0; i < c; ++i) {
-    s.targets.push_back(u.name(i) + "_t");
-    if constexpr (is_complex) {
-      s.rhs.col(i).head(n) = dt[std::size_t(i)].real().matrix();
-      s.rhs.col(i).tail(n) = dt[std::size_t(i)].imag().matrix();
-    } else {
-      s.rhs.col(i) = dt[std::size_t(i)].matrix();
-    }
-  }
-}
-
-}  // namespace detail
-
-/// Builds the system: u_t by `opt.time`, the spatial derivatives by `opt.space` (orders up to
-/// spec.derivative_order), on the region of points both schemes compute (margins at each end, see
-/// `Differentiation::margin`), optionally subsampled, then the library's terms at those points.
-/// \throws ctrlkit::invalid_argument as `derivative` and `library_terms` do, if the region is empty,
-/// if `samples` exceeds the region's size or is negative, or if the library has more terms than there
-/// are points (the regression would be underdetermined).
+/// d u / dt of the rows of `f` (one column per time) at the times [ta, tb) of a region [t0, t1), block
+/// by block: the local schemes (finite differences, polynomial) differentiate only the columns a
+/// block's stencils reach, with the same arithmetic as on the whole grid (the same weights, summed in
+/// the same order, and the same one-sided stencils at the grid's ends); the spectral scheme needs whole
+/// lines, so it differentiates the region once.
 template <class CompiledOnUse = void>
-[[nodiscard]] LinearSystem build_linear_system(const FieldData& u, const LibrarySpec& spec,
-                                               const SystemOptions& opt = {}) {
-  constexpr const char* fn = "ctrlkit::identification::pde::build_linear_system";
-  LinearSystem s;
+class TimeDerivative {
+ public:
+  using Matrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+
+  /// For the region [t0, t1) of the columns of `f` (kept by reference).
+  TimeDerivative(const Matrix& f, double step, const Differentiation& d, Eigen::Index t0, Eigen::Index t1)
+      : f_(&f), step_(step), d_(d), spectral_(d.method == DerivativeMethod::spectral) {
+    if (spectral_) {
+      m_ = derivative<CompiledOnUse>(f, Axis::t, 1, step, d, t0, t1);
+      first_ = t0;
+    }
+  }
+
+  /// Makes the times [ta, tb) of the region available to `operator()`.
+  void block(Eigen::Index ta, Eigen::Index tb) {
+    if (spectral_) return;
+    const Eigen::Index nt = f_->cols();
+    // Reach of a block's stencils: the polynomial window, or the 3 nodes of the one-sided stencil at an
+    // end (the sub-block then keeps at least 3 columns, and its central rows are the grid's).
+    const Eigen::Index reach = d_.method == DerivativeMethod::polynomial ? Eigen::Index(d_.half_width) : 3;
+    const Eigen::Index a = std::max<Eigen::Index>(0, ta - reach), b = std::min(nt, tb + reach);
+    m_ = derivative<CompiledOnUse>(f_->middleCols(a, b - a), Axis::t, 1, step_, d_, ta - a, tb - a);
+    first_ = ta;
+  }
+
+  /// The derivative at row r and time t (in the current block).
+  [[nodiscard]] double operator()(Eigen::Index r, Eigen::Index t) const { return m_(r, t - first_); }
+
+ private:
+  const Matrix* f_;
+  double step_;
+  Differentiation d_;
+  bool spectral_;
+  Matrix m_;
+  Eigen::Index first_ = 0;
+};
+
+/// The region of a 1-D system: x nodes [xb, xb + lx), t nodes [tb, te).
+struct Region1d {
+  Eigen::Index xb = 0, lx = 0, tb = 0, te = 0;
+};
+
+/// The terms, targets and sample points of the 1-D system (s.terms, is_complex, targets, x_index,
+/// t_index; the points sorted by t, then x), with the checks of `build_linear_system` (messages
+/// naming `fn`). \return the region.
+template <class CompiledOnUse = void>
+Region1d prepare_system(const FieldData& u, const LibrarySpec& spec, const SystemOptions& opt, const char* fn,
+                        LinearSystem& s) {
   s.terms = library_terms<CompiledOnUse>(u, spec);
   s.is_complex = u.is_complex();
   const int d = spec.derivative_order, p = int(s.terms.size());
@@ -197,11 +154,199 @@ template <class CompiledOnUse = void>
     s.x_index[std::size_t(k)] = xb + flat[std::size_t(k)] % lx;
     s.t_index[std::size_t(k)] = tb + flat[std::size_t(k)] / lx;
   }
+  for (int i = 0; i < u.components(); ++i) s.targets.push_back(u.name(i) + "_t");
+  return Region1d{xb, lx, tb, te};
+}
 
-  if (s.is_complex)
-    detail::fill_system<std::complex<double>>(u, spec, opt, xb, lx, tb, te - tb, s);
-  else
-    detail::fill_system<double>(u, spec, opt, xb, lx, tb, te - tb, s);
+/// The rows of a 1-D system, evaluated block by block of times (`block`, then `fill` for points of
+/// that block), in the scalar S of the fields (double, or std::complex<double> for complex fields).
+/// Each term is one product of its monomial (formed once per block) and its derivative, written into
+/// its column in one pass.
+template <class S>
+class SystemRows {
+ public:
+  using Matrix = on_use_t<Eigen::MatrixXd, S>;
+  using Values = Eigen::Array<S, Eigen::Dynamic, 1>;
+  static constexpr bool is_complex = !std::is_same_v<S, double>;
+
+  /// For the system `s` (terms and points from `prepare_system`) of the region `r`.
+  SystemRows(const FieldData& u, const LibrarySpec& spec, const SystemOptions& opt, const LinearSystem& s,
+             const Region1d& r)
+      : u_(u), spec_(spec), opt_(opt), s_(s), r_(r) {
+    for (const LibraryTerm& t : s.terms) {
+      auto it = std::find(monomials_.begin(), monomials_.end(), t.powers);
+      if (it == monomials_.end()) it = monomials_.insert(monomials_.end(), t.powers);
+      term_monomial_.push_back(std::size_t(it - monomials_.begin()));
+    }
+    const int c = u.components();
+    for (int i = 0; i < c; ++i)
+      for (int q = 0; q < parts; ++q) dt_.emplace_back(part(i, q), u.t().step, opt.time, r.tb, r.te);
+    dx_.resize(std::size_t(c * parts), std::vector<Matrix>(std::size_t(spec.derivative_order + 1)));
+  }
+
+  /// Differentiates the times [ta, tb) of the region.
+  void block(Eigen::Index ta, Eigen::Index tb) {
+    ta_ = ta;
+    for (int i = 0; i < u_.components(); ++i)
+      for (int q = 0; q < parts; ++q) {
+        const std::size_t k = std::size_t(i * parts + q);
+        dt_[k].block(ta, tb);
+        for (int order = 1; order <= spec_.derivative_order; ++order)
+          dx_[k][std::size_t(order)] =
+              derivative<on_use_t<void, S>>(part(i, q).middleCols(ta, tb - ta), Axis::x, order, u_.x().step,
+                                            opt_.space, r_.xb, r_.xb + r_.lx);
+      }
+  }
+
+  /// Writes the rows of the `count` points pts[0..count) (indices of s.x_index, in the current block):
+  /// real systems theta_top (count x p) and rhs_top (count x C); complex systems the stacked rows
+  /// [Re Theta, -Im Theta] into theta_top, [Im Theta, Re Theta] into theta_bottom (count x 2p), Re u_t into
+  /// rhs_top and Im u_t into rhs_bottom.
+  void fill(const Eigen::Index* pts, Eigen::Index count, Eigen::Ref<Matrix> theta_top,
+            Eigen::Ref<Matrix> theta_bottom, Eigen::Ref<Matrix> rhs_top, Eigen::Ref<Matrix> rhs_bottom) {
+    const int c = u_.components(), p = int(s_.terms.size());
+    const auto xi = [&](Eigen::Index k) { return s_.x_index[std::size_t(pts[k])]; };
+    const auto ti = [&](Eigen::Index k) { return s_.t_index[std::size_t(pts[k])]; };
+    // Gathers get(q, x, t) of part q at the points.
+    const auto gather = [&](Values& v, const auto& get) {
+      v.resize(count);
+      for (Eigen::Index k = 0; k < count; ++k) {
+        if constexpr (is_complex)
+          v(k) = S(get(0, xi(k), ti(k)), get(1, xi(k), ti(k)));
+        else
+          v(k) = get(0, xi(k), ti(k));
+      }
+    };
+    // Factors: the fields, then |u|^2 of complex fields, then the known functions of x.
+    factor_.resize(std::size_t(c));
+    dxv_.resize(std::size_t(c), std::vector<Values>(std::size_t(spec_.derivative_order + 1)));
+    dtv_.resize(std::size_t(c));
+    for (int i = 0; i < c; ++i) {
+      gather(factor_[std::size_t(i)],
+             [&](int q, Eigen::Index x, Eigen::Index t) { return part(i, q)(x, t); });
+      const std::size_t b = std::size_t(i * parts);
+      gather(dtv_[std::size_t(i)], [&](int q, Eigen::Index x, Eigen::Index t) { return dt_[b + q](x, t); });
+      for (int order = 1; order <= spec_.derivative_order; ++order)
+        gather(dxv_[std::size_t(i)][std::size_t(order)], [&](int q, Eigen::Index x, Eigen::Index t) {
+          return dx_[b + std::size_t(q)][std::size_t(order)](x - r_.xb, t - ta_);
+        });
+    }
+    if constexpr (is_complex)
+      if (spec_.abs_squared)
+        for (int i = 0; i < c; ++i) factor_.push_back(factor_[std::size_t(i)].abs2().template cast<S>());
+    for (const KnownFactor& kf : spec_.known) {
+      Values v(count);
+      for (Eigen::Index k = 0; k < count; ++k) v(k) = S(kf.values(xi(k)));
+      factor_.push_back(std::move(v));
+    }
+    // Monomials, each once (the products in the order of the factors).
+    mono_.resize(monomials_.size());
+    for (std::size_t m = 0; m < monomials_.size(); ++m) {
+      mono_[m].setOnes(count);
+      for (std::size_t f = 0; f < monomials_[m].size(); ++f)
+        for (int k = 0; k < monomials_[m][f]; ++k) mono_[m] *= factor_[f];
+    }
+    for (int j = 0; j < p; ++j) {
+      const LibraryTerm& t = s_.terms[std::size_t(j)];
+      const Values& m = mono_[term_monomial_[std::size_t(j)]];
+      if constexpr (is_complex) {
+        if (t.derivative_field >= 0)
+          value_ = m * dxv_[std::size_t(t.derivative_field)][std::size_t(t.derivative_order)];
+        else
+          value_ = m;
+        theta_top.col(j) = value_.real().matrix();
+        theta_top.col(p + j) = -value_.imag().matrix();
+        theta_bottom.col(j) = value_.imag().matrix();
+        theta_bottom.col(p + j) = value_.real().matrix();
+      } else {
+        if (t.derivative_field >= 0)
+          theta_top.col(j) =
+              (m * dxv_[std::size_t(t.derivative_field)][std::size_t(t.derivative_order)]).matrix();
+        else
+          theta_top.col(j) = m.matrix();
+      }
+    }
+    for (int i = 0; i < c; ++i) {
+      if constexpr (is_complex) {
+        rhs_top.col(i) = dtv_[std::size_t(i)].real().matrix();
+        rhs_bottom.col(i) = dtv_[std::size_t(i)].imag().matrix();
+      } else {
+        rhs_top.col(i) = dtv_[std::size_t(i)].matrix();
+      }
+    }
+    factor_.resize(std::size_t(c));  // drop the derived factors for the next block
+  }
+
+ private:
+  static constexpr int parts = is_complex ? 2 : 1;
+  const Matrix& part(int i, int q) const { return q == 0 ? u_.real(i) : u_.imag(i); }
+
+  const FieldData& u_;
+  const LibrarySpec& spec_;
+  const SystemOptions& opt_;
+  const LinearSystem& s_;
+  Region1d r_;
+  std::vector<std::vector<int>> monomials_;
+  std::vector<std::size_t> term_monomial_;
+  std::vector<TimeDerivative<on_use_t<void, S>>> dt_;  // per field and part
+  std::vector<std::vector<Matrix>> dx_;                // per field and part, per order: lx x block
+  Eigen::Index ta_ = 0;
+  std::vector<Values> factor_, dtv_, mono_;
+  std::vector<std::vector<Values>> dxv_;
+  Values value_;
+};
+
+/// Calls rows.block(ta, tb) and then f(k0, k1) for each block of times holding points, [k0, k1) the
+/// points of the block (s's points are sorted by t).
+template <class S, class F>
+void for_each_block(SystemRows<S>& rows, const LinearSystem& s, const Region1d& r, F&& f) {
+  const Eigen::Index n = s.points();
+  const Eigen::Index bt = std::max<Eigen::Index>(1, system_block_points / r.lx);
+  Eigen::Index k0 = 0;
+  for (Eigen::Index ta = r.tb; ta < r.te && k0 < n; ta += bt) {
+    const Eigen::Index tb = std::min(r.te, ta + bt);
+    Eigen::Index k1 = k0;
+    while (k1 < n && s.t_index[std::size_t(k1)] < tb) ++k1;
+    if (k1 == k0) continue;
+    rows.block(ta, tb);
+    f(k0, k1);
+    k0 = k1;
+  }
+}
+
+}  // namespace detail
+
+/// Builds the system: u_t by `opt.time`, the spatial derivatives by `opt.space` (orders up to
+/// spec.derivative_order), on the region of points both schemes compute (margins at each end, see
+/// `Differentiation::margin`), optionally subsampled, then the library's terms at those points.
+/// \throws ctrlkit::invalid_argument as `derivative` and `library_terms` do, if the region is empty,
+/// if `samples` exceeds the region's size or is negative, or if the library has more terms than there
+/// are points (the regression would be underdetermined).
+template <class CompiledOnUse = void>
+[[nodiscard]] LinearSystem build_linear_system(const FieldData& u, const LibrarySpec& spec,
+                                               const SystemOptions& opt = {}) {
+  constexpr const char* fn = "ctrlkit::identification::pde::build_linear_system";
+  LinearSystem s;
+  const detail::Region1d r = detail::prepare_system<CompiledOnUse>(u, spec, opt, fn, s);
+  const Eigen::Index n = s.points(), p = s.features(), c = u.components();
+  std::vector<Eigen::Index> pts(static_cast<std::size_t>(n));
+  std::iota(pts.begin(), pts.end(), Eigen::Index(0));
+  const auto build = [&](auto& rows) {
+    detail::for_each_block(rows, s, r, [&](Eigen::Index k0, Eigen::Index k1) {
+      const Eigen::Index k = k1 - k0, b = s.is_complex ? n + k0 : k0;  // imaginary rows: n + point
+      rows.fill(pts.data() + k0, k, s.theta.middleRows(k0, k), s.theta.middleRows(b, k),
+                s.rhs.middleRows(k0, k), s.rhs.middleRows(b, k));
+    });
+  };
+  s.theta.resize(s.is_complex ? 2 * n : n, s.is_complex ? 2 * p : p);
+  s.rhs.resize(s.theta.rows(), c);
+  if (s.is_complex) {
+    detail::SystemRows<std::complex<double>> rows(u, spec, opt, s, r);
+    build(rows);
+  } else {
+    detail::SystemRows<double> rows(u, spec, opt, s, r);
+    build(rows);
+  }
   return s;
 }
 
@@ -231,9 +376,11 @@ template <class CompiledOnUse = void>
 /// The 2-D system u_t = Theta(u) xi at the points of the region every scheme computes (the margins of
 /// `opt.space` along x and y and of `opt.time` along t removed), or a random subset of `opt.samples` of
 /// them (Table 1 of PDE-FIND subsamples its 2-D rows). Mixed derivatives are taken one axis after the
-/// other (u_xy: along x, then along y), lap(u) = u_xx + u_yy. Every derivative a term needs is computed
-/// on the whole grid once ((nx ny) x nt doubles each), then gathered at the points. The returned system
-/// is real (theta N x p, rhs N x C) with x_index, y_index and t_index set, and serves `identify`.
+/// other (u_xy: along x, then along y), lap(u) = u_xx + u_yy. The derivatives are computed block by
+/// block of times (about 4096 grid points at once: one time at 256^2) and gathered at the block's points,
+/// so that memory beyond the field scales with the points and one block, not with the grid; the values
+/// equal those of `derivative_2d` and `derivative` on the whole grid (the same arithmetic). The returned
+/// system is real (theta N x p, rhs N x C) with x_index, y_index and t_index set, and serves `identify`.
 /// \throws ctrlkit::invalid_argument as `derivative_2d` and `library_terms_2d` do, if the region is
 /// empty, if `samples` is negative or exceeds the region's size, or if the library has more terms than
 /// there are points.
@@ -286,28 +433,60 @@ template <class CompiledOnUse = void>
     s.y_index[std::size_t(k)] = ms + (q / lx) % ly;
     s.t_index[std::size_t(k)] = mt + q / (lx * ly);
   }
-  const auto gather = [&](const Matrix& m, Eigen::Index c0) {
+  const auto gather = [&](const Matrix& m) {
     Eigen::ArrayXd v(n);
     for (Eigen::Index k = 0; k < n; ++k)
-      v(k) = m(s.x_index[std::size_t(k)] + nx * s.y_index[std::size_t(k)], s.t_index[std::size_t(k)] - c0);
+      v(k) = m(s.x_index[std::size_t(k)] + nx * s.y_index[std::size_t(k)], s.t_index[std::size_t(k)]);
     return v;
   };
-  // Derivatives, each once: key (field, order along x, order along y); lap as the sum.
   std::vector<Eigen::ArrayXd> factor;
-  for (int i = 0; i < c; ++i) factor.push_back(gather(u.field(i), 0));
-  for (const KnownField2d& k : spec.known) factor.push_back(gather(k.values, 0));
+  for (int i = 0; i < c; ++i) factor.push_back(gather(u.field(i)));
+  for (const KnownField2d& k : spec.known) factor.push_back(gather(k.values));
+  // The partial derivatives the terms need, key (field, 5 order along x + order along y); lap as the sum.
   std::vector<std::vector<Eigen::ArrayXd>> dvals(static_cast<std::size_t>(c),
-                                                 std::vector<Eigen::ArrayXd>(25));  // index 5 ox + oy
-  const auto partial = [&](int field, int ox, int oy) -> const Eigen::ArrayXd& {
-    Eigen::ArrayXd& slot = dvals[std::size_t(field)][std::size_t(5 * ox + oy)];
-    if (slot.size() == 0) {
-      Matrix m = u.field(field);
-      if (ox > 0) m = derivative_2d<CompiledOnUse>(m, nx, ny, Axis2d::x, ox, u.x().step, opt.space);
-      if (oy > 0) m = derivative_2d<CompiledOnUse>(m, nx, ny, Axis2d::y, oy, u.y().step, opt.space);
-      slot = gather(m, 0);
+                                                 std::vector<Eigen::ArrayXd>(25));
+  for (const LibraryTerm& t : s.terms) {
+    if (t.derivative_field < 0) continue;
+    std::vector<Eigen::ArrayXd>& slots = dvals[std::size_t(t.derivative_field)];
+    if (t.y_order < 0) {
+      slots[10].resize(n);  // (2, 0)
+      slots[2].resize(n);   // (0, 2)
+    } else {
+      slots[std::size_t(5 * (t.derivative_order - t.y_order) + t.y_order)].resize(n);
     }
-    return slot;
-  };
+  }
+  s.rhs.resize(n, c);
+  std::vector<detail::TimeDerivative<CompiledOnUse>> dt;
+  for (int i = 0; i < c; ++i) dt.emplace_back(u.field(i), u.t().step, opt.time, mt, nt - mt);
+  const Eigen::Index bt = std::max<Eigen::Index>(1, detail::system_block_points / (nx * ny));
+  Eigen::Index k0 = 0;
+  for (Eigen::Index ta = mt; ta < nt - mt && k0 < n; ta += bt) {
+    const Eigen::Index tb = std::min(nt - mt, ta + bt);
+    Eigen::Index k1 = k0;
+    while (k1 < n && s.t_index[std::size_t(k1)] < tb) ++k1;
+    if (k1 == k0) continue;
+    const auto node = [&](Eigen::Index k) {
+      return s.x_index[std::size_t(k)] + nx * s.y_index[std::size_t(k)];
+    };
+    for (int i = 0; i < c; ++i) {
+      const auto f = u.field(i).middleCols(ta, tb - ta);
+      for (int key = 0; key < 25; ++key) {
+        Eigen::ArrayXd& slot = dvals[std::size_t(i)][std::size_t(key)];
+        if (slot.size() == 0) continue;
+        const int ox = key / 5, oy = key % 5;
+        Matrix m;
+        if (ox > 0) m = derivative_2d<CompiledOnUse>(f, nx, ny, Axis2d::x, ox, u.x().step, opt.space);
+        if (oy > 0)
+          m = ox > 0 ? derivative_2d<CompiledOnUse>(m, nx, ny, Axis2d::y, oy, u.y().step, opt.space)
+                     : derivative_2d<CompiledOnUse>(f, nx, ny, Axis2d::y, oy, u.y().step, opt.space);
+        for (Eigen::Index k = k0; k < k1; ++k) slot(k) = m(node(k), s.t_index[std::size_t(k)] - ta);
+      }
+      dt[std::size_t(i)].block(ta, tb);
+      for (Eigen::Index k = k0; k < k1; ++k)
+        s.rhs(k, i) = dt[std::size_t(i)](node(k), s.t_index[std::size_t(k)]);
+    }
+    k0 = k1;
+  }
   s.theta.resize(n, p);
   Eigen::ArrayXd value(n);
   for (int j = 0; j < p; ++j) {
@@ -316,19 +495,15 @@ template <class CompiledOnUse = void>
     for (std::size_t f = 0; f < t.powers.size(); ++f)
       for (int k = 0; k < t.powers[f]; ++k) value *= factor[f];
     if (t.derivative_field >= 0) {
+      const std::vector<Eigen::ArrayXd>& slots = dvals[std::size_t(t.derivative_field)];
       if (t.y_order < 0)
-        value *= partial(t.derivative_field, 2, 0) + partial(t.derivative_field, 0, 2);
+        value *= slots[10] + slots[2];
       else
-        value *= partial(t.derivative_field, t.derivative_order - t.y_order, t.y_order);
+        value *= slots[std::size_t(5 * (t.derivative_order - t.y_order) + t.y_order)];
     }
     s.theta.col(j) = value.matrix();
   }
-  s.rhs.resize(n, c);
-  for (int i = 0; i < c; ++i) {
-    const Matrix ut = derivative<CompiledOnUse>(u.field(i), Axis::t, 1, u.t().step, opt.time, mt, nt - mt);
-    s.rhs.col(i) = gather(ut, mt).matrix();
-    s.targets.push_back(u.name(i) + "_t");
-  }
+  for (int i = 0; i < c; ++i) s.targets.push_back(u.name(i) + "_t");
   return s;
 }
 

@@ -63,6 +63,40 @@ struct TrainStRidge {
   /// than 2 points.
   template <class CompiledOnUse = void>
   [[nodiscard]] Result operator()(const LinearSystem& s) const {
+    const Eigen::Index n = s.points();
+    check(n);
+    const std::vector<char> train = training_mask(n);
+    sindy::NormalEquations ne_train(int(s.theta.cols()), int(s.rhs.cols())),
+        ne_test(int(s.theta.cols()), int(s.rhs.cols()));
+    // One pass over the rows: each block's training and test rows are gathered into two small buffers
+    // and added to their statistics (the same sums as two 0/1-weighted passes over all rows, in
+    // another order, at half the flops).
+    const int p = int(s.theta.cols()), c = int(s.rhs.cols()), parts = s.is_complex ? 2 : 1;
+    constexpr Eigen::Index block = 2048;
+    on_use_t<Eigen::MatrixXd, CompiledOnUse> th(parts * block, p), rh(parts * block, c);
+    std::vector<Eigen::Index> rows;
+    for (Eigen::Index k0 = 0; k0 < n; k0 += block) {
+      const Eigen::Index k1 = std::min(n, k0 + block);
+      for (const char want : {char(1), char(0)}) {
+        rows.clear();
+        for (int part = 0; part < parts; ++part)
+          for (Eigen::Index q = k0; q < k1; ++q)
+            if (train[std::size_t(q)] == want) rows.push_back(q + part * n);
+        const Eigen::Index m = Eigen::Index(rows.size());
+        if (m == 0) continue;
+        for (int j = 0; j < p; ++j)
+          for (Eigen::Index i = 0; i < m; ++i) th(i, j) = s.theta(rows[std::size_t(i)], j);
+        for (int j = 0; j < c; ++j)
+          for (Eigen::Index i = 0; i < m; ++i) rh(i, j) = s.rhs(rows[std::size_t(i)], j);
+        (want ? ne_train : ne_test).add(th.topRows(m), rh.topRows(m));
+      }
+    }
+    return search<CompiledOnUse>(ne_train, ne_test);
+  }
+
+  /// Checks the options for a system of n points. \throws ctrlkit::invalid_argument on a bad option or
+  /// fewer than 2 points.
+  void check(Eigen::Index n) const {
     constexpr const char* fn = "ctrlkit::identification::pde::TrainStRidge";
     CTRLKIT_REQUIRE(lambda >= 0.0 && std::isfinite(lambda), fn, "lambda must be >= 0, got ", lambda);
     CTRLKIT_REQUIRE(tolerance_step > 0.0 && std::isfinite(tolerance_step), fn,
@@ -70,20 +104,27 @@ struct TrainStRidge {
     CTRLKIT_REQUIRE(max_iter >= 1 && stridge_iter >= 1, fn, "max_iter and stridge_iter must be >= 1, got ",
                     max_iter, " and ", stridge_iter);
     CTRLKIT_REQUIRE(split > 0.0 && split < 1.0, fn, "split must be in (0, 1), got ", split);
-    const Eigen::Index n = s.points();
     CTRLKIT_REQUIRE(n >= 2, fn, "need at least 2 points, got ", n);
+  }
+
+  /// The split of n points: 1 for a training point, 0 for a test point (the first round(n split),
+  /// clamped to 1..n-1, of a std::shuffle of 0..n-1 by std::mt19937_64{seed}).
+  [[nodiscard]] std::vector<char> training_mask(Eigen::Index n) const {
     std::vector<Eigen::Index> perm(static_cast<std::size_t>(n));
     std::iota(perm.begin(), perm.end(), Eigen::Index(0));
     std::mt19937_64 gen(seed);
     std::shuffle(perm.begin(), perm.end(), gen);
     const Eigen::Index ntrain = std::clamp<Eigen::Index>(Eigen::Index(double(n) * split), 1, n - 1);
-    std::vector<Eigen::Index> train(perm.begin(), perm.begin() + ntrain),
-        test(perm.begin() + ntrain, perm.end());
-    std::sort(train.begin(), train.end());
-    std::sort(test.begin(), test.end());
-    const sindy::NormalEquations ne_train = normal_equations<CompiledOnUse>(s, &train),
-                                 ne_test = normal_equations<CompiledOnUse>(s, &test);
+    std::vector<char> train(static_cast<std::size_t>(n), 0);
+    for (Eigen::Index k = 0; k < ntrain; ++k) train[std::size_t(perm[std::size_t(k)])] = 1;
+    return train;
+  }
 
+  /// The search (steps 2 and 3 above) on the statistics of the training and the test points.
+  /// \throws ctrlkit::invalid_argument as `sindy::Stlsq` does.
+  template <class CompiledOnUse = void>
+  [[nodiscard]] Result search(const sindy::NormalEquations& ne_train,
+                              const sindy::NormalEquations& ne_test) const {
     Result best;
     best.l0_penalty = l0_penalty;
     if (l0_penalty < 0.0) {
@@ -138,6 +179,57 @@ struct TrainStRidge {
 template <class CompiledOnUse = void>
 [[nodiscard]] PdeModel identify(const LinearSystem& s, const TrainStRidge& optimizer) {
   return make_model<CompiledOnUse>(s, optimizer(s).fit);
+}
+
+/// Identifies the PDE of `u` by `TrainStRidge` without forming the system: the same points, library
+/// and split as `identify(build_linear_system(u, spec, opt), optimizer)`, but the rows are evaluated
+/// block by block of times (a few thousand points) and added to the training and test statistics at
+/// once, so that memory beyond the field is O(block (p + C) + p^2 + N) instead of the N x p Theta
+/// (62 MB for Table 1's KS set) and the derivatives on the whole grid. The statistics equal those of
+/// the system up to the order of the sums (rounding). \throws as `build_linear_system` and
+/// `TrainStRidge::operator()` do.
+template <class CompiledOnUse = void>
+[[nodiscard]] PdeModel identify(const FieldData& u, const LibrarySpec& spec, const TrainStRidge& optimizer,
+                                const SystemOptions& opt = {}) {
+  LinearSystem s;
+  const detail::Region1d r =
+      detail::prepare_system<CompiledOnUse>(u, spec, opt, "ctrlkit::identification::pde::identify", s);
+  const Eigen::Index n = s.points();
+  optimizer.check(n);
+  const std::vector<char> train = optimizer.training_mask(n);
+  const int parts = s.is_complex ? 2 : 1, p = parts * s.features(), c = u.components();
+  sindy::NormalEquations ne_train(p, c), ne_test(p, c);
+  const Eigen::Index block = detail::system_block_points * 2;  // >= the points of a block
+  on_use_t<Eigen::MatrixXd, CompiledOnUse> th(parts * block, p), rh(parts * block, c);
+  std::vector<Eigen::Index> pts;
+  const auto run = [&](auto& rows) {
+    detail::for_each_block(rows, s, r, [&](Eigen::Index k0, Eigen::Index k1) {
+      for (const char want : {char(1), char(0)}) {
+        pts.clear();
+        for (Eigen::Index q = k0; q < k1; ++q)
+          if (train[std::size_t(q)] == want) pts.push_back(q);
+        const Eigen::Index m = Eigen::Index(pts.size());
+        if (m == 0) continue;
+        if (th.rows() < parts * m) {
+          th.resize(parts * m, p);
+          rh.resize(parts * m, c);
+        }
+        rows.fill(pts.data(), m, th.topRows(m), th.middleRows(s.is_complex ? m : 0, m), rh.topRows(m),
+                  rh.middleRows(s.is_complex ? m : 0, m));
+        (want ? ne_train : ne_test).add(th.topRows(parts * m), rh.topRows(parts * m));
+      }
+    });
+  };
+  if (s.is_complex) {
+    detail::SystemRows<std::complex<double>> rows(u, spec, opt, s, r);
+    run(rows);
+  } else {
+    detail::SystemRows<double> rows(u, spec, opt, s, r);
+    run(rows);
+  }
+  s.theta.resize(0, p);
+  s.rhs.resize(0, c);
+  return make_model<CompiledOnUse>(s, optimizer.search<CompiledOnUse>(ne_train, ne_test).fit);
 }
 
 }  // namespace ctrlkit::identification::pde
