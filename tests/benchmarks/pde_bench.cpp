@@ -45,6 +45,29 @@ namespace {
 namespace pde = ctrlkit::identification::pde;
 using Truth = std::vector<std::pair<std::string, std::complex<double>>>;
 
+// Linux: the peak resident memory (VmHWM) in MB, and its reset to the current resident memory
+// (`/proc/self/clear_refs` "5"), which the function returns (VmRSS). -1 where unavailable.
+double proc_status_mb(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(key, 0) == 0) return std::stod(line.substr(std::strlen(key))) / 1024.0;  // kB
+  return -1.0;
+}
+double peak_memory_mb() { return proc_status_mb("VmHWM:"); }
+double reset_peak_memory_mb() {
+  std::ofstream("/proc/self/clear_refs") << "5";
+  return proc_status_mb("VmRSS:");
+}
+
+// Peak memory of one call of f beyond the memory in use before it (MB), by `reset_peak_memory_mb`.
+template <class F>
+double peak_memory_of(F&& f) {
+  const double rss0 = reset_peak_memory_mb();
+  f();
+  return peak_memory_mb() - rss0;
+}
+
 // The KdV two-soliton (u_t = -6 u u_x - u_xxx) on 512 x 201 nodes.
 pde::FieldData kdv_two_soliton() {
   const Eigen::Index nx = 512, nt = 201;
@@ -380,7 +403,7 @@ void table_row(const Row& row, const Eigen::VectorXd& x, const Eigen::VectorXd& 
                const std::vector<Eigen::MatrixXd>& parts, int seeds) {
   const auto fit = [&](const pde::FieldData& u, const pde::SystemOptions& opt, double& seconds) {
     const std::clock_t c0 = std::clock();  // CPU time: the reference machine is shared
-    pde::PdeModel m = pde::identify(pde::build_linear_system(u, row.spec, opt), row.optimizer);
+    pde::PdeModel m = pde::identify(u, row.spec, row.optimizer, opt);  // streamed: no Theta formed
     seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
     return m;
   };
@@ -449,10 +472,10 @@ int table1(const std::string& dir, int seeds) {
   return 0;
 }
 
-int table1_2d(int seeds);
+int table1_2d(int seeds, bool rd_only = false);
 
 // The NLS and KS rows from ctrlkit's own simulations (`--simulate`), then the 2-D rows.
-int table1_simulated(int seeds) {
+int table1_simulated(int seeds, bool only_1d) {
   std::vector<Row> rows(2);
   rows[0] = {"NLS", "u_t = 0.5 i u_xx + i |u|^2 u", true, {}, {{"u_xx", {0.0, 0.5}}, {"|u|^2 u", {0.0, 1.0}}},
              {},    "0.05 ± 0.01 %, 3 ± 1 %"};
@@ -487,7 +510,7 @@ int table1_simulated(int seeds) {
     if (f.is_complex()) parts.push_back(f.imag(0));
     table_row(rows[std::size_t(r)], x, t, parts, seeds);
   }
-  return table1_2d(seeds);
+  return only_1d ? 0 : table1_2d(seeds);
 }
 
 // ---- Table 1, the two 2-D rows (`--simulate`) ----
@@ -601,9 +624,12 @@ void table_row_2d(const Row2d& row, const Eigen::VectorXd& x, const Eigen::Vecto
     for (std::size_t q = 0; q < k.size(); ++q) spec.known.push_back({known_names[q], k[q]});
     opt.samples = row.samples;
     opt.seed = seed;
-    pde::PdeModel m = pde::identify(
-        pde::build_linear_system_2d(pde::FieldData2d(x, y, t, f, names), spec, opt), row.optimizer);
+    const pde::FieldData2d data(x, y, t, f, names);
+    const double rss0 = reset_peak_memory_mb();
+    pde::PdeModel m = pde::identify(pde::build_linear_system_2d(data, spec, opt), row.optimizer);
     seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
+    std::fprintf(stderr, "%s: fit peak memory beyond the data %.1f MB\n", row.name.c_str(),
+                 peak_memory_mb() - rss0);
     return m;
   };
   const auto errors = [&](const pde::PdeModel& m, std::vector<double>& e, bool& right) {
@@ -642,8 +668,8 @@ void table_row_2d(const Row2d& row, const Eigen::VectorXd& x, const Eigen::Vecto
   std::fflush(stdout);
 }
 
-int table1_2d(int seeds) {
-  const Eigen::Index n_rd = 128, nt_rd = 201, n_ns = 128, nt_ns = 151;
+int table1_2d(int seeds, bool rd_only) {
+  const Eigen::Index n_rd = 256, nt_rd = 201, n_ns = 128, nt_ns = 151;
   {
     Row2d row;
     row.name = "Reaction-diffusion";
@@ -685,6 +711,7 @@ int table1_2d(int seeds) {
     row.grid = grid;
     table_row_2d(row, sim.x, sim.y, sim.t, sim.components, {"u", "v"}, {}, {}, seeds);
   }
+  if (rd_only) return 0;
   {
     Row2d row;
     row.name = "Navier-Stokes (periodic)";
@@ -786,7 +813,27 @@ int table1_weak(const std::string& dir, int seeds) {
 
 }  // namespace
 
+// `pde_bench --memory formed|streamed|weak`: the peak memory of one KS fit (Table 1's set, 1024 x 251, the
+// library of the KS benchmarks) beyond what the process holds before it (the simulated field), in a fresh
+// process so that the fit's allocations are new pages: identify(build_linear_system(...)),
+// identify(field, spec, optimizer) or identify(build_weak_system(...)).
+int memory(const std::string& mode) {
+  const pde::FieldData& u = ks_field();
+  pde::PdeModel m;
+  const double mb = peak_memory_of([&] {
+    if (mode == "formed")
+      m = pde::identify(pde::build_linear_system(u, ks_spec()), ks_optimizer());
+    else if (mode == "streamed")
+      m = pde::identify(u, ks_spec(), ks_optimizer());
+    else
+      m = pde::identify(pde::build_weak_system(u, ks_spec()), ks_optimizer());
+  });
+  std::printf("KS %s: peak memory of the fit %.1f MB: %s\n", mode.c_str(), mb, m.equation(0, 4).c_str());
+  return ks_correct(m, 0.02) ? 0 : 1;
+}
+
 int main(int argc, char** argv) {
+  if (argc >= 3 && std::strcmp(argv[1], "--memory") == 0) return memory(argv[2]);
   if (argc >= 3 && std::strcmp(argv[1], "--table1") == 0) {
     int seeds = 10;
     bool weak = false;
@@ -799,7 +846,8 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "--simulate") == 0) {
     const int seeds = argc >= 4 && std::strcmp(argv[2], "--seeds") == 0 ? std::atoi(argv[3]) : 10;
     if (argc >= 3 && std::strcmp(argv[argc - 1], "--2d") == 0) return table1_2d(seeds);
-    return table1_simulated(seeds);
+    if (argc >= 3 && std::strcmp(argv[argc - 1], "--rd") == 0) return table1_2d(seeds, true);
+    return table1_simulated(seeds, argc >= 3 && std::strcmp(argv[argc - 1], "--1d") == 0);
   }
   return ctrlkit::bench::run(argc, argv);
 }

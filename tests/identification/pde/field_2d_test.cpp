@@ -220,7 +220,8 @@ TEST(PdeField2d, BadInputNamesTheProblem) {
 
 // build_linear_system_2d differentiates block by block of times (12 times of 16 x 20 nodes here: 2
 // blocks) and gathers at the points: u_xy, lap(u) and u_t equal `derivative_2d` and `derivative` on the
-// whole grid at every point (the same arithmetic: bound 1e-14 relative is rounding; measured 0).
+// whole grid at every point (the same arithmetic, so they should agree exactly; 1e-14 relative leaves
+// rounding).
 // Spectral and finite-difference space derivatives, all points and a subsample.
 TEST(PdeField2d, BlockDerivativesEqualTheWholeGridOnes) {
   const pde::FieldData2d u = f2d_manufactured_field();

@@ -169,8 +169,8 @@ double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 
 // The system's rows are evaluated block by block of times (8 times of the 512 x 31 KdV block here, so
 // 4 blocks, the first and last with the one-sided finite-difference stencils at the grid's ends): each
-// column equals the product of whole-grid derivatives at the points. The arithmetic is the same, so the
-// bound 1e-14 is rounding (measured: 0).
+// column equals the product of whole-grid derivatives at the points. The arithmetic is the same (the
+// same weights summed in the same order), so the values should agree exactly; 1e-14 leaves rounding.
 TEST(PdeFind, BlockRowsEqualTheWholeGridDerivatives) {
   const pde::FieldData u = pde_test::load_reference("kdv", false);
   pde::SystemOptions opts[2];
@@ -204,7 +204,7 @@ TEST(PdeFind, BlockRowsEqualTheWholeGridDerivatives) {
 // training and test statistics in one pass: both give the fit of TrainStRidge's search on the 0/1-weighted
 // statistics of the formed system (`normal_equations(s, &subset)`), up to the order of the sums. The
 // coefficients' bound 1e-9 (relative) is rounding amplified by the condition of the 2-term refit and of
-// the ridge solves on 12 columns (cond(Theta) ~ 1e4 here); measured below 1e-12. Real (KdV, finite
+// the ridge solves on 12 columns (cond(Theta) 1.1e3-1.6e4 here); measured 0.7e-15 to 5.8e-15. Real (KdV, finite
 // differences, and polynomials on a subsample) and complex (Schrodinger, V u) fields.
 TEST(TrainStRidge, StreamedAndOnePassFitsEqualTheWeightedStatisticsFit) {
   struct Case {
