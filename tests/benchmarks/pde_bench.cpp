@@ -278,7 +278,7 @@ void BM_PdeFind_KsDerivativesAndLibrary(benchmark::State& state) {
 
 void BM_PdeFind_KsTrainStRidge(benchmark::State& state) {
   const pde::LinearSystem s = pde::build_linear_system(ks_field(), ks_spec());
-  // Measured 0.99 % at most (u u_x, the finite-difference truncation error); 2 % bounds it.
+  // Measured 0.40-0.79 % (u_xxxx, u_xx, u u_x: the finite-difference truncation error); 2 % bounds them.
   if (!ks_correct(pde::identify(s, ks_optimizer()), 0.02)) state.SkipWithError("KS not identified");
   for (auto _ : state) {
     pde::TrainStRidge::Result r = ks_optimizer()(s);
