@@ -7,6 +7,9 @@
 // data file): finite-difference derivatives + library (degree 2, derivatives to 3: 12 terms), then
 // TrainSTRidge; the result is checked (terms u u_x, u_xxx, coefficients within 5 %: measured 0.8 % and
 // 3.0 %, the finite-difference truncation error of the narrower soliton) before timing.
+// The same on Table 1's Kuramoto-Sivashinsky set (simulated once, 1024 x 251; degree 5 x derivatives to 4,
+// 30 terms), by the formed system and by the streamed `identify(field, spec, optimizer)`, and the weak
+// form on both sets. `pde_bench --memory formed|streamed|weak` prints the peak memory of one KS fit.
 //
 // Table 1 (`pde_bench --table1 DIR [--seeds N] [--method weak]`, DIR = the folder of the paper's burgers /
 // kdv / schrodinger CSVs, ../shared/reference/pdefind/): identifies each data set on its full grid with no

@@ -107,7 +107,7 @@ struct TrainStRidge {
     CTRLKIT_REQUIRE(n >= 2, fn, "need at least 2 points, got ", n);
   }
 
-  /// The split of n points: 1 for a training point, 0 for a test point (the first round(n split),
+  /// The split of n points: 1 for a training point, 0 for a test point (the first floor(n split),
   /// clamped to 1..n-1, of a std::shuffle of 0..n-1 by std::mt19937_64{seed}).
   [[nodiscard]] std::vector<char> training_mask(Eigen::Index n) const {
     std::vector<Eigen::Index> perm(static_cast<std::size_t>(n));
