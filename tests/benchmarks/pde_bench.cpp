@@ -14,6 +14,9 @@
 // Table 1 (`pde_bench --table1 DIR [--seeds N] [--method weak]`, DIR = the folder of the paper's burgers /
 // kdv / schrodinger CSVs, ../shared/reference/pdefind/): identifies each data set on its full grid with no
 // noise and with 1 % Gaussian noise (N seeds, default 10) and prints the Markdown rows.
+// `pde_bench --simulate [--seeds N] [--1d | --2d | --rd]`: the rows from ctrlkit's solvers (NLS, KS, then
+// reaction-diffusion on 256^2 and Navier-Stokes); --1d the 1-D rows alone, --2d the 2-D rows, --rd
+// reaction-diffusion alone.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 -O3 -march=native, inside Eigen
 // GCC 12 at -O3 reports false -Wrestrict warnings inside std::string (GCC bug 105329) for string
 // concatenations and assignments of literals, here from the feature and field names.
