@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <numbers>
+#include <numeric>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <Eigen/Core>
+#include <Eigen/QR>
 
 #include <ctrlkit/identification/pde.hpp>
 #include <ctrlkit/identification/sindy/optimizers/stlsq.hpp>
@@ -204,8 +207,8 @@ TEST(PdeFind, BlockRowsEqualTheWholeGridDerivatives) {
 // training and test statistics in one pass: both give the fit of TrainStRidge's search on the 0/1-weighted
 // statistics of the formed system (`normal_equations(s, &subset)`), up to the order of the sums. The
 // coefficients' bound 1e-9 (relative) is rounding amplified by the condition of the 2-term refit and of
-// the ridge solves on 12 columns (cond(Theta) 1.1e3-1.6e4 here); measured 0.7e-15 to 5.8e-15. Real (KdV, finite
-// differences, and polynomials on a subsample) and complex (Schrodinger, V u) fields.
+// the ridge solves on 12 columns (cond(Theta) 1.1e3-1.6e4 here); measured 0.7e-15 to 5.8e-15. Real (KdV,
+// finite differences, and polynomials on a subsample) and complex (Schrodinger, V u) fields.
 TEST(TrainStRidge, StreamedAndOnePassFitsEqualTheWeightedStatisticsFit) {
   struct Case {
     pde::FieldData u;
@@ -247,6 +250,107 @@ TEST(TrainStRidge, StreamedAndOnePassFitsEqualTheWeightedStatisticsFit) {
               1e-9);
     EXPECT_EQ(streamed.terms.size(), formed.terms.size());
   }
+}
+
+}  // namespace
+
+namespace {
+
+// TrainSTRidge's search with every solve on the rows by Householder QR (no Gram matrix): the reference
+// for the Gram-based `TrainStRidge` on an ill-conditioned library. Columns scaled to unit norm; STRidge =
+// ridge on the support ([X_S; sqrt(lambda) I] by QR), threshold, repeat until the support is unchanged;
+// least-squares refit on the support (QR). Scores on the test rows with the given L0 penalty.
+Eigen::VectorXd rowwise_train_stridge(const Eigen::MatrixXd& theta, const Eigen::VectorXd& y,
+                                      const std::vector<char>& train, const pde::TrainStRidge& o) {
+  std::vector<Eigen::Index> tr, te;
+  for (Eigen::Index k = 0; k < theta.rows(); ++k) (train[std::size_t(k)] ? tr : te).push_back(k);
+  const Eigen::MatrixXd xt = theta(tr, Eigen::all), xs = theta(te, Eigen::all);
+  const Eigen::VectorXd yt = y(tr), ys = y(te);
+  const Eigen::Index p = theta.cols();
+  const Eigen::VectorXd d = xt.colwise().norm().cwiseInverse().transpose();
+  const Eigen::MatrixXd xn = xt * d.asDiagonal();
+  const auto solve = [&](const std::vector<Eigen::Index>& s, double lam) {
+    const Eigen::Index m = Eigen::Index(s.size());
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(xn.rows() + m, m);
+    a.topRows(xn.rows()) = xn(Eigen::all, s);
+    a.bottomRows(m) = std::sqrt(lam) * Eigen::MatrixXd::Identity(m, m);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(xn.rows() + m);
+    b.head(xn.rows()) = yt;
+    return Eigen::VectorXd(a.householderQr().solve(b));
+  };
+  const auto stridge = [&](double tol, double lam, int iters, bool unbias) {
+    std::vector<Eigen::Index> s(static_cast<std::size_t>(p));
+    std::iota(s.begin(), s.end(), Eigen::Index(0));
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(p);
+    for (int k = 0; k < iters && !s.empty(); ++k) {
+      const Eigen::VectorXd ws = solve(s, lam);
+      w.setZero();
+      std::vector<Eigen::Index> next;
+      for (std::size_t i = 0; i < s.size(); ++i)
+        if (std::abs(ws(Eigen::Index(i))) >= tol) {
+          next.push_back(s[i]);
+          w(s[i]) = ws(Eigen::Index(i));
+        }
+      const bool same = next.size() == s.size();
+      s = next;
+      if (same) break;
+    }
+    if (unbias && !s.empty()) {
+      const Eigen::VectorXd ws = solve(s, 0.0);
+      w.setZero();
+      for (std::size_t i = 0; i < s.size(); ++i) w(s[i]) = ws(Eigen::Index(i));
+    }
+    return Eigen::VectorXd(d.asDiagonal() * w);
+  };
+  const double eta = o.l0_penalty;  // given (the default 0.001 cond(Theta) needs the Gram or an SVD)
+  const auto score = [&](const Eigen::VectorXd& xi) {
+    return (ys - xs * xi).norm() + eta * double((xi.array() != 0.0).count());
+  };
+  Eigen::VectorXd best = stridge(0.0, 0.0, 1, false);
+  double best_score = score(best), tol = o.tolerance_step, dtol = o.tolerance_step;
+  for (int it = 0; it < o.max_iter; ++it) {
+    const Eigen::VectorXd w = stridge(tol, o.lambda, o.stridge_iter, true);
+    const double e = score(w);
+    if (e <= best_score) {
+      best_score = e;
+      best = w;
+      tol += dtol;
+    } else {
+      tol = std::max(0.0, tol - 2.0 * dtol);
+      dtol = 2.0 * dtol / double(o.max_iter - it);
+      tol += dtol;
+    }
+  }
+  return best;
+}
+
+// The Gram-based TrainSTRidge against the row-wise QR reference above on an ill-conditioned library:
+// the KdV block with monomials to degree 5 times derivatives to 3 (24 terms, cond(Theta) 7.9e6 measured
+// by an SVD), 4000 random points. L0 penalty 0.1, as the example's clean KdV fit (the default
+// 0.001 cond(Theta) = 7.9e3 would leave u_t = 0 in both).
+// The Gram squares the condition number, but TrainSTRidge solves it after scaling the columns to unit
+// norm (what remains is the collinearity of the columns) with the ridge lambda = 1e-5 added, and the
+// final refit is on the selected support only, whose condition is small; so the Gram gives the support
+// and coefficients of the row-wise solves. Bound: the same support (5 terms here), coefficients to 1e-6
+// relative (measured 8.7e-13).
+TEST(TrainStRidge, GramFitEqualsTheRowWiseQrFitOnAnIllConditionedLibrary) {
+  const pde::FieldData u = pde_test::load_reference("kdv", false);
+  pde::LibrarySpec spec;
+  spec.degree = 5;
+  pde::SystemOptions opt;
+  opt.samples = 4000;
+  const pde::LinearSystem s = pde::build_linear_system(u, spec, opt);
+  pde::TrainStRidge o{};
+  o.l0_penalty = 0.1;
+  const Eigen::VectorXd gram = o(s).fit.coefficients.col(0);
+  const Eigen::VectorXd rows = rowwise_train_stridge(s.theta, s.rhs.col(0), o.training_mask(s.points()), o);
+  std::printf("support %lld, max relative difference %.3g\n",
+              static_cast<long long>((gram.array() != 0.0).count()),
+              (gram - rows).cwiseAbs().maxCoeff() / rows.cwiseAbs().maxCoeff());
+  ASSERT_GE((rows.array() != 0.0).count(), 1);
+  for (Eigen::Index j = 0; j < gram.size(); ++j)
+    EXPECT_EQ(gram(j) != 0.0, rows(j) != 0.0) << s.terms[std::size_t(j)].name;
+  EXPECT_LE((gram - rows).cwiseAbs().maxCoeff(), 1e-6 * rows.cwiseAbs().maxCoeff());
 }
 
 }  // namespace
