@@ -7,10 +7,16 @@
 // data file): finite-difference derivatives + library (degree 2, derivatives to 3: 12 terms), then
 // TrainSTRidge; the result is checked (terms u u_x, u_xxx, coefficients within 5 %: measured 0.8 % and
 // 3.0 %, the finite-difference truncation error of the narrower soliton) before timing.
+// The same on Table 1's Kuramoto-Sivashinsky set (simulated once, 1024 x 251; degree 5 x derivatives to 4,
+// 30 terms), by the formed system and by the streamed `identify(field, spec, optimizer)`, and the weak
+// form on both sets. `pde_bench --memory formed|streamed|weak` prints the peak memory of one KS fit.
 //
 // Table 1 (`pde_bench --table1 DIR [--seeds N] [--method weak]`, DIR = the folder of the paper's burgers /
 // kdv / schrodinger CSVs, ../shared/reference/pdefind/): identifies each data set on its full grid with no
 // noise and with 1 % Gaussian noise (N seeds, default 10) and prints the Markdown rows.
+// `pde_bench --simulate [--seeds N] [--1d | --2d | --rd]`: the rows from ctrlkit's solvers (NLS, KS, then
+// reaction-diffusion on 256^2 and Navier-Stokes); --1d the 1-D rows alone, --2d the 2-D rows, --rd
+// reaction-diffusion alone.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 -O3 -march=native, inside Eigen
 // GCC 12 at -O3 reports false -Wrestrict warnings inside std::string (GCC bug 105329) for string
 // concatenations and assignments of literals, here from the feature and field names.
@@ -26,6 +32,7 @@
 #include <numeric>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,6 +50,29 @@ namespace {
 
 namespace pde = ctrlkit::identification::pde;
 using Truth = std::vector<std::pair<std::string, std::complex<double>>>;
+
+// Linux: the peak resident memory (VmHWM) in MB, and its reset to the current resident memory
+// (`/proc/self/clear_refs` "5"), which the function returns (VmRSS). -1 where unavailable.
+double proc_status_mb(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(key, 0) == 0) return std::stod(line.substr(std::strlen(key))) / 1024.0;  // kB
+  return -1.0;
+}
+double peak_memory_mb() { return proc_status_mb("VmHWM:"); }
+double reset_peak_memory_mb() {
+  std::ofstream("/proc/self/clear_refs") << "5";
+  return proc_status_mb("VmRSS:");
+}
+
+// Peak memory of one call of f beyond the memory in use before it (MB), by `reset_peak_memory_mb`.
+template <class F>
+double peak_memory_of(F&& f) {
+  const double rss0 = reset_peak_memory_mb();
+  f();
+  return peak_memory_mb() - rss0;
+}
 
 // The KdV two-soliton (u_t = -6 u u_x - u_xxx) on 512 x 201 nodes.
 pde::FieldData kdv_two_soliton() {
@@ -96,6 +126,17 @@ void BM_PdeFind_KdvStrongForm(benchmark::State& state) {
   }
 }
 
+// The same fit without forming Theta (rows evaluated block by block and added to the statistics).
+void BM_PdeFind_KdvStrongFormStreamed(benchmark::State& state) {
+  const pde::FieldData u = kdv_two_soliton();
+  if (!kdv_correct(pde::identify(u, pde::LibrarySpec{}, pde::TrainStRidge{})))
+    state.SkipWithError("KdV not identified");
+  for (auto _ : state) {
+    pde::PdeModel m = pde::identify(u, pde::LibrarySpec{}, pde::TrainStRidge{});
+    benchmark::DoNotOptimize(m.coefficients.data());
+  }
+}
+
 // The weak form (defaults: 1000 windows of 41 x 21 points, p = 8, q = 4) on the same field: the
 // weak library (9 terms), its window integrals, then TrainSTRidge.
 void BM_PdeFind_KdvWeakForm(benchmark::State& state) {
@@ -111,6 +152,7 @@ void BM_PdeFind_KdvWeakForm(benchmark::State& state) {
 BENCHMARK(BM_PdeFind_KdvDerivativesAndLibrary)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeFind_KdvTrainStRidge)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeFind_KdvStrongForm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeFind_KdvStrongFormStreamed)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeFind_KdvWeakForm)->Unit(benchmark::kMillisecond);
 
 // ---- The solvers: Table 1's NLS and Kuramoto-Sivashinsky data ----
@@ -189,6 +231,108 @@ BENCHMARK(BM_PdeSolver_NlsFftFloor)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeSolver_KsEtdrk4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PdeSolver_KsFftFloor)->Unit(benchmark::kMillisecond);
 
+// ---- The strong and weak form on Table 1's KS data (1024 x 251) ----
+
+// The KS field of `ks_table_data`, simulated once for all KS benchmarks (0.5 s).
+const pde::FieldData& ks_field() {
+  static const pde::FieldData f = [] {
+    pde::Simulation s = ks_table_data();
+    if (s.status != ctrlkit::Status::success) throw std::runtime_error("KS simulation failed");
+    return *s.field;
+  }();
+  return f;
+}
+
+// Table 1's KS library: degree 5 times derivatives to order 4 (30 terms).
+pde::LibrarySpec ks_spec() {
+  pde::LibrarySpec spec;
+  spec.degree = 5;
+  spec.derivative_order = 4;
+  return spec;
+}
+
+pde::TrainStRidge ks_optimizer() {
+  pde::TrainStRidge o;
+  o.tolerance_step = 5.0;  // PDE-FIND's d_tol for KS (as the Table 1 row)
+  return o;
+}
+
+bool ks_correct(const pde::PdeModel& m, double bound) {
+  if (m.active_terms() != 3) return false;
+  const std::vector<double> e = pde::relative_errors(m, {{"u u_x", -1.0}, {"u_xx", -1.0}, {"u_xxxx", -1.0}});
+  for (double v : e)
+    if (!(v < bound)) return false;
+  return true;
+}
+
+// Bytes of a system's arrays (Theta, u_t and the point indices), beyond the field.
+double system_bytes(const pde::LinearSystem& s) {
+  return double(sizeof(double)) * double(s.theta.size() + s.rhs.size()) +
+         double(sizeof(Eigen::Index)) * double(s.x_index.size() + s.t_index.size() + s.y_index.size());
+}
+
+void BM_PdeFind_KsDerivativesAndLibrary(benchmark::State& state) {
+  const pde::FieldData& u = ks_field();
+  double bytes = 0.0;
+  for (auto _ : state) {
+    pde::LinearSystem s = pde::build_linear_system(u, ks_spec());
+    bytes = system_bytes(s);
+    benchmark::DoNotOptimize(s.theta.data());
+  }
+  state.counters["system_MB"] = bytes / 1e6;
+}
+
+void BM_PdeFind_KsTrainStRidge(benchmark::State& state) {
+  const pde::LinearSystem s = pde::build_linear_system(ks_field(), ks_spec());
+  // Measured 0.40-0.79 % (u_xxxx, u_xx, u u_x: the finite-difference truncation error); 2 % bounds them.
+  if (!ks_correct(pde::identify(s, ks_optimizer()), 0.02)) state.SkipWithError("KS not identified");
+  for (auto _ : state) {
+    pde::TrainStRidge::Result r = ks_optimizer()(s);
+    benchmark::DoNotOptimize(r.fit.coefficients.data());
+  }
+}
+
+void BM_PdeFind_KsStrongForm(benchmark::State& state) {
+  const pde::FieldData& u = ks_field();
+  const pde::LinearSystem s0 = pde::build_linear_system(u, ks_spec());
+  if (!ks_correct(pde::identify(s0, ks_optimizer()), 0.02)) state.SkipWithError("KS not identified");
+  state.counters["system_MB"] = system_bytes(s0) / 1e6;
+  for (auto _ : state) {
+    pde::PdeModel m = pde::identify(pde::build_linear_system(u, ks_spec()), ks_optimizer());
+    benchmark::DoNotOptimize(m.coefficients.data());
+  }
+}
+
+// The same fit without forming Theta (`identify(field, spec, optimizer)`: rows evaluated block by block
+// of times and added to the training and test statistics at once).
+void BM_PdeFind_KsStrongFormStreamed(benchmark::State& state) {
+  const pde::FieldData& u = ks_field();
+  if (!ks_correct(pde::identify(u, ks_spec(), ks_optimizer()), 0.02))
+    state.SkipWithError("KS not identified");
+  for (auto _ : state) {
+    pde::PdeModel m = pde::identify(u, ks_spec(), ks_optimizer());
+    benchmark::DoNotOptimize(m.coefficients.data());
+  }
+}
+
+// The weak form (default windows: 1000 of 41 x 21 points, p = 8 > 4, q = 4) with the same library.
+void BM_PdeFind_KsWeakForm(benchmark::State& state) {
+  const pde::FieldData& u = ks_field();
+  const pde::LinearSystem s0 = pde::build_weak_system(u, ks_spec());
+  if (!ks_correct(pde::identify(s0, ks_optimizer()), 0.02)) state.SkipWithError("KS not identified (weak)");
+  state.counters["system_MB"] = system_bytes(s0) / 1e6;
+  for (auto _ : state) {
+    pde::PdeModel m = pde::identify(pde::build_weak_system(u, ks_spec()), ks_optimizer());
+    benchmark::DoNotOptimize(m.coefficients.data());
+  }
+}
+
+BENCHMARK(BM_PdeFind_KsDerivativesAndLibrary)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeFind_KsTrainStRidge)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeFind_KsStrongForm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeFind_KsStrongFormStreamed)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PdeFind_KsWeakForm)->Unit(benchmark::kMillisecond);
+
 // ---- Table 1 ----
 
 Eigen::MatrixXd read_csv(const std::string& path) {
@@ -265,7 +409,7 @@ void table_row(const Row& row, const Eigen::VectorXd& x, const Eigen::VectorXd& 
                const std::vector<Eigen::MatrixXd>& parts, int seeds) {
   const auto fit = [&](const pde::FieldData& u, const pde::SystemOptions& opt, double& seconds) {
     const std::clock_t c0 = std::clock();  // CPU time: the reference machine is shared
-    pde::PdeModel m = pde::identify(pde::build_linear_system(u, row.spec, opt), row.optimizer);
+    pde::PdeModel m = pde::identify(u, row.spec, row.optimizer, opt);  // streamed: no Theta formed
     seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
     return m;
   };
@@ -334,10 +478,10 @@ int table1(const std::string& dir, int seeds) {
   return 0;
 }
 
-int table1_2d(int seeds);
+int table1_2d(int seeds, bool rd_only = false);
 
 // The NLS and KS rows from ctrlkit's own simulations (`--simulate`), then the 2-D rows.
-int table1_simulated(int seeds) {
+int table1_simulated(int seeds, bool only_1d) {
   std::vector<Row> rows(2);
   rows[0] = {"NLS", "u_t = 0.5 i u_xx + i |u|^2 u", true, {}, {{"u_xx", {0.0, 0.5}}, {"|u|^2 u", {0.0, 1.0}}},
              {},    "0.05 ± 0.01 %, 3 ± 1 %"};
@@ -372,7 +516,7 @@ int table1_simulated(int seeds) {
     if (f.is_complex()) parts.push_back(f.imag(0));
     table_row(rows[std::size_t(r)], x, t, parts, seeds);
   }
-  return table1_2d(seeds);
+  return only_1d ? 0 : table1_2d(seeds);
 }
 
 // ---- Table 1, the two 2-D rows (`--simulate`) ----
@@ -486,9 +630,12 @@ void table_row_2d(const Row2d& row, const Eigen::VectorXd& x, const Eigen::Vecto
     for (std::size_t q = 0; q < k.size(); ++q) spec.known.push_back({known_names[q], k[q]});
     opt.samples = row.samples;
     opt.seed = seed;
-    pde::PdeModel m = pde::identify(
-        pde::build_linear_system_2d(pde::FieldData2d(x, y, t, f, names), spec, opt), row.optimizer);
+    const pde::FieldData2d data(x, y, t, f, names);
+    const double rss0 = reset_peak_memory_mb();
+    pde::PdeModel m = pde::identify(pde::build_linear_system_2d(data, spec, opt), row.optimizer);
     seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
+    std::fprintf(stderr, "%s: fit peak memory beyond the data %.1f MB\n", row.name.c_str(),
+                 peak_memory_mb() - rss0);
     return m;
   };
   const auto errors = [&](const pde::PdeModel& m, std::vector<double>& e, bool& right) {
@@ -527,8 +674,8 @@ void table_row_2d(const Row2d& row, const Eigen::VectorXd& x, const Eigen::Vecto
   std::fflush(stdout);
 }
 
-int table1_2d(int seeds) {
-  const Eigen::Index n_rd = 128, nt_rd = 201, n_ns = 128, nt_ns = 151;
+int table1_2d(int seeds, bool rd_only) {
+  const Eigen::Index n_rd = 256, nt_rd = 201, n_ns = 128, nt_ns = 151;
   {
     Row2d row;
     row.name = "Reaction-diffusion";
@@ -570,6 +717,7 @@ int table1_2d(int seeds) {
     row.grid = grid;
     table_row_2d(row, sim.x, sim.y, sim.t, sim.components, {"u", "v"}, {}, {}, seeds);
   }
+  if (rd_only) return 0;
   {
     Row2d row;
     row.name = "Navier-Stokes (periodic)";
@@ -671,7 +819,27 @@ int table1_weak(const std::string& dir, int seeds) {
 
 }  // namespace
 
+// `pde_bench --memory formed|streamed|weak`: the peak memory of one KS fit (Table 1's set, 1024 x 251, the
+// library of the KS benchmarks) beyond what the process holds before it (the simulated field), in a fresh
+// process so that the fit's allocations are new pages: identify(build_linear_system(...)),
+// identify(field, spec, optimizer) or identify(build_weak_system(...)).
+int memory(const std::string& mode) {
+  const pde::FieldData& u = ks_field();
+  pde::PdeModel m;
+  const double mb = peak_memory_of([&] {
+    if (mode == "formed")
+      m = pde::identify(pde::build_linear_system(u, ks_spec()), ks_optimizer());
+    else if (mode == "streamed")
+      m = pde::identify(u, ks_spec(), ks_optimizer());
+    else
+      m = pde::identify(pde::build_weak_system(u, ks_spec()), ks_optimizer());
+  });
+  std::printf("KS %s: peak memory of the fit %.1f MB: %s\n", mode.c_str(), mb, m.equation(0, 4).c_str());
+  return ks_correct(m, 0.02) ? 0 : 1;
+}
+
 int main(int argc, char** argv) {
+  if (argc >= 3 && std::strcmp(argv[1], "--memory") == 0) return memory(argv[2]);
   if (argc >= 3 && std::strcmp(argv[1], "--table1") == 0) {
     int seeds = 10;
     bool weak = false;
@@ -684,7 +852,8 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "--simulate") == 0) {
     const int seeds = argc >= 4 && std::strcmp(argv[2], "--seeds") == 0 ? std::atoi(argv[3]) : 10;
     if (argc >= 3 && std::strcmp(argv[argc - 1], "--2d") == 0) return table1_2d(seeds);
-    return table1_simulated(seeds);
+    if (argc >= 3 && std::strcmp(argv[argc - 1], "--rd") == 0) return table1_2d(seeds, true);
+    return table1_simulated(seeds, argc >= 3 && std::strcmp(argv[argc - 1], "--1d") == 0);
   }
   return ctrlkit::bench::run(argc, argv);
 }
