@@ -6,6 +6,7 @@
 /// independent of the record length.
 
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -33,7 +34,7 @@ class HankelCorrelation {
     const Eigen::Index d = m_ + p_, r = 2 * s_;
     buf_.setZero(d, chunk_ + r - 1);
     head_.setZero(d, r);
-    first_.setZero(d, r * d);
+    first_.setZero(r * d, d);
   }
 
   /// Appends one sample. \param u m inputs, \param y p outputs.
@@ -89,7 +90,7 @@ class HankelCorrelation {
     // Last 2s - 1 samples: w_{j}, ..., w_{N-1} are the last r - 1 columns of the buffer.
     const Eigen::MatrixXd tail = buf_.middleCols(fill_ - (r - 1), r - 1);
     Eigen::MatrixXd phi(r * d, r * d);
-    for (Eigen::Index b = 0; b < r; ++b) phi.block(0, b * d, d, d) = first.middleCols(b * d, d);
+    for (Eigen::Index b = 0; b < r; ++b) phi.block(0, b * d, d, d) = first.middleRows(b * d, d).transpose();
     for (Eigen::Index a = 1; a < r; ++a)
       for (Eigen::Index b = a; b < r; ++b)
         for (Eigen::Index k = 0; k < d; ++k)
@@ -99,7 +100,56 @@ class HankelCorrelation {
     for (Eigen::Index a = 0; a < r; ++a)
       for (Eigen::Index b = 0; b < a; ++b)
         phi.block(a * d, b * d, d, d) = phi.block(b * d, a * d, d, d).transpose();
-    return phi / static_cast<double>(j);
+    phi /= static_cast<double>(j);
+    return phi;
+  }
+
+  /// `correlation()` with its rows and columns in the order `order` (a permutation of 0 .. 2s d - 1):
+  /// entry (i, k) is `Φ(order[i], order[k]) / j`. Formed directly, block diagonal by block diagonal of the
+  /// same recursion, without the sample-order matrix: one (2s d)² matrix instead of two, which on 6
+  /// outputs with s = 15 (460 kB each) also spares the allocator the page faults of a second one.
+  /// \throws ctrlkit::invalid_argument if fewer than 2s samples were pushed or `order` is not a permutation.
+  template <class CompiledOnUse = void>
+  [[nodiscard]] Eigen::MatrixXd correlation(const std::vector<Eigen::Index>& order) const {
+    constexpr const char* fn = "ctrlkit::identification::subspace::HankelCorrelation::correlation";
+    const Eigen::Index d = m_ + p_, r = 2 * s_, j = columns(), t = r * d;
+    CTRLKIT_REQUIRE(j >= 1, fn, "expected at least 2s = ", r, " samples, got ", n_);
+    CTRLKIT_REQUIRE(static_cast<Eigen::Index>(order.size()) == t, fn, "order: expected ", t,
+                    " entries (2s(m+p)), got ", order.size());
+    std::vector<Eigen::Index> pos(static_cast<std::size_t>(t), -1);  // pos[order[i]] = i
+    for (Eigen::Index i = 0; i < t; ++i) {
+      const Eigen::Index o = order[std::size_t(i)];
+      CTRLKIT_REQUIRE(o >= 0 && o < t && pos[std::size_t(o)] < 0, fn,
+                      "order: expected a permutation of 0..", t - 1, ", got entry ", o, " at ", i);
+      pos[std::size_t(o)] = i;
+    }
+    Eigen::MatrixXd first = first_;
+    const Eigen::Index pending = fill_ - (r - 1);
+    if (pending > 0) add_windows(buf_, pending, first);
+    const Eigen::MatrixXd tail = buf_.middleCols(fill_ - (r - 1), r - 1);
+    const double dj = static_cast<double>(j);
+    Eigen::MatrixXd out(t, t);
+    Eigen::MatrixXd blk(d, d);  // Φ(a, a + δ) along the block diagonal δ
+    for (Eigen::Index delta = 0; delta < r; ++delta) {
+      blk = first.middleRows(delta * d, d).transpose();
+      for (Eigen::Index a = 0; a + delta < r; ++a) {
+        const Eigen::Index b = a + delta;
+        if (a > 0)
+          for (Eigen::Index k = 0; k < d; ++k)
+            for (Eigen::Index i = 0; i < d; ++i)
+              blk(i, k) = blk(i, k) + tail(i, a - 1) * tail(k, b - 1) - head_(i, a - 1) * head_(k, b - 1);
+        for (Eigen::Index k = 0; k < d; ++k) {
+          const Eigen::Index rk = pos[std::size_t(b * d + k)];
+          for (Eigen::Index i = 0; i < d; ++i) {
+            const Eigen::Index ri = pos[std::size_t(a * d + i)];
+            const double v = blk(i, k) / dj;
+            out(ri, rk) = v;
+            out(rk, ri) = v;
+          }
+        }
+      }
+    }
+    return out;
   }
 
  private:
@@ -115,12 +165,15 @@ class HankelCorrelation {
     }
   }
 
-  // first(:, b d + (0..d-1)) += Σ_{t < count} w_t w_{t+b}ᵀ (b < 2s), w_t = buf(:, t); one product type
-  // for the streaming pass and the final flush.
+  // first(b d + (0..d-1), :) += Σ_{t < count} w_{t+b} w_tᵀ (b < 2s), w_t = buf(:, t), as one product:
+  // the 2s d stacked lags of sample t are the 2s d consecutive numbers from buf(:, t) on, so the block
+  // Hankel matrix of the buffer is a strided view of it (no copy), and `Hankel · bufᵀ` is one GEMM of
+  // 2s d rows (2s products of d rows each were 3x slower at d = 8, s = 15).
   void add_windows(const Eigen::MatrixXd& buf, Eigen::Index count, Eigen::MatrixXd& first) const {
     const Eigen::Index d = m_ + p_;
-    for (Eigen::Index b = 0; b < 2 * s_; ++b)
-      first.middleCols(b * d, d).noalias() += buf.leftCols(count) * buf.middleCols(b, count).transpose();
+    const Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>> hankel(buf.data(), 2 * s_ * d, count,
+                                                                            Eigen::OuterStride<>(d));
+    first.noalias() += hankel * buf.leftCols(count).transpose();
   }
 
   static constexpr Eigen::Index chunk_ = 256;
@@ -129,7 +182,7 @@ class HankelCorrelation {
   Eigen::Index fill_ = 0;  // columns of buf_ in use
   Eigen::MatrixXd buf_;    // d x (chunk + 2s - 1): recent samples as columns
   Eigen::MatrixXd head_;   // d x 2s: the first 2s samples
-  Eigen::MatrixXd first_;  // d x (2s d): Σ_t w_t w_{t+b}ᵀ over completed windows
+  Eigen::MatrixXd first_;  // (2s d) x d: block b = Σ_t w_{t+b} w_tᵀ over completed windows
 };
 
 }  // namespace ctrlkit::identification::subspace

@@ -218,17 +218,34 @@ template <class CompiledOnUse = void>
   const Eigen::Index n_max = p * (s - 1);
   CTRLKIT_REQUIRE(options.order >= 0 && options.order <= n_max, fn,
                   "order: expected 0 (automatic) or 1..p(s-1) = ", n_max, ", got ", options.order);
-  // θ = L[Y_f, 0:k] L[0:k, 0:k]^+ (k = ku + kw): a right division by the leading triangular block.
-  const Eigen::MatrixXd theta = ::ctrlkit::detail::right_divide_lower(
-      f.L.bottomLeftCorner(ky, ku + kw), f.L.topLeftCorner(ku + kw, ku + kw), !f.used_qr, rtol);
-  const Eigen::MatrixXd theta_w = theta.rightCols(kw);
+  // θ = L[Y_f, 0:k] L[0:k, 0:k]^+ (k = ku + kw): a right division by the leading triangular block, whose
+  // W_p columns are θ_w = L32 L22^+ (the block L22 of a lower-triangular factor).
   Eigen::MatrixXd g;
   Eigen::MatrixXd unweight;  // W1^{-1}, empty = identity
   namespace cd = ::ctrlkit::detail;
+  // A Cholesky factor that passed its pivot test is nonsingular, so θ_w = L32 L22^{-1}: MOESP's and CVA's
+  // `θ_w L22` is L32 itself (no division, no product: 0.25 ms of 1.5 on 6 outputs, s = 15) and N4SID's
+  // `θ_w [L21 L22]` is `[L32 L22^{-1} L21, L32]` (one division by L22 alone). The QR fallback may be
+  // singular: there the pseudo-inverse of the whole leading block is used.
+  const bool nonsingular = !f.used_qr;
+  const auto theta_w = [&] {
+    if (nonsingular)
+      return cd::right_divide_lower(f.L.block(ku + kw, ku, ky, kw), f.L.block(ku, ku, kw, kw), true, rtol);
+    const Eigen::MatrixXd theta = cd::right_divide_lower(f.L.bottomLeftCorner(ky, ku + kw),
+                                                         f.L.topLeftCorner(ku + kw, ku + kw), false, rtol);
+    return Eigen::MatrixXd(theta.rightCols(kw));
+  };
   if (options.method == SubspaceMethod::n4sid) {
-    g = cd::multiply(theta_w, f.L.block(ku, 0, kw, ku + kw));
+    if (nonsingular) {
+      g.resize(ky, ku + kw);
+      g.leftCols(ku) = cd::multiply(theta_w(), f.L.block(ku, 0, kw, ku));
+      g.rightCols(kw) = f.L.block(ku + kw, ku, ky, kw);
+    } else {
+      g = cd::multiply(theta_w(), f.L.block(ku, 0, kw, ku + kw));
+    }
   } else {
-    g = cd::multiply(theta_w, f.L.block(ku, ku, kw, kw));
+    g = nonsingular ? Eigen::MatrixXd(f.L.block(ku + kw, ku, ky, kw))
+                    : cd::multiply(theta_w(), f.L.block(ku, ku, kw, kw));
     if (options.method == SubspaceMethod::cva) {
       // W1 = (Y⊥ Y⊥ᵀ)^{-1/2} from the left SVD of Y⊥ = U Σ Vᵀ itself: U Σ^{-1} Uᵀ on the directions whose
       // eigenvalue σ² of the Gram matrix exceeds rtol σ₁².

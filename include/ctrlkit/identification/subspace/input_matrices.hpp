@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include <Eigen/Core>
@@ -39,8 +40,9 @@ namespace detail {
 /// Householder QR (a TSQR with one running factor): the (q+1) x (q+1) triangular factor of `[Φ z]`
 /// is updated by the QR of `[R; new rows]`, so memory is O(q (q + block)) for any number of rows and
 /// the condition number is that of Φ, not its square (as with normal equations).
-/// `solve` scales the columns of R to unit norm, takes its SVD and drops the directions whose singular
-/// value is below `rank_tolerance` times the largest (minimum-norm solution in the kept subspace).
+/// `solve` scales the columns of R to unit norm, takes its singular values (`detail::left_svd`) and, when
+/// one is below `rank_tolerance` times the largest, drops those directions (minimum-norm solution in the
+/// kept subspace); at full rank it solves the triangular system.
 class StreamedLeastSquares {
  public:
   explicit StreamedLeastSquares(Eigen::Index unknowns)
@@ -117,14 +119,42 @@ class StreamedLeastSquares {
     Eigen::VectorXd scale = rt.colwise().norm().transpose();
     for (Eigen::Index i = 0; i < q_; ++i) scale(i) = scale(i) > 0.0 ? 1.0 / scale(i) : 1.0;
     namespace cd = ::ctrlkit::detail;
-    const cd::Svd svd = cd::svd(cd::scale_columns(rt, scale), cd::svd_u | cd::svd_v);
+    const Eigen::MatrixXd rs = cd::scale_columns(rt, scale);  // upper triangular
+    const Eigen::VectorXd c = tri_.col(q_).head(q_);
+    if (!rs.allFinite() || !c.allFinite()) {  // overflowed (an unstable A): the caller reports not_hurwitz
+      singular_values = Eigen::VectorXd::Zero(q_);
+      rank = 0;
+      return Eigen::VectorXd::Constant(q_, std::numeric_limits<double>::quiet_NaN());
+    }
+    // The singular values by `left_svd` (Gram eigenproblem, then Jacobi sweeps: within a few ε σ₁ of the
+    // exact ones, as a Jacobi SVD's, at a fraction of its cost: the two-sided Jacobi SVD was half of the
+    // B/D stage of InputEstimator::factor on 6 outputs).
+    cd::LeftSvd svd = cd::left_svd(rs);
     singular_values = svd.values;
     rank = cd::numerical_rank(singular_values, rank_tolerance);
-    const Eigen::MatrixXd c = cd::multiply(cd::transposed(svd.U.leftCols(rank)), tri_.col(q_).head(q_));
-    const Eigen::MatrixXd theta =
-        cd::multiply(svd.V.leftCols(rank), cd::scale_rows(c, singular_values.head(rank).cwiseInverse()));
+    Eigen::VectorXd theta(q_);
+    if (rank == q_) {
+      // Full rank: the least-squares solution is R⁻¹ Qᵀz, by back substitution (backward stable; equal to
+      // the SVD's V Σ⁻¹ Uᵀ Qᵀz).
+      theta = c;
+      for (Eigen::Index i = q_ - 1; i >= 0; --i) {
+        double acc = theta(i);
+        for (Eigen::Index k = i + 1; k < q_; ++k) acc -= rs(i, k) * theta(k);
+        theta(i) = acc / rs(i, i);
+      }
+    } else {
+      // Minimum norm on the kept directions: θ = V_r Σ_r⁻¹ U_rᵀ c = W_r Σ_r⁻² U_rᵀ c (W = Rᵀ U = V Σ), with
+      // the leading r vectors refined to the accuracy of a Jacobi SVD first.
+      cd::refine_leading_svd(svd, rank);
+      singular_values = svd.values;
+      theta.setZero();
+      for (Eigen::Index i = 0; i < rank; ++i) {
+        const double w = svd.U.col(i).dot(c) / (singular_values(i) * singular_values(i));
+        theta += w * svd.W.col(i);
+      }
+    }
     Eigen::VectorXd out(q_);
-    for (Eigen::Index i = 0; i < q_; ++i) out(i) = colscale_(i) * (scale(i) * theta(i, 0)) / colscale_(q_);
+    for (Eigen::Index i = 0; i < q_; ++i) out(i) = colscale_(i) * (scale(i) * theta(i)) / colscale_(q_);
     return out;
   }
 
