@@ -119,8 +119,8 @@ class HankelCorrelation {
     std::vector<Eigen::Index> pos(static_cast<std::size_t>(t), -1);  // pos[order[i]] = i
     for (Eigen::Index i = 0; i < t; ++i) {
       const Eigen::Index o = order[std::size_t(i)];
-      CTRLKIT_REQUIRE(o >= 0 && o < t && pos[std::size_t(o)] < 0, fn,
-                      "order: expected a permutation of 0..", t - 1, ", got entry ", o, " at ", i);
+      CTRLKIT_REQUIRE(o >= 0 && o < t && pos[std::size_t(o)] < 0, fn, "order: expected a permutation of 0..",
+                      t - 1, ", got entry ", o, " at ", i);
       pos[std::size_t(o)] = i;
     }
     Eigen::MatrixXd first = first_;

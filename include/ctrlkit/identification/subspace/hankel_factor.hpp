@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -95,13 +94,16 @@ bool blocked_cholesky(Eigen::MatrixXd& a) {
   return true;
 }
 
-/// Cholesky of the permuted correlation `r` (its lower triangle; consumed), into `l`; returns false (and
+/// Cholesky of the permuted correlation `r` (its lower triangle is read) into `l`; returns false (and
 /// min_pivot) when it breaks down or a normalised pivot L_ii² / R_ii falls below `tol`.
 template <class CompiledOnUse = void>
-bool cholesky_factor(Eigen::MatrixXd&& r, double tol, Eigen::MatrixXd& l, double& min_pivot) {
+bool cholesky_factor(const Eigen::MatrixXd& r, double tol, Eigen::MatrixXd& l, double& min_pivot) {
   min_pivot = 0.0;
   const Eigen::VectorXd diag = r.diagonal();
-  l = std::move(r);
+  // A copy rather than a move, on purpose: the freed 460 kB of `r` (6 outputs, s = 15) is a hole below L
+  // that the subspace step's temporaries reuse; with a move they grew the heap above L, and glibc trimmed
+  // and re-faulted about 1 MB on every call (2 brk calls per call, 1.2 -> 3.4 ms in a loop of calls).
+  l = r;
   if (!blocked_cholesky(l)) return false;
   min_pivot = 1.0;
   for (Eigen::Index i = 0; i < l.rows(); ++i)
@@ -132,18 +134,17 @@ Eigen::MatrixXd psd_triangular_factor(const Eigen::MatrixXd& r) {
 template <class CompiledOnUse = void>
 [[nodiscard]] HankelFactor hankel_factor(const HankelCorrelation& corr, double cholesky_tolerance = 1e-8) {
   CTRLKIT_REQUIRE(cholesky_tolerance > 0.0 && cholesky_tolerance < 1.0,
-                  "ctrlkit::identification::subspace::hankel_factor", "cholesky_tolerance: expected in (0, 1), got ",
-                  cholesky_tolerance);
+                  "ctrlkit::identification::subspace::hankel_factor",
+                  "cholesky_tolerance: expected in (0, 1), got ", cholesky_tolerance);
   const Eigen::Index m = corr.inputs(), p = corr.outputs(), s = corr.block_rows();
   const std::vector<Eigen::Index> perm = detail::factor_row_order(m, p, s);
-  Eigen::MatrixXd r = corr.correlation(perm);  // factor order
+  const Eigen::MatrixXd r = corr.correlation(perm);  // factor order
   CTRLKIT_REQUIRE(
       r.allFinite(), "ctrlkit::identification::subspace::hankel_factor",
       "u, y: too large in magnitude, the sums of their products overflow (beyond 1e308); scale the "
       "data (e.g. to unit variance) before identification");
   HankelFactor f{Eigen::MatrixXd(), m, p, s, corr.columns(), false, 0.0};
-  if (!detail::cholesky_factor(std::move(r), cholesky_tolerance, f.L, f.min_pivot)) {
-    r = corr.correlation(perm);  // consumed by the attempt
+  if (!detail::cholesky_factor(r, cholesky_tolerance, f.L, f.min_pivot)) {
     f.L = detail::psd_triangular_factor(r);
     f.used_qr = true;
   }
