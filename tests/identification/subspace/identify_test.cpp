@@ -183,6 +183,18 @@ TEST(HankelCorrelation, StreamingEqualsExplicitProduct) {
   EXPECT_EQ(a.columns(), h.cols());
   EXPECT_TRUE(ctrlkit::testing::near_rel(a.correlation(), phi, 1e-12));
   EXPECT_TRUE(ctrlkit::testing::near_rel(b.correlation(), phi, 1e-12));
+  // In a given order (the factor's [U_f; U_p; Y_p; Y_f]): the explicit product's rows and columns permuted,
+  // to the same rounding (the same sums, divided by j); an order that is not a permutation throws.
+  const std::vector<Eigen::Index> order = id::detail::factor_row_order(2, 2, 3);
+  Eigen::MatrixXd permuted(phi.rows(), phi.cols());
+  for (Eigen::Index i = 0; i < phi.rows(); ++i)
+    for (Eigen::Index k = 0; k < phi.cols(); ++k)
+      permuted(i, k) = phi(order[std::size_t(i)], order[std::size_t(k)]);
+  EXPECT_TRUE(ctrlkit::testing::near_rel(b.correlation(order), permuted, 1e-12));
+  std::vector<Eigen::Index> twice = order;
+  twice[1] = twice[0];
+  EXPECT_THROW((void)b.correlation(twice), ctrlkit::invalid_argument);
+  EXPECT_THROW((void)b.correlation(std::vector<Eigen::Index>(3, 0)), ctrlkit::invalid_argument);
 }
 
 // Innovations form on noisy data: K solves the filter Riccati equation (residual 1e-10 relative), the
