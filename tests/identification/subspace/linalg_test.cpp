@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The module's one SVD (Householder QR to a square factor, then Jacobi) and the right division by a
 // triangular factor, against matrices built with known singular values and against each other.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -126,6 +127,29 @@ TEST(SubspaceLeftSvd, AgreesWithTheJacobiSvdOnValuesAndLeadingSubspace) {
   const cd::LeftSvd z = cd::left_svd(Eigen::MatrixXd::Zero(5, 8));
   EXPECT_EQ(z.values.cwiseAbs().maxCoeff(), 0.0);
   EXPECT_LT((z.U.transpose() * z.U - Eigen::MatrixXd::Identity(5, 5)).norm(), 1e-14);
+}
+
+// The blocked Cholesky of the triangular factor against the unblocked one (`lti::detail::cholesky`) and
+// against its definition, on sizes below, at and across the 32-column panels: L Lᵀ reproduces the matrix to
+// 1e-14 of its norm (backward stability: a few n ε), the two factors agree to 1e-12 relative (condition about
+// 1e3 here: forward error ≲ cond · n ε), the upper part is exactly zero; an indefinite matrix is refused.
+TEST(SubspaceCholesky, BlockedEqualsUnblockedAndReproducesTheMatrix) {
+  for (const Eigen::Index n : {1, 5, 32, 33, 70, 240}) {
+    const Eigen::MatrixXd q = orthonormal(n, 7 + int(n));
+    Eigen::VectorXd d(n);
+    for (Eigen::Index i = 0; i < n; ++i)
+      d(i) = std::pow(10.0, -3.0 * double(i) / double(std::max<Eigen::Index>(n - 1, 1)));
+    const Eigen::MatrixXd a = q * d.asDiagonal() * q.transpose();
+    Eigen::MatrixXd l = a, ref;
+    ASSERT_TRUE(ctrlkit::identification::subspace::detail::blocked_cholesky(l)) << n;
+    ASSERT_TRUE(ctrlkit::lti::detail::cholesky(a, ref)) << n;
+    EXPECT_LE((l * l.transpose() - a).norm(), 1e-14 * a.norm()) << n;
+    EXPECT_LE((l - ref).norm(), 1e-12 * ref.norm()) << n;
+    EXPECT_EQ(l.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().cwiseAbs().maxCoeff(), 0.0) << n;
+  }
+  Eigen::MatrixXd indefinite = Eigen::MatrixXd::Identity(40, 40);
+  indefinite(35, 35) = -1.0;
+  EXPECT_FALSE(ctrlkit::identification::subspace::detail::blocked_cholesky(indefinite));
 }
 
 }  // namespace
