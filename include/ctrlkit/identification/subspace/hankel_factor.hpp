@@ -61,10 +61,10 @@ std::vector<Eigen::Index> factor_row_order(Eigen::Index m, Eigen::Index p, Eigen
 /// Blocked Cholesky in place: on entry the lower triangle of `a` holds a symmetric matrix, on success `a`
 /// is its lower-triangular factor (upper part zero). Left-looking in panels of 32 columns: the update of a
 /// panel by the columns before it is one matrix product (`detail::multiply`, Eigen's GEMM), the panel itself
-/// is factored column by column. The same factor as `lti::detail::cholesky` up to rounding (another order
-/// of the same sums) and 2-3x faster on the 240 x 240 correlation of 6 outputs with s = 15, where the
-/// unblocked loops were a sixth of the whole identification. Returns false when a pivot is not positive
-/// (or not a number), `a` then partly overwritten.
+/// is factored column by column (`lti::detail::cholesky_columns`, the unblocked kernel). The same factor as
+/// `lti::detail::cholesky` up to rounding (another order of the same sums) and 2-3x faster on the 240 x 240
+/// correlation of 6 outputs with s = 15, where the unblocked loops were a sixth of the whole identification.
+/// Returns false when a pivot is not positive (or not a number), `a` then partly overwritten.
 template <class CompiledOnUse = void>
 bool blocked_cholesky(Eigen::MatrixXd& a) {
   namespace cd = ::ctrlkit::detail;
@@ -75,19 +75,7 @@ bool blocked_cholesky(Eigen::MatrixXd& a) {
     if (j0 > 0)
       a.block(j0, j0, rows, jb) -=
           cd::multiply(a.block(j0, 0, rows, j0), cd::transposed(a.block(j0, 0, jb, j0)));
-    for (Eigen::Index j = j0; j < j0 + jb; ++j) {
-      double* cj = a.data() + j * n;
-      for (Eigen::Index k = j0; k < j; ++k) {
-        const double* ck = a.data() + k * n;
-        const double f = ck[j];
-        for (Eigen::Index i = j; i < n; ++i) cj[i] -= f * ck[i];
-      }
-      const double d = cj[j];
-      if (!(d > 0.0)) return false;
-      const double r = std::sqrt(d);
-      cj[j] = r;
-      for (Eigen::Index i = j + 1; i < n; ++i) cj[i] /= r;
-    }
+    if (!::ctrlkit::lti::detail::cholesky_columns(a.data(), n, j0, j0 + jb)) return false;
   }
   for (Eigen::Index j = 1; j < n; ++j)
     for (Eigen::Index i = 0; i < j; ++i) a(i, j) = 0.0;

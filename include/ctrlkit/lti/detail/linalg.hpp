@@ -73,23 +73,18 @@ Eigen::MatrixXd scale_rows(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, Comp
   return out;
 }
 
-/// Cholesky factor: lower-triangular `l` (upper part zero) with `l lᵀ = a` for a symmetric `a` (its lower
-/// triangle is read), column by column (the unblocked algorithm of Eigen's LLT). Returns false, with
-/// `l` partly formed, when a pivot is not positive (or not a number).
-template <class CompiledOnUse = void>
-bool cholesky(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& a, Eigen::MatrixXd& l) {
-  const Eigen::Index n = a.rows();
-  l = Eigen::MatrixXd::Zero(n, n);
-  for (Eigen::Index j = 0; j < n; ++j)
-    for (Eigen::Index i = j; i < n; ++i) l(i, j) = a(i, j);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    double* cj = l.data() + j * n;
-    // column j -= l(j, k) column k (rows j..n-1), four columns k per sweep over column j: the same
-    // operations in the same order as one k at a time (bit-identical), with a quarter of the loads and
-    // stores of column j (the 240 x 240 factor of a 6-output, s = 15 record: 0.42 -> 0.26 ms).
-    Eigen::Index k = 0;
+/// Factors columns j0..j1-1 of the lower triangle of the n x n column-major `l` in place, given that
+/// the updates by the columns before j0 are already applied: column j -= l(j, k) column k for
+/// k = j0..j-1, then the pivot's square root and the division. Four columns k per sweep over column j:
+/// the same operations in the same order as one k at a time (bit-identical), with a quarter of the loads
+/// and stores of column j (the 240 x 240 factor of a 6-output, s = 15 record: 0.42 -> 0.26 ms). Returns
+/// false when a pivot is not positive (or not a number).
+inline bool cholesky_columns(double* l, Eigen::Index n, Eigen::Index j0, Eigen::Index j1) {
+  for (Eigen::Index j = j0; j < j1; ++j) {
+    double* cj = l + j * n;
+    Eigen::Index k = j0;
     for (; k + 4 <= j; k += 4) {
-      const double *c0 = l.data() + k * n, *c1 = c0 + n, *c2 = c1 + n, *c3 = c2 + n;
+      const double *c0 = l + k * n, *c1 = c0 + n, *c2 = c1 + n, *c3 = c2 + n;
       const double f0 = c0[j], f1 = c1[j], f2 = c2[j], f3 = c3[j];
       for (Eigen::Index i = j; i < n; ++i) {
         double t = cj[i];
@@ -101,7 +96,7 @@ bool cholesky(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& 
       }
     }
     for (; k < j; ++k) {
-      const double* ck = l.data() + k * n;
+      const double* ck = l + k * n;
       const double f = ck[j];
       for (Eigen::Index i = j; i < n; ++i) cj[i] -= f * ck[i];
     }
@@ -112,6 +107,18 @@ bool cholesky(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& 
     for (Eigen::Index i = j + 1; i < n; ++i) cj[i] /= r;
   }
   return true;
+}
+
+/// Cholesky factor: lower-triangular `l` (upper part zero) with `l lᵀ = a` for a symmetric `a` (its lower
+/// triangle is read), column by column (the unblocked algorithm of Eigen's LLT). Returns false, with
+/// `l` partly formed, when a pivot is not positive (or not a number).
+template <class CompiledOnUse = void>
+bool cholesky(const Eigen::Ref<const on_use_t<Eigen::MatrixXd, CompiledOnUse>>& a, Eigen::MatrixXd& l) {
+  const Eigen::Index n = a.rows();
+  l = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = j; i < n; ++i) l(i, j) = a(i, j);
+  return cholesky_columns(l.data(), n, 0, n);
 }
 
 /// `x` with `l lᵀ x = b`, for the Cholesky factor `l` of `cholesky` (forward, then back substitution).
