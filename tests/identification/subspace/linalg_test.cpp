@@ -129,6 +129,89 @@ TEST(SubspaceLeftSvd, AgreesWithTheJacobiSvdOnValuesAndLeadingSubspace) {
   EXPECT_LT((z.U.transpose() * z.U - Eigen::MatrixXd::Identity(5, 5)).norm(), 1e-14);
 }
 
+// The root-free QL eigenvalues of a symmetric tridiagonal matrix against the analytic spectrum of the
+// Toeplitz matrix tridiag(1, 0, 1) (2 cos(kπ/(r + 1))) and against Eigen's QR on random, graded and split
+// matrices of sizes 2..97. Tolerance: both are backward stable, so each eigenvalue is within a few r ε ||T||
+// of the exact one (r <= 97: 1e-13 ||T|| leaves a margin of about 5).
+TEST(SubspaceTridiagonal, RootFreeQlAgreesWithTheAnalyticSpectrumAndEigensQr) {
+  for (const Eigen::Index r : {2, 3, 10, 90}) {
+    const Eigen::VectorXd d = Eigen::VectorXd::Zero(r), e = Eigen::VectorXd::Ones(r - 1);
+    Eigen::VectorXd exact(r), got;
+    for (Eigen::Index k = 0; k < r; ++k) exact(k) = 2.0 * std::cos(double(r - k) * M_PI / double(r + 1));
+    ASSERT_TRUE(cd::tridiagonal_eigenvalues(d, e, got)) << r;
+    EXPECT_LT((got - exact).cwiseAbs().maxCoeff(), 1e-13 * 2.0) << r;
+  }
+  std::srand(5);
+  for (int t = 0; t < 120; ++t) {
+    const Eigen::Index r = 2 + t % 96;
+    Eigen::VectorXd d = Eigen::VectorXd::Random(r), e = Eigen::VectorXd::Random(r - 1);
+    if (t % 3 == 1) {  // graded, positive: a Gram matrix's shape
+      d = d.cwiseAbs2().cwiseAbs2();
+      e *= 1e-3;
+    }
+    if (t % 7 == 3)  // already split into blocks
+      for (Eigen::Index i = 0; i < r - 1; i += 4) e(i) = 0.0;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ref;
+    ref.computeFromTridiagonal(d, e, Eigen::EigenvaluesOnly);
+    Eigen::VectorXd got;
+    ASSERT_TRUE(cd::tridiagonal_eigenvalues(d, e, got)) << t;
+    const double norm = std::max(d.cwiseAbs().maxCoeff(), e.size() > 0 ? e.cwiseAbs().maxCoeff() : 0.0);
+    EXPECT_LT((got - ref.eigenvalues()).cwiseAbs().maxCoeff(), 1e-13 * norm) << "case " << t << ", r " << r;
+  }
+}
+
+// The subspace step's SVD (`gram_spectrum`, then `leading_left_svd` for n = 6) against the Jacobi SVD and the
+// values the matrix was built with, on the shapes and spectra of the `left_svd` test plus a clustered one
+// (1, 1, 1, 0.5, 0.5, 0.2 above a noise tail: equal values inside the leading six). The noisy and clustered
+// spectra take the Gram path (every value above 1e-4 σ₁); the graded and exact ones `left_svd`'s.
+// Tolerances: leading values from A itself within a few r ε σ₁ (1e-13); the others, from the Gram
+// eigenvalues, within about ε σ₁² / σ_i ≤ 1e3 ε here (1e-12); the leading subspace to 8 sqrt(c) ε σ₁ / gap
+// (gap >= 0.1 σ₁ after the sixth value: 2e-13, so 1e-12); U orthonormal to 1e-13.
+TEST(SubspaceLeadingSvd, AgreesWithTheJacobiSvdOnValuesAndLeadingSubspace) {
+  struct Case {
+    Eigen::Index r, c;
+    int spectrum;  // 0 noisy, 1 graded, 2 exact rank 6, 3 clustered
+  };
+  for (const Case& k : {Case{60, 80, 0}, Case{90, 120, 0}, Case{10, 20, 0}, Case{60, 80, 1}, Case{90, 120, 2},
+                        Case{10, 20, 2}, Case{90, 120, 3}, Case{30, 240, 3}}) {
+    Eigen::VectorXd sigma(k.r);
+    const double clustered[6] = {1.0, 1.0, 1.0, 0.5, 0.5, 0.2};
+    for (Eigen::Index i = 0; i < k.r; ++i) {
+      if (i < 6)
+        sigma(i) = k.spectrum == 3 ? clustered[i] : 1.0 - 0.16 * double(i);
+      else if (k.spectrum == 0 || k.spectrum == 3)
+        sigma(i) = 1e-2 * std::pow(0.1, double(i - 6) / double(k.r - 6));
+      else if (k.spectrum == 1)
+        sigma(i) = std::pow(10.0, -1.0 - 12.0 * double(i - 6) / double(k.r - 7));
+      else
+        sigma(i) = 0.0;
+    }
+    const Eigen::MatrixXd u0 = orthonormal(k.r, 21 + int(k.r)), v0 = orthonormal(k.c, 22 + int(k.c));
+    const Eigen::MatrixXd a = u0 * sigma.asDiagonal() * v0.leftCols(k.r).transpose();
+    const cd::Svd ref = cd::svd(a, cd::svd_u);
+    const cd::GramSpectrum g = cd::gram_spectrum(a);
+    const cd::Svd d = cd::leading_left_svd(a, g, 6);
+    const std::string what =
+        std::to_string(k.r) + " x " + std::to_string(k.c) + ", spectrum " + std::to_string(k.spectrum);
+    EXPECT_EQ(g.from_gram, k.spectrum == 0 || k.spectrum == 3) << what;
+    ASSERT_EQ(d.values.size(), k.r) << what;
+    ASSERT_EQ(d.U.rows(), k.r) << what;
+    ASSERT_EQ(d.U.cols(), 6) << what;
+    EXPECT_LT((d.values - sigma).cwiseAbs().maxCoeff(), 1e-12) << what;
+    EXPECT_LT((d.values - ref.values).cwiseAbs().maxCoeff(), 1e-12) << what;
+    for (Eigen::Index i = 0; i < 6; ++i)
+      EXPECT_NEAR(d.values(i) / sigma(i), 1.0, 1e-13) << what << ", i " << i;
+    EXPECT_LT((d.U.transpose() * d.U - Eigen::MatrixXd::Identity(6, 6)).norm(), 1e-13) << what;
+    const Eigen::MatrixXd cross = ref.U.rightCols(k.r - 6).transpose() * d.U;
+    EXPECT_LT(cd::svd(cross).values(0), 1e-12) << what;
+    EXPECT_LT(
+        (d.U * d.U.transpose() * a - u0.leftCols(6) * sigma.head(6).asDiagonal() * v0.leftCols(6).transpose())
+            .norm(),
+        1e-12)
+        << what;
+  }
+}
+
 // The blocked Cholesky of the triangular factor against the unblocked one (`lti::detail::cholesky`) and
 // against its definition, on sizes below, at and across the 32-column panels: L Lᵀ reproduces the matrix to
 // 1e-14 of its norm (backward stability: a few n ε), the two factors agree to 1e-12 relative (condition about

@@ -257,11 +257,12 @@ template <class CompiledOnUse = void>
       unweight = cd::multiply_transposed(cd::scale_columns(v, r), v);
     }
   }
-  // Only U and the values are needed: the Gram eigenproblem with a Jacobi clean-up (`detail::left_svd`),
-  // 5-8x cheaper than the two-sided Jacobi SVD on the multi-output shapes, as accurate once refined.
-  cd::LeftSvd svd = cd::left_svd(g);
+  // Only the values and the leading n left vectors are needed: the values from the Gram matrix's
+  // tridiagonal form (`detail::gram_spectrum`), then, once n is chosen, its leading vectors by inverse
+  // iteration refined on G itself to a Jacobi SVD's accuracy (`detail::leading_left_svd`).
+  const cd::GramSpectrum spectrum = cd::gram_spectrum(g);
   SubspaceStep st;
-  st.singular_values = svd.values;
+  st.singular_values = spectrum.values;
   st.order_automatic = options.order == 0;
   if (st.order_automatic) {
     // All values zero (e.g. a zero output record): SLICOT reports n = 0, a model without states, which
@@ -293,9 +294,9 @@ template <class CompiledOnUse = void>
     st.order_reason = "given (SubspaceOptions::order)";
   }
   const Eigen::Index n = st.order;
-  cd::refine_leading_svd(svd, n);
+  const cd::Svd svd = cd::leading_left_svd(g, spectrum, n);
   st.singular_values = svd.values;
-  st.gamma = cd::scale_columns(svd.U.leftCols(n), st.singular_values.head(n).cwiseSqrt());
+  st.gamma = cd::scale_columns(svd.U, st.singular_values.head(n).cwiseSqrt());
   if (unweight.size() > 0) st.gamma = cd::multiply(unweight, st.gamma);
   st.C = st.gamma.topRows(p);
   st.A = ::ctrlkit::detail::lstsq(st.gamma.topRows(p * (s - 1)), st.gamma.bottomRows(p * (s - 1)), rtol);

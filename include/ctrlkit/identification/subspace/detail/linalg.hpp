@@ -8,7 +8,9 @@
 #include <cmath>
 #include <limits>
 
+#include <cstdint>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -175,6 +177,241 @@ void refine_leading_svd(LeftSvd& d, Eigen::Index n) {
   const double floor = std::sqrt(double(w.rows())) * std::numeric_limits<double>::epsilon() * d.values(0);
   left_svd_detail::sweeps(w, u, sq, n, left_svd_detail::vector_tolerance, floor * floor);
   left_svd_detail::sorted(w, u, sq, d);
+}
+
+/// Eigenvalues (ascending) of a symmetric tridiagonal matrix (diagonal d, off-diagonal e) by implicit QL
+/// iteration in its root-free form (Pal, Walker and Kahan; Parlett, "The Symmetric Eigenvalue Problem",
+/// §8.15): the sweep works on the squares e_i² and the squared cosines and sines, so that a rotation costs
+/// two divisions instead of a square root and two divisions, and the chase, which is one chain of dependent
+/// operations, runs about twice as fast as the QR of `Eigen::SelfAdjointEigenSolver`. Shifts are Wilkinson's
+/// from the leading 2 x 2 block (one square root per sweep); an off-diagonal is negligible when
+/// `e_i² <= ε² (|d_i| + |d_{i+1}|)²`, the test of Eigen's solver. The same backward stability as the QR:
+/// absolute errors of a few ε ||T||. Returns false after 30 sweeps per eigenvalue without convergence.
+template <class CompiledOnUse = void>
+bool tridiagonal_eigenvalues(Eigen::VectorXd d, const Eigen::VectorXd& e, Eigen::VectorXd& out) {
+  const Eigen::Index r = d.size();
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  Eigen::VectorXd e2 = Eigen::VectorXd::Zero(r);  // squared off-diagonal, e2(r - 1) = 0
+  for (Eigen::Index i = 0; i + 1 < r; ++i) e2(i) = e(i) * e(i);
+  const auto negligible = [&](Eigen::Index i) {
+    const double scale = std::abs(d(i)) + std::abs(d(i + 1));
+    return e2(i) <= eps * eps * scale * scale || e2(i) < std::numeric_limits<double>::min();
+  };
+  for (Eigen::Index l = 0; l < r; ++l) {
+    for (int sweep = 0;; ++sweep) {
+      Eigen::Index m = l;
+      while (m + 1 < r && !negligible(m)) ++m;
+      if (m == l) break;  // d(l) is an eigenvalue
+      if (sweep == 30) return false;
+      // Wilkinson's shift: the eigenvalue of the leading 2 x 2 block nearer d(l).
+      const double el = std::sqrt(e2(l)), g = (d(l + 1) - d(l)) / (2.0 * el);
+      const double sigma = d(l) - el / (g + std::copysign(std::hypot(g, 1.0), g));
+      // One QL sweep from m up to l on the squares: p = (c γ)² / c² tracks the rotated pivot.
+      double c = 1.0, s = 0.0, gamma = d(m) - sigma, p = gamma * gamma;
+      for (Eigen::Index i = m - 1; i >= l; --i) {
+        const double bb = e2(i), sum = p + bb;
+        if (i != m - 1) e2(i + 1) = s * sum;
+        // 1/p is formed beside 1/sum, off the chain of dependent operations: γ²/c = γ² sum / p.
+        const double old_c = c, old_gamma = gamma, alpha = d(i), inv_sum = 1.0 / sum, inv_p = 1.0 / p;
+        c = p * inv_sum;
+        s = bb * inv_sum;
+        gamma = c * (alpha - sigma) - s * old_gamma;
+        d(i + 1) = old_gamma + (alpha - gamma);
+        p = c != 0.0 ? gamma * gamma * sum * inv_p : old_c * bb;
+      }
+      e2(l) = s * p;
+      d(l) = sigma + gamma;
+    }
+  }
+  std::sort(d.data(), d.data() + r);
+  out = std::move(d);
+  return true;
+}
+
+namespace leading_svd_detail {
+
+/// LU with partial pivoting of `T - λ I` for a symmetric tridiagonal T (diagonal d, off-diagonal e): rows
+/// i and i + 1 are exchanged when the subdiagonal entry is the larger, so U has two superdiagonals. A zero
+/// pivot is replaced by `tiny` (inverse iteration needs only the direction of the solution).
+struct ShiftedTridiagonalLu {
+  Eigen::VectorXd u0, u1, u2, mult;  ///< U's diagonal and superdiagonals, L's multipliers
+  std::vector<char> swapped;         ///< rows i, i + 1 exchanged at step i
+
+  ShiftedTridiagonalLu(const Eigen::VectorXd& d, const Eigen::VectorXd& e, double lambda, double tiny) {
+    const Eigen::Index r = d.size();
+    u0.resize(r);
+    u1 = u2 = mult = Eigen::VectorXd::Zero(r);
+    swapped.assign(std::size_t(r), 0);
+    double piv = d(0) - lambda, sup = r > 1 ? e(0) : 0.0;  // the working row: (piv, sup) at (i, i + 1)
+    for (Eigen::Index i = 0; i + 1 < r; ++i) {
+      const double sub = e(i), next = d(i + 1) - lambda, next_sup = i + 2 < r ? e(i + 1) : 0.0;
+      if (std::abs(piv) >= std::abs(sub)) {
+        if (piv == 0.0) piv = tiny;
+        u0(i) = piv;
+        u1(i) = sup;
+        mult(i) = sub / piv;
+        piv = next - mult(i) * sup;
+        sup = next_sup;
+      } else {
+        swapped[std::size_t(i)] = 1;
+        u0(i) = sub;
+        u1(i) = next;
+        u2(i) = next_sup;
+        mult(i) = piv / sub;
+        piv = sup - mult(i) * next;
+        sup = -mult(i) * next_sup;
+      }
+    }
+    u0(r - 1) = piv == 0.0 ? tiny : piv;
+  }
+
+  /// x := (T - λ I)⁻¹ x.
+  void solve(Eigen::VectorXd& x) const {
+    const Eigen::Index r = u0.size();
+    for (Eigen::Index i = 0; i + 1 < r; ++i) {
+      if (swapped[std::size_t(i)]) std::swap(x(i), x(i + 1));
+      x(i + 1) -= mult(i) * x(i);
+    }
+    for (Eigen::Index i = r - 1; i >= 0; --i) {
+      double v = x(i);
+      if (i + 1 < r) v -= u1(i) * x(i + 1);
+      if (i + 2 < r) v -= u2(i) * x(i + 2);
+      x(i) = v / u0(i);
+    }
+  }
+};
+
+inline constexpr double gram_floor = 1e-8;  ///< smallest λ_min / λ_max for values from the Gram eigenvalues
+inline constexpr int max_refinements = 8;   ///< Rayleigh–Ritz steps before falling back to `left_svd`
+
+}  // namespace leading_svd_detail
+
+/// `gram_spectrum`'s result: all singular values of A, and what `leading_left_svd` reuses.
+struct GramSpectrum {
+  Eigen::VectorXd values;         ///< all r singular values, descending
+  Eigen::MatrixXd packed;         ///< Householder tridiagonalisation Qᵀ A Aᵀ Q = T (Eigen's packed form)
+  Eigen::VectorXd coeffs;         ///< the reflectors' coefficients
+  Eigen::VectorXd diagonal, off;  ///< T's diagonal and off-diagonal
+  Eigen::VectorXd eigenvalues;    ///< T's eigenvalues, ascending
+  LeftSvd full;                   ///< `left_svd(a)`, when the values come from it (`from_gram` false)
+  bool from_gram = false;         ///< values are the square roots of T's eigenvalues
+};
+
+/// The singular values of an r x c matrix A (r <= c), the first half of the subspace step's SVD, whose
+/// second half (`leading_left_svd`) forms only the leading n left vectors once the order n is chosen.
+///
+/// The Gram matrix `A Aᵀ` is reduced to tridiagonal form T (`Eigen::Tridiagonalization`) and T's
+/// eigenvalues are computed without vectors (implicit QR, `computeFromTridiagonal`). They carry an absolute
+/// error of about ε σ₁², so a value σ_i taken as their square root is within about ε σ₁² / σ_i of the exact
+/// one: that is done when every eigenvalue exceeds 1e-8 λ_max (every σ_i above 1e-4 σ₁, as on noisy data),
+/// which bounds the error by about 1e4 ε σ₁ ≈ 2e-12 σ₁. Otherwise (values near sqrt(ε) σ₁, as on exact or
+/// nearly exact data, or a tall A) the values are `left_svd`'s, within a few ε σ₁.
+template <class CompiledOnUse = void>
+GramSpectrum gram_spectrum(const Eigen::MatrixXd& a) {
+  using Matrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+  const Eigen::Index r = a.rows(), c = a.cols();
+  GramSpectrum out;
+  const auto full = [&] {
+    out.full = left_svd(a);
+    out.values = out.full.values;
+    out.from_gram = false;
+    return out;
+  };
+  if (r > c || r < 2) return full();
+  Matrix gram = Matrix::Zero(r, r);
+  gram.template selfadjointView<Eigen::Lower>().rankUpdate(a);
+  const Eigen::Tridiagonalization<Matrix> tri(gram);
+  out.diagonal = tri.diagonal();
+  out.off = tri.subDiagonal();
+  Eigen::VectorXd lambda;
+  if (!tridiagonal_eigenvalues(out.diagonal, out.off, lambda)) return full();  // not seen in practice
+  if (!(lambda(r - 1) > 0.0) || !(lambda(0) >= leading_svd_detail::gram_floor * lambda(r - 1))) return full();
+  out.eigenvalues = lambda;
+  out.values = lambda.reverse().cwiseSqrt();
+  out.packed = tri.packedMatrix();
+  out.coeffs = tri.householderCoefficients();
+  out.from_gram = true;
+  return out;
+}
+
+/// The leading n left singular vectors of A (U, r x n) and its singular values (all r, the leading n
+/// recomputed from A itself), from `gram_spectrum(a)`; V is left empty.
+///
+/// Steps: (1) inverse iteration on T for its n largest eigenvalues (three solves each, every iterate
+/// orthogonalised against the vectors before it, so that close eigenvalues get orthogonal vectors), mapped
+/// back by the reflectors of the tridiagonalisation; (2) Rayleigh–Ritz on A: with W = Aᵀ U = V Σ Yᵀ (a Jacobi
+/// SVD of the c x n matrix W), U Y, V and Σ satisfy Aᵀ (U Y) = V Σ exactly, and the residual
+/// R = A V - U Y Σ bounds the error of the leading subspace by `||R|| / (σ_n - σ_{n+1})` (Wedin); while a
+/// column of R exceeds `8 sqrt(c) ε σ₁` (a few times the rounding of R itself) U is replaced by an
+/// orthonormal basis of A V (one step of subspace iteration, which shrinks the error by (σ_{n+1}/σ_n)²).
+/// So the leading subspace is accurate to about `8 sqrt(c) ε σ₁ / gap`, as a Jacobi SVD's, and the leading
+/// values within a few ε σ₁. After 8 steps without that residual (a gap at the rounding level), and on
+/// `gram_spectrum`'s full path, the result is `left_svd`'s with `refine_leading_svd`.
+template <class CompiledOnUse = void>
+Svd leading_left_svd(const Eigen::MatrixXd& a, const GramSpectrum& g, Eigen::Index n) {
+  using Matrix = on_use_t<Eigen::MatrixXd, CompiledOnUse>;
+  const Eigen::Index r = a.rows(), c = a.cols();
+  n = std::clamp<Eigen::Index>(n, 0, r);
+  const auto from_full = [&](LeftSvd d) {
+    refine_leading_svd(d, n);
+    Svd out;
+    out.U = d.U.leftCols(n);
+    out.values = d.values;
+    return out;
+  };
+  if (!g.from_gram) return from_full(g.full);
+  // (1) Inverse iteration on T, from a fixed pseudo-random start.
+  const double lambda_max = g.eigenvalues(r - 1);
+  const double tiny = std::numeric_limits<double>::epsilon() * lambda_max;
+  Matrix z(r, n);
+  std::uint64_t seed = 0x9E3779B97F4A7C15ULL;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const leading_svd_detail::ShiftedTridiagonalLu lu(g.diagonal, g.off, g.eigenvalues(r - 1 - i), tiny);
+    Eigen::VectorXd x(r);
+    for (Eigen::Index k = 0; k < r; ++k) {
+      seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+      x(k) = double(seed >> 11) * 0x1.0p-53 * 2.0 - 1.0;
+    }
+    for (int it = 0; it < 3; ++it) {
+      lu.solve(x);
+      for (int pass = 0; pass < 2; ++pass)
+        for (Eigen::Index j = 0; j < i; ++j) x -= z.col(j).dot(x) * z.col(j);
+      x.normalize();
+    }
+    z.col(i) = x;
+  }
+  // U = Q z, Q = H_0 H_1 ... H_{r-2}; H_k acts on rows k+1.. with the vector [1; packed(k+2.., k)].
+  Eigen::RowVectorXd w(n);
+  for (Eigen::Index k = r - 2; k >= 0; --k) {
+    const Eigen::Index len = r - k - 2;  // the reflector's essential part
+    const auto v = g.packed.col(k).tail(len);
+    auto head = z.row(k + 1);
+    auto tail = z.bottomRows(len);
+    w.noalias() = head + v.transpose() * tail;
+    w *= g.coeffs(k);
+    head -= w;
+    tail.noalias() -= v * w;
+  }
+  // (2) Rayleigh–Ritz with a residual test.
+  const double tol = 8.0 * std::sqrt(double(c)) * std::numeric_limits<double>::epsilon() * g.values(0);
+  Eigen::MatrixXd u = z;
+  for (int step = 0; step <= leading_svd_detail::max_refinements; ++step) {
+    const Svd f = svd(transposed(multiply(transposed(u), a)), svd_u | svd_v);  // Aᵀ U = V Σ Yᵀ
+    u = multiply(u, f.V);
+    const Eigen::MatrixXd av = multiply(a, f.U);
+    const Eigen::MatrixXd res = av - scale_columns(u, f.values);
+    double worst = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j) worst = std::max(worst, res.col(j).norm());
+    if (worst <= tol) {
+      Svd out;
+      out.U = std::move(u);
+      out.values = g.values;
+      out.values.head(n) = f.values;
+      return out;
+    }
+    u = svd(av, svd_u).U;
+  }
+  return from_full(left_svd(a));
 }
 
 /// Minimum-norm least-squares solution X of `A X = B`, treating singular values of A below `rtol` times
