@@ -375,22 +375,33 @@ Svd leading_left_svd(const Eigen::MatrixXd& a, const GramSpectrum& g, Eigen::Ind
     for (int it = 0; it < 3; ++it) {
       lu.solve(x);
       for (int pass = 0; pass < 2; ++pass)
-        for (Eigen::Index j = 0; j < i; ++j) x -= z.col(j).dot(x) * z.col(j);
-      x.normalize();
+        for (Eigen::Index j = 0; j < i; ++j) {
+          double dot = 0.0;
+          for (Eigen::Index k = 0; k < r; ++k) dot += z(k, j) * x(k);
+          for (Eigen::Index k = 0; k < r; ++k) x(k) -= dot * z(k, j);
+        }
+      double norm = 0.0;
+      for (Eigen::Index k = 0; k < r; ++k) norm += x(k) * x(k);
+      norm = std::sqrt(norm);
+      for (Eigen::Index k = 0; k < r; ++k) x(k) /= norm;
     }
-    z.col(i) = x;
+    for (Eigen::Index k = 0; k < r; ++k) z(k, i) = x(k);
   }
   // U = Q z, Q = H_0 H_1 ... H_{r-2}; H_k acts on rows k+1.. with the vector [1; packed(k+2.., k)].
-  Eigen::RowVectorXd w(n);
-  for (Eigen::Index k = r - 2; k >= 0; --k) {
-    const Eigen::Index len = r - k - 2;  // the reflector's essential part
-    const auto v = g.packed.col(k).tail(len);
-    auto head = z.row(k + 1);
-    auto tail = z.bottomRows(len);
-    w.noalias() = head + v.transpose() * tail;
-    w *= g.coeffs(k);
-    head -= w;
-    tail.noalias() -= v * w;
+  // Coefficient loops: Eigen's block products here would be more instantiations for a few thousand flops.
+  // The last reflector acts on row r-1 alone (an empty essential part).
+  for (Eigen::Index j = 0; j < n; ++j) z(r - 1, j) *= 1.0 - g.coeffs(r - 2);
+  for (Eigen::Index k = r - 3; k >= 0; --k) {
+    const double* v = g.packed.data() + g.packed.rows() * k + k + 2;  // the essential part, rows k+2..
+    const Eigen::Index len = r - k - 2;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      double* col = z.data() + r * j + k + 1;
+      double dot = col[0];
+      for (Eigen::Index l = 0; l < len; ++l) dot += v[l] * col[l + 1];
+      dot *= g.coeffs(k);
+      col[0] -= dot;
+      for (Eigen::Index l = 0; l < len; ++l) col[l + 1] -= dot * v[l];
+    }
   }
   // (2) Rayleigh–Ritz with a residual test.
   const double tol = 8.0 * std::sqrt(double(c)) * std::numeric_limits<double>::epsilon() * g.values(0);
@@ -401,7 +412,11 @@ Svd leading_left_svd(const Eigen::MatrixXd& a, const GramSpectrum& g, Eigen::Ind
     const Eigen::MatrixXd av = multiply(a, f.U);
     const Eigen::MatrixXd res = av - scale_columns(u, f.values);
     double worst = 0.0;
-    for (Eigen::Index j = 0; j < n; ++j) worst = std::max(worst, res.col(j).norm());
+    for (Eigen::Index j = 0; j < n; ++j) {
+      double sq = 0.0;
+      for (Eigen::Index k = 0; k < r; ++k) sq += res(k, j) * res(k, j);
+      worst = std::max(worst, std::sqrt(sq));
+    }
     if (worst <= tol) {
       Svd out;
       out.U = std::move(u);
