@@ -314,6 +314,19 @@ void for_each_block(SystemRows<S>& rows, const LinearSystem& s, const Region1d& 
   }
 }
 
+/// Calls f(rows) with the `SystemRows` that s needs: complex for a complex field, real otherwise.
+template <class F>
+void with_system_rows(const FieldData& u, const LibrarySpec& spec, const SystemOptions& opt,
+                      const LinearSystem& s, const Region1d& r, F&& f) {
+  if (s.is_complex) {
+    SystemRows<std::complex<double>> rows(u, spec, opt, s, r);
+    f(rows);
+  } else {
+    SystemRows<double> rows(u, spec, opt, s, r);
+    f(rows);
+  }
+}
+
 }  // namespace detail
 
 /// Builds the system: u_t by `opt.time`, the spatial derivatives by `opt.space` (orders up to
@@ -340,13 +353,7 @@ template <class CompiledOnUse = void>
   };
   s.theta.resize(s.is_complex ? 2 * n : n, s.is_complex ? 2 * p : p);
   s.rhs.resize(s.theta.rows(), c);
-  if (s.is_complex) {
-    detail::SystemRows<std::complex<double>> rows(u, spec, opt, s, r);
-    build(rows);
-  } else {
-    detail::SystemRows<double> rows(u, spec, opt, s, r);
-    build(rows);
-  }
+  detail::with_system_rows(u, spec, opt, s, r, build);
   return s;
 }
 

@@ -220,13 +220,7 @@ template <class CompiledOnUse = void>
       }
     });
   };
-  if (s.is_complex) {
-    detail::SystemRows<std::complex<double>> rows(u, spec, opt, s, r);
-    run(rows);
-  } else {
-    detail::SystemRows<double> rows(u, spec, opt, s, r);
-    run(rows);
-  }
+  detail::with_system_rows(u, spec, opt, s, r, run);
   s.theta.resize(0, p);
   s.rhs.resize(0, c);
   return make_model<CompiledOnUse>(s, optimizer.search<CompiledOnUse>(ne_train, ne_test).fit);
