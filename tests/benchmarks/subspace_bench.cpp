@@ -208,9 +208,10 @@ BENCHMARK(BM_Subspace_Shape)
     ->Unit(benchmark::kMillisecond);
 
 // The SVD of the subspace step alone, on the MOESP-weighted matrix `L32 L22^+ L22` of the shapes above:
-// Args: m, p, s, N, svd (0 the two-sided Jacobi SVD `detail::svd(g, svd_u)` that the step used before,
-// 1 `detail::left_svd` + `refine_leading_svd`, what it uses now). Both in one run, so their ratio is the
-// speed-up; the check requires the same leading singular values (relative 1e-12).
+// Args: m, p, s, N, svd (0 the two-sided Jacobi SVD `detail::svd(g, svd_u)`, 1 `detail::left_svd` +
+// `refine_leading_svd`, which the step used before, 2 `detail::gram_spectrum` + `leading_left_svd`, what it
+// uses now). All in one run, so their ratios are the speed-ups; the check requires the same leading singular
+// values (relative 1e-12).
 void BM_Subspace_StepSvd(benchmark::State& state) {
   const Eigen::Index m = state.range(0), p = state.range(1), s = state.range(2), samples = state.range(3);
   const Eigen::Index n = std::min<Eigen::Index>(6, p * (s - 1));
@@ -221,27 +222,31 @@ void BM_Subspace_StepSvd(benchmark::State& state) {
   const Eigen::MatrixXd theta = cd::right_divide_lower(
       f.L.bottomLeftCorner(ky, ku + kw), f.L.topLeftCorner(ku + kw, ku + kw), !f.used_qr, 1e-10);
   const Eigen::MatrixXd g = cd::multiply(theta.rightCols(kw), f.L.block(ku, ku, kw, kw));
-  const bool fast = state.range(4) == 1;
+  const auto leading = [&] { return cd::leading_left_svd(g, cd::gram_spectrum(g), n); };
+  const auto refined = [&] {
+    cd::LeftSvd x = cd::left_svd(g);
+    cd::refine_leading_svd(x, n);
+    return x;
+  };
+  const long kind = state.range(4);
   for (auto _ : state) {
-    if (fast) {
-      cd::LeftSvd x = cd::left_svd(g);
-      cd::refine_leading_svd(x, n);
-      benchmark::DoNotOptimize(x.U.data());
-    } else {
+    if (kind == 2)
+      benchmark::DoNotOptimize(leading().U.data());
+    else if (kind == 1)
+      benchmark::DoNotOptimize(refined().U.data());
+    else
       benchmark::DoNotOptimize(cd::svd(g, cd::svd_u).U.data());
-    }
   }
-  cd::LeftSvd x = cd::left_svd(g);
-  cd::refine_leading_svd(x, n);
+  const Eigen::VectorXd got = kind == 2 ? leading().values : refined().values;
   const Eigen::VectorXd ref = cd::svd(g).values;
   for (Eigen::Index i = 0; i < n; ++i)
-    if (!(std::abs(x.values(i) - ref(i)) <= 1e-12 * ref(i))) state.SkipWithError("singular values differ");
+    if (!(std::abs(got(i) - ref(i)) <= 1e-12 * ref(i))) state.SkipWithError("singular values differ");
 }
 BENCHMARK(BM_Subspace_StepSvd)
-    ->ArgsProduct({{2}, {6}, {15}, {1000}, {0, 1}})
-    ->ArgsProduct({{2}, {6}, {10}, {4000}, {0, 1}})
-    ->ArgsProduct({{2}, {2}, {15}, {1024}, {0, 1}})
-    ->ArgsProduct({{1}, {1}, {10}, {500}, {0, 1}})
+    ->ArgsProduct({{2}, {6}, {15}, {1000}, {0, 1, 2}})
+    ->ArgsProduct({{2}, {6}, {10}, {4000}, {0, 1, 2}})
+    ->ArgsProduct({{2}, {2}, {15}, {1024}, {0, 1, 2}})
+    ->ArgsProduct({{1}, {1}, {10}, {500}, {0, 1, 2}})
     ->ArgNames({"m", "p", "s", "N", "svd"})
     ->Unit(benchmark::kMillisecond);
 
