@@ -130,11 +130,11 @@ TEST(SubspaceLeftSvd, AgreesWithTheJacobiSvdOnValuesAndLeadingSubspace) {
 }
 
 // The blocked Cholesky of the triangular factor against the unblocked one (`lti::detail::cholesky`) and
-// against its definition, on sizes below, at and across the 32-column panels: L Lᵀ reproduces the matrix to
+// against its definition, on sizes below, at and across the 24-column panels: L Lᵀ reproduces the matrix to
 // 1e-14 of its norm (backward stability: a few n ε), the two factors agree to 1e-12 relative (condition about
 // 1e3 here: forward error ≲ cond · n ε), the upper part is exactly zero; an indefinite matrix is refused.
 TEST(SubspaceCholesky, BlockedEqualsUnblockedAndReproducesTheMatrix) {
-  for (const Eigen::Index n : {1, 5, 32, 33, 70, 240}) {
+  for (const Eigen::Index n : {1, 5, 24, 25, 70, 240}) {
     const Eigen::MatrixXd q = orthonormal(n, 7 + int(n));
     Eigen::VectorXd d(n);
     for (Eigen::Index i = 0; i < n; ++i)

@@ -14,6 +14,17 @@
 
 namespace ctrlkit::identification::subspace {
 
+namespace detail {
+
+/// True when every entry of `a` is finite: `a - a` is zero for finite entries and NaN otherwise, and its sum
+/// is a vectorised reduction (Eigen's `allFinite` tests entry by entry: 24-35 us against 3 us on 240 x 240).
+template <class CompiledOnUse = void>
+bool all_finite(const Eigen::Ref<const Eigen::MatrixXd>& a) {
+  return (a.array() - a.array()).sum() == 0.0;
+}
+
+}  // namespace detail
+
 /// Streaming accumulator of `Φ = H Hᵀ` for the block Hankel matrix H of `w_k = [u_k; y_k]`
 /// (d = m + p) with `2s` block rows and `j = N - 2s + 1` columns (see `block_hankel`).
 ///
@@ -56,8 +67,9 @@ class HankelCorrelation {
     constexpr const char* fn = "ctrlkit::identification::subspace::HankelCorrelation::push";
     CTRLKIT_REQUIRE(u.cols() == m_, fn, "u: expected ", m_, " columns, got ", u.cols());
     CTRLKIT_REQUIRE_SIZE(y, u.rows(), p_, fn, "y");
-    CTRLKIT_REQUIRE_FINITE(u, fn, "u");
-    CTRLKIT_REQUIRE_FINITE(y, fn, "y");
+    // The fast test first; `CTRLKIT_REQUIRE_FINITE` finds and reports the bad entry.
+    if (!detail::all_finite(u)) CTRLKIT_REQUIRE_FINITE(u, fn, "u");
+    if (!detail::all_finite(y)) CTRLKIT_REQUIRE_FINITE(y, fn, "y");
     for (Eigen::Index k = 0; k < u.rows(); ++k) {
       buf_.col(fill_).head(m_) = u.row(k).transpose();
       buf_.col(fill_).tail(p_) = y.row(k).transpose();
@@ -129,7 +141,8 @@ class HankelCorrelation {
     const Eigen::MatrixXd tail = buf_.middleCols(fill_ - (r - 1), r - 1);
     const double dj = static_cast<double>(j);
     Eigen::MatrixXd out(t, t);
-    Eigen::MatrixXd blk(d, d);  // Φ(a, a + δ) along the block diagonal δ
+    Eigen::MatrixXd blk(d, d);     // Φ(a, a + δ) along the block diagonal δ
+    Eigen::MatrixXd scaled(d, d);  // blk / j: one vectorised division per block, not one per scattered entry
     for (Eigen::Index delta = 0; delta < r; ++delta) {
       blk = first.middleRows(delta * d, d).transpose();
       for (Eigen::Index a = 0; a + delta < r; ++a) {
@@ -138,13 +151,13 @@ class HankelCorrelation {
           for (Eigen::Index k = 0; k < d; ++k)
             for (Eigen::Index i = 0; i < d; ++i)
               blk(i, k) = blk(i, k) + tail(i, a - 1) * tail(k, b - 1) - head_(i, a - 1) * head_(k, b - 1);
+        scaled = blk / dj;
         for (Eigen::Index k = 0; k < d; ++k) {
           const Eigen::Index rk = pos[std::size_t(b * d + k)];
           for (Eigen::Index i = 0; i < d; ++i) {
             const Eigen::Index ri = pos[std::size_t(a * d + i)];
-            const double v = blk(i, k) / dj;
-            out(ri, rk) = v;
-            out(rk, ri) = v;
+            out(ri, rk) = scaled(i, k);
+            out(rk, ri) = scaled(i, k);
           }
         }
       }

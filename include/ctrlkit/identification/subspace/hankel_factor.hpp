@@ -59,22 +59,26 @@ std::vector<Eigen::Index> factor_row_order(Eigen::Index m, Eigen::Index p, Eigen
 }
 
 /// Blocked Cholesky in place: on entry the lower triangle of `a` holds a symmetric matrix, on success `a`
-/// is its lower-triangular factor (upper part zero). Left-looking in panels of 32 columns: the update of a
-/// panel by the columns before it is one matrix product (`detail::multiply`, Eigen's GEMM), the panel itself
-/// is factored column by column (`lti::detail::cholesky_columns`, the unblocked kernel). The same factor as
-/// `lti::detail::cholesky` up to rounding (another order of the same sums) and 2-3x faster on the 240 x 240
-/// correlation of 6 outputs with s = 15, where the unblocked loops were a sixth of the whole identification.
-/// Returns false when a pivot is not positive (or not a number), `a` then partly overwritten.
+/// is its lower-triangular factor (upper part zero). Left-looking in panels of 24 columns: the update of a
+/// panel by the columns before it is one matrix product written into the panel (Eigen's GEMM, no
+/// temporaries), the panel itself is factored column by column (`lti::detail::cholesky_columns`, the
+/// unblocked kernel). The same factor as `lti::detail::cholesky` up to rounding (another order of the same
+/// sums). 24 columns (the GEMM kernel's row block) rather than 32: a third of the flops sit in the unblocked
+/// panels at 32, which are slower than the product; 16 and 24 were equally fast on the 240 x 240 correlation
+/// of 6 outputs with s = 15, 8 and 48 slower. Returns false when a pivot is not positive (or not a number),
+/// `a` then partly overwritten.
 template <class CompiledOnUse = void>
 bool blocked_cholesky(Eigen::MatrixXd& a) {
-  namespace cd = ::ctrlkit::detail;
   const Eigen::Index n = a.rows();
-  constexpr Eigen::Index nb = 32;
+  constexpr Eigen::Index nb = 24;
   for (Eigen::Index j0 = 0; j0 < n; j0 += nb) {
     const Eigen::Index jb = std::min(nb, n - j0), rows = n - j0;
-    if (j0 > 0)
-      a.block(j0, j0, rows, jb) -=
-          cd::multiply(a.block(j0, 0, rows, j0), cd::transposed(a.block(j0, 0, jb, j0)));
+    if (j0 > 0) {
+      // Refs: one product type (column-major times transposed column-major) for every block shape.
+      Eigen::Ref<Eigen::MatrixXd> panel = a.block(j0, j0, rows, jb);
+      const Eigen::Ref<const Eigen::MatrixXd> left = a.block(j0, 0, rows, j0), top = a.block(j0, 0, jb, j0);
+      panel.noalias() -= left * top.transpose();
+    }
     if (!::ctrlkit::lti::detail::cholesky_columns(a.data(), n, j0, j0 + jb)) return false;
   }
   for (Eigen::Index j = 1; j < n; ++j)
@@ -82,21 +86,25 @@ bool blocked_cholesky(Eigen::MatrixXd& a) {
   return true;
 }
 
-/// Cholesky of the permuted correlation `r` (its lower triangle is read) into `l`; returns false (and
-/// min_pivot) when it breaks down or a normalised pivot L_ii² / R_ii falls below `tol`.
+/// Cholesky of the permuted correlation `r` (its lower triangle is read, its entries finite) into `l`;
+/// returns false (and min_pivot) when it breaks down or a normalised pivot L_ii² / R_ii falls below `tol`.
 template <class CompiledOnUse = void>
 bool cholesky_factor(const Eigen::MatrixXd& r, double tol, Eigen::MatrixXd& l, double& min_pivot) {
   min_pivot = 0.0;
-  const Eigen::VectorXd diag = r.diagonal();
   // A copy rather than a move, on purpose: the freed 460 kB of `r` (6 outputs, s = 15) is a hole below L
   // that the subspace step's temporaries reuse; with a move they grew the heap above L, and glibc trimmed
   // and re-faulted about 1 MB on every call (2 brk calls per call, 1.2 -> 3.4 ms in a loop of calls).
   l = r;
   if (!blocked_cholesky(l)) return false;
+  // No finiteness test of L: with a finite R, the first non-finite entry of L can only be an overflow
+  // l(i, k) = (...) / l(k, k) below a tiny pivot, and then the pivot of row i, R_ii minus a sum of squares
+  // including l(i, k)², is -inf or NaN and `blocked_cholesky` has already returned false.
   min_pivot = 1.0;
-  for (Eigen::Index i = 0; i < l.rows(); ++i)
-    min_pivot = std::min(min_pivot, diag(i) > 0.0 ? l(i, i) * l(i, i) / diag(i) : 0.0);
-  return l.allFinite() && min_pivot >= tol;
+  for (Eigen::Index i = 0; i < l.rows(); ++i) {
+    const double rii = r(i, i);
+    min_pivot = std::min(min_pivot, rii > 0.0 ? l(i, i) * l(i, i) / rii : 0.0);
+  }
+  return min_pivot >= tol;
 }
 
 /// Lower-triangular L with L Lᵀ = R for a positive semidefinite R (symmetric square root, then QR).
@@ -128,7 +136,7 @@ template <class CompiledOnUse = void>
   const std::vector<Eigen::Index> perm = detail::factor_row_order(m, p, s);
   const Eigen::MatrixXd r = corr.correlation(perm);  // factor order
   CTRLKIT_REQUIRE(
-      r.allFinite(), "ctrlkit::identification::subspace::hankel_factor",
+      detail::all_finite(r), "ctrlkit::identification::subspace::hankel_factor",
       "u, y: too large in magnitude, the sums of their products overflow (beyond 1e308); scale the "
       "data (e.g. to unit variance) before identification");
   HankelFactor f{Eigen::MatrixXd(), m, p, s, corr.columns(), false, 0.0};
