@@ -195,6 +195,19 @@ TEST(HankelCorrelation, StreamingEqualsExplicitProduct) {
   twice[1] = twice[0];
   EXPECT_THROW((void)b.correlation(twice), ctrlkit::invalid_argument);
   EXPECT_THROW((void)b.correlation(std::vector<Eigen::Index>(3, 0)), ctrlkit::invalid_argument);
+  // A non-finite sample is refused by the vectorised test, and the message names the first bad entry.
+  Eigen::MatrixXd bad = est.u.topRows(40);
+  bad(9, 1) = -std::numeric_limits<double>::infinity();
+  try {
+    b.push(bad, est.y.topRows(40));
+    ADD_FAILURE() << "push accepted an infinite input";
+  } catch (const ctrlkit::invalid_argument& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("HankelCorrelation::push: u: expected finite entries, got -inf at (9, 1)"),
+        std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(b.samples(), est.u.rows());  // nothing of the refused block was taken
 }
 
 // Innovations form on noisy data: K solves the filter Riccati equation (residual 1e-10 relative), the
