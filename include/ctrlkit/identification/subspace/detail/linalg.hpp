@@ -183,7 +183,7 @@ void refine_leading_svd(LeftSvd& d, Eigen::Index n) {
 /// iteration in its root-free form (Pal, Walker and Kahan; Parlett, "The Symmetric Eigenvalue Problem",
 /// §8.15): the sweep works on the squares e_i² and the squared cosines and sines, so that a rotation costs
 /// two divisions instead of a square root and two divisions, and the chase, which is one chain of dependent
-/// operations, runs about twice as fast as the QR of `Eigen::SelfAdjointEigenSolver`. Shifts are Wilkinson's
+/// operations, runs about 1.5x as fast as the QR of `Eigen::SelfAdjointEigenSolver`. Shifts are Wilkinson's
 /// from the leading 2 x 2 block (one square root per sweep); an off-diagonal is negligible when
 /// `e_i² <= ε² (|d_i| + |d_{i+1}|)²`, the test of Eigen's solver. The same backward stability as the QR:
 /// absolute errors of a few ε ||T||. Returns false after 30 sweeps per eigenvalue without convergence.
