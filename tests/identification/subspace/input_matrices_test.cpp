@@ -185,6 +185,70 @@ TEST(InputMatrices, FactorEstimatorAgreesWithTheRegressionOnNoiselessData) {
   }
 }
 
+// The x0 regression of InputEstimator::factor (`InitialStateAccumulator`) has a per-sample kernel compiled
+// for 1 <= n <= 8 and one with a run-time n: both on noise-free data from a 2-input, 2-output system
+// (rotation blocks of radius 0.97 down to 0.5), where the least squares is consistent and x0 must be the
+// true one up to the regressor's conditioning times rounding (measured while writing the test: 5e-15 and
+// 1.2e-14 for n = 3 and 10, entries O(1), scaled condition numbers 2.5 and 4.2; the tolerance 1e-12
+// leaves a factor of 80). The record (3000 samples) outlasts the decay of C A^k (0.97^k < 1e-30 from
+// about sample 2270): `decayed` is then set, and further samples change nothing (the same x0, bit for
+// bit). Pushed in chunks of 1, 7, 100, 300 and the rest, the result is the one-push result up to the
+// QR's summation order, and equals `estimate_initial_state` (rows built from `lti::simulate`, a separate
+// derivation of the same regression): measured below 3e-15, tolerance 1e-13.
+TEST(InputMatrices, InitialStateKernelsGiveTheTrueStateAndStopOnceDecayed) {
+  for (const int n : {3, 10}) {
+    SCOPED_TRACE(::testing::Message() << "n = " << n);
+    const int m = 2, p = 2, samples = 3000;
+    auto gen = ctrlkit::testing::rng(17);
+    std::normal_distribution<double> nd(0.0, 1.0);
+    const double radius[] = {0.97, 0.9, 0.8, 0.7, 0.5}, angle[] = {0.1, 0.5, 0.9, 1.4, 2.0};
+    lti::StateSpaceModel sys;
+    sys.A = Eigen::MatrixXd::Zero(n, n);
+    for (int b = 0; 2 * b < n; ++b) {
+      if (2 * b + 1 == n) {
+        sys.A(2 * b, 2 * b) = radius[b];
+      } else {
+        const double r = radius[b], w = angle[b];
+        sys.A.block(2 * b, 2 * b, 2, 2) << r * std::cos(w), -r * std::sin(w), r * std::sin(w),
+            r * std::cos(w);
+      }
+    }
+    sys.B = Eigen::MatrixXd::NullaryExpr(n, m, [&] { return nd(gen); });
+    sys.C = Eigen::MatrixXd::NullaryExpr(p, n, [&] { return nd(gen); });
+    sys.D = Eigen::MatrixXd::NullaryExpr(p, m, [&] { return nd(gen); });
+    sys.x0 = Eigen::VectorXd::NullaryExpr(n, [&] { return nd(gen); });
+    const Eigen::MatrixXd u = Eigen::MatrixXd::NullaryExpr(samples, m, [&] { return nd(gen); });
+    const Eigen::MatrixXd y = lti::simulate(sys, u, sys.x0);
+
+    id::InitialStateAccumulator whole(sys.A, sys.B, sys.C, sys.D);
+    whole.push(u, y);
+    EXPECT_TRUE(whole.decayed());
+    Eigen::Index rank = 0;
+    Eigen::VectorXd sv;
+    const Eigen::VectorXd x0 = whole.solve(1e-10, rank, sv);
+    EXPECT_EQ(rank, n);
+    EXPECT_EQ(sv.size(), n);
+    EXPECT_TRUE(ctrlkit::testing::near_rel(x0, sys.x0, 1e-12));
+    EXPECT_TRUE(ctrlkit::testing::near_rel(x0, id::estimate_initial_state(sys, u, y), 1e-13));
+
+    id::InitialStateAccumulator chunked(sys.A, sys.B, sys.C, sys.D);
+    Eigen::Index k = 0;
+    for (const Eigen::Index size : {1, 7, 100, 300, samples - 408}) {
+      EXPECT_FALSE(chunked.decayed());
+      chunked.push(u.middleRows(k, size), y.middleRows(k, size));
+      k += size;
+    }
+    EXPECT_EQ(chunked.samples(), samples);
+    Eigen::Index rank2 = 0;
+    EXPECT_TRUE(ctrlkit::testing::near_rel(chunked.solve(1e-10, rank2, sv), x0, 1e-13));
+
+    whole.push(u.topRows(500), -y.topRows(500));  // after the decay: counted, no effect
+    EXPECT_EQ(whole.samples(), samples + 500);
+    const Eigen::VectorXd again = whole.solve(1e-10, rank, sv);
+    EXPECT_EQ((again - x0).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
 // The streamed identification with the factor's B, D reads the record a second time only for x0, and
 // gives the in-memory result (same correlation up to summation order, so the same model to ~1e-9 as in
 // IdentifySubspaceStreamed.EqualsTheBatchIdentification); without x0 it reads the record once.

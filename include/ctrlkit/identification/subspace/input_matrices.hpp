@@ -66,10 +66,9 @@ class StreamedLeastSquares {
     for (Eigen::Index j = 0; j < c; ++j) {
       double* bj = b + j * ld;
       double big = 0.0;
-      for (Eigen::Index i = 0; i < r; ++i) {
-        bj[i] *= colscale_(j);
-        big = std::max(big, std::abs(bj[i]));
-      }
+      if (colscale_(j) != 1.0)  // (the usual case 1 needs no pass)
+        for (Eigen::Index i = 0; i < r; ++i) bj[i] *= colscale_(j);
+      for (Eigen::Index i = 0; i < r; ++i) big = std::max(big, std::abs(bj[i]));
       for (Eigen::Index i = 0; i <= j; ++i) big = std::max(big, std::abs(tri_(i, j)));
       if (big > 1e100 && std::isfinite(big)) {
         const double f = std::ldexp(1.0, -std::ilogb(big));
@@ -256,6 +255,113 @@ inline RegressorKernel regressor_kernel(Eigen::Index n) {
   }
 }
 
+/// Per-sample kernel of `InitialStateAccumulator`, in plain loops over column-major arrays: for up to
+/// `samples` samples, writes the p rows `[C A^k, y_k - C x_k - D u_k]` at row `p i` of `rows` (leading
+/// dimension `ld`; i the sample's index in the call), advances x_{k+1} = A x_k + B u_k and C A^{k+1}, and
+/// stops after the sample whose C A^{k+1} has decayed below `cut` (`decayed` is then set). Returns the
+/// samples written. C A^k is kept transposed, `cakt` = (C A^k)ᵀ (n x p), so that its update
+/// `Aᵀ (C A^k)ᵀ` runs over the state index, whose length `N` is known at compile time for 1 <= n <= 8
+/// (0: run-time n), as in `regressor_rows`.
+struct InitialStateState {
+  Eigen::Index n, m, p;
+  const double* A;    // n x n
+  const double* At;   // n x n, Aᵀ
+  const double* B;    // n x m
+  const double* C;    // p x n
+  const double* D;    // p x m
+  double* x;          // n, state of the x0 = 0 response
+  double* x_next;     // n, scratch
+  double* cakt;       // n x p, (C A^k)ᵀ
+  double* cakt_next;  // n x p, scratch
+  double cut;
+};
+
+template <int N>
+Eigen::Index initial_state_rows(InitialStateState& st, const double* u, Eigen::Index u_stride,
+                                const double* y, Eigen::Index y_stride, Eigen::Index samples, double* rows,
+                                Eigen::Index ld, bool& decayed) {
+  const Eigen::Index n = N > 0 ? N : st.n, m = st.m, p = st.p;
+  // Sums go to local arrays when n is known (registers; through st's pointers the compiler must assume
+  // aliasing and store every partial sum), to st's scratch otherwise.
+  constexpr int L = N > 0 ? N : 1;
+  double xl[L], acc[L];
+  double* x = N > 0 ? xl : st.x;
+  double* sum = N > 0 ? acc : st.x_next;
+  if constexpr (N > 0)
+    for (Eigen::Index i = 0; i < n; ++i) xl[i] = st.x[i];
+  Eigen::Index k = 0;
+  while (k < samples) {
+    const double* uk = u + k;
+    double* r = rows + k * p;
+    for (Eigen::Index i = 0; i < p; ++i) {  // [C A^k (from its transpose), y_k - C x_k - D u_k]
+      const double* ct = st.cakt + n * i;
+      for (Eigen::Index l = 0; l < n; ++l) r[i + ld * l] = ct[l];
+      double e = y[k + i * y_stride];
+      for (Eigen::Index l = 0; l < n; ++l) e -= st.C[i + p * l] * x[l];
+      for (Eigen::Index c = 0; c < m; ++c) e -= st.D[i + p * c] * uk[c * u_stride];
+      r[i + ld * n] = e;
+    }
+    for (Eigen::Index i = 0; i < n; ++i) sum[i] = 0.0;  // x_{k+1} = A x_k + B u_k
+    for (Eigen::Index l = 0; l < n; ++l)
+      for (Eigen::Index i = 0; i < n; ++i) sum[i] += st.A[i + n * l] * x[l];
+    for (Eigen::Index c = 0; c < m; ++c)
+      for (Eigen::Index i = 0; i < n; ++i) sum[i] += st.B[i + n * c] * uk[c * u_stride];
+    if constexpr (N > 0) {
+      for (Eigen::Index i = 0; i < n; ++i) xl[i] = acc[i];
+    } else {
+      std::swap(st.x, st.x_next);
+      x = st.x;
+      sum = st.x_next;
+    }
+    double big = 0.0;
+    for (Eigen::Index i = 0; i < p; ++i) {  // (C A^{k+1})ᵀ = Aᵀ (C A^k)ᵀ, column by column
+      const double* in = st.cakt + n * i;
+      double* out = N > 0 ? acc : st.cakt_next + n * i;
+      for (Eigen::Index j = 0; j < n; ++j) out[j] = 0.0;
+      for (Eigen::Index l = 0; l < n; ++l)
+        for (Eigen::Index j = 0; j < n; ++j) out[j] += st.At[j + n * l] * in[l];
+      for (Eigen::Index j = 0; j < n; ++j) big = std::max(big, std::abs(out[j]));
+      if constexpr (N > 0)
+        for (Eigen::Index j = 0; j < n; ++j) st.cakt_next[j + n * i] = acc[j];
+    }
+    std::swap(st.cakt, st.cakt_next);
+    ++k;
+    if (!(big > st.cut)) {  // the remaining rows are zero (see decayed_output_map)
+      decayed = true;
+      break;
+    }
+  }
+  if constexpr (N > 0)
+    for (Eigen::Index i = 0; i < n; ++i) st.x[i] = xl[i];
+  return k;
+}
+
+/// `initial_state_rows<n>` for 1 <= n <= 8, `initial_state_rows<0>` (run-time n) otherwise.
+using InitialStateKernel = Eigen::Index (*)(InitialStateState&, const double*, Eigen::Index, const double*,
+                                            Eigen::Index, Eigen::Index, double*, Eigen::Index, bool&);
+inline InitialStateKernel initial_state_kernel(Eigen::Index n) {
+  switch (n) {
+    case 1:
+      return &initial_state_rows<1>;
+    case 2:
+      return &initial_state_rows<2>;
+    case 3:
+      return &initial_state_rows<3>;
+    case 4:
+      return &initial_state_rows<4>;
+    case 5:
+      return &initial_state_rows<5>;
+    case 6:
+      return &initial_state_rows<6>;
+    case 7:
+      return &initial_state_rows<7>;
+    case 8:
+      return &initial_state_rows<8>;
+    default:
+      return &initial_state_rows<0>;
+  }
+}
+
 }  // namespace detail
 
 /// Streaming least squares for `θ = [x0; vec B; vec D]` given A and C: the model output
@@ -400,7 +506,8 @@ class InitialStateAccumulator {
     CTRLKIT_REQUIRE_FINITE(C, fn, "C");
     CTRLKIT_REQUIRE_FINITE(D, fn, "D");
     x_ = Eigen::VectorXd::Zero(n);
-    cak_ = C;
+    at_ = A.transpose();
+    cakt_ = C.transpose();
     cut_ = detail::decayed_output_map * C.cwiseAbs().maxCoeff();
   }
 
@@ -413,44 +520,28 @@ class InitialStateAccumulator {
     CTRLKIT_REQUIRE_SIZE(y, u.rows(), c_.rows(), fn, "y");
     CTRLKIT_REQUIRE_FINITE(u, fn, "u");
     CTRLKIT_REQUIRE_FINITE(y, fn, "y");
-    const Eigen::Index n = a_.rows(), m = b_.cols(), p = c_.rows();
-    constexpr Eigen::Index chunk = 512;
-    Eigen::MatrixXd rows(chunk * p, n + 1);
+    const Eigen::Index n = a_.rows(), p = c_.rows();
+    // Blocks of about 256 rows (the panel of `StreamedLeastSquares::add`): small enough for the heap's
+    // free lists and the L1/L2 caches (a 512-sample block, 170 kB on 6 outputs, was mapped fresh and
+    // page-faulted on every call).
+    const Eigen::Index chunk = std::max<Eigen::Index>(1, 256 / p);
+    Eigen::MatrixXd rows(std::min(chunk, std::max<Eigen::Index>(u.rows(), 1)) * p, n + 1);
     Eigen::VectorXd next(n);
-    Eigen::MatrixXd cak_next(p, n);
-    Eigen::Index fill = 0;
-    // Plain loops: n, m, p are small, and Eigen's dynamic-size products would allocate per sample.
-    for (Eigen::Index k = 0; k < u.rows() && !decayed_; ++k) {
-      for (Eigen::Index i = 0; i < p; ++i) {  // [C A^k, y_k - C x_k - D u_k]
-        double e = y(k, i);
-        for (Eigen::Index l = 0; l < n; ++l) e -= c_(i, l) * x_(l);
-        for (Eigen::Index l = 0; l < m; ++l) e -= d_(i, l) * u(k, l);
-        for (Eigen::Index l = 0; l < n; ++l) rows(fill * p + i, l) = cak_(i, l);
-        rows(fill * p + i, n) = e;
-      }
-      for (Eigen::Index i = 0; i < n; ++i) {
-        double acc = 0.0;
-        for (Eigen::Index l = 0; l < n; ++l) acc += a_(i, l) * x_(l);
-        for (Eigen::Index l = 0; l < m; ++l) acc += b_(i, l) * u(k, l);
-        next(i) = acc;
-      }
-      x_.swap(next);
-      double big = 0.0;
-      for (Eigen::Index j = 0; j < n; ++j)
-        for (Eigen::Index i = 0; i < p; ++i) {
-          double acc = 0.0;
-          for (Eigen::Index l = 0; l < n; ++l) acc += cak_(i, l) * a_(l, j);
-          cak_next(i, j) = acc;
-          big = std::max(big, std::abs(acc));
-        }
-      cak_.swap(cak_next);
-      decayed_ = !(big > cut_);  // the remaining rows are zero (see detail::decayed_output_map)
-      if (++fill == chunk) {
-        ls_.add(rows);
-        fill = 0;
-      }
+    Eigen::MatrixXd cakt_next(n, p);
+    detail::InitialStateState st{n,         b_.cols(), p,         a_.data(),   at_.data(),   b_.data(),
+                                 c_.data(), d_.data(), x_.data(), next.data(), cakt_.data(), cakt_next.data(),
+                                 cut_};
+    const detail::InitialStateKernel kernel = detail::initial_state_kernel(n);
+    for (Eigen::Index k = 0; k < u.rows() && !decayed_;) {
+      const Eigen::Index take = std::min(rows.rows() / p, u.rows() - k);
+      const Eigen::Index done = kernel(st, u.data() + k, u.outerStride(), y.data() + k, y.outerStride(), take,
+                                       rows.data(), rows.rows(), decayed_);
+      ls_.add(rows.topRows(done * p));
+      k += done;
     }
-    ls_.add(rows.topRows(fill * p));
+    // The kernel swaps the buffers it writes into: keep the current x_k and (C A^k)ᵀ in x_ and cakt_.
+    if (st.x != x_.data()) x_.swap(next);
+    if (st.cakt != cakt_.data()) cakt_.swap(cakt_next);
     samples_ += u.rows();
   }
 
@@ -476,8 +567,9 @@ class InitialStateAccumulator {
  private:
   Eigen::MatrixXd a_, b_, c_, d_;
   detail::StreamedLeastSquares ls_;
-  Eigen::VectorXd x_;    // state of the x0 = 0 response at the next sample
-  Eigen::MatrixXd cak_;  // C A^k at the next sample
+  Eigen::VectorXd x_;     // state of the x0 = 0 response at the next sample
+  Eigen::MatrixXd at_;    // Aᵀ
+  Eigen::MatrixXd cakt_;  // (C A^k)ᵀ at the next sample
   double cut_ = 0.0;
   bool decayed_ = false;
   Eigen::Index samples_ = 0;
