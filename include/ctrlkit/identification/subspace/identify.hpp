@@ -465,58 +465,60 @@ InputMatrices input_matrices_from_factor(const HankelFactor& f, const SubspaceSt
   const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows, n = st.order;
   const Eigen::Index ku = m * s, kw = (m + p) * s, ky = p * s, nd = estimate_d ? p : 0;
   namespace cd = ::ctrlkit::detail;
-  const Eigen::MatrixXd g = cd::lstsq(st.gamma, Eigen::MatrixXd::Identity(ky, ky), rtol);  // Γ_s⁺, n x ps
-  const Eigen::MatrixXd g1 =
-      cd::lstsq(st.gamma.topRows(ky - p), Eigen::MatrixXd::Identity(ky - p, ky - p), rtol);  // Γ_{s-1}⁺
+  // Pseudo-inverses V_r Σ_r⁻¹ U_rᵀ: `lstsq(Γ, I)` without its product by the identity (n (ps)² flops and
+  // the packing of I, 7 % of the stage on 6 outputs, s = 15); the same values.
+  const auto pinv = [rtol](const Eigen::MatrixXd& a) {
+    const cd::Svd d = cd::svd(a, cd::svd_u | cd::svd_v);
+    const Eigen::Index rank = cd::numerical_rank(d.values, rtol);
+    const Eigen::VectorXd inv = d.values.head(rank).cwiseInverse();
+    return cd::multiply(d.V.leftCols(rank), cd::scale_rows(cd::transposed(d.U.leftCols(rank)), inv));
+  };
+  const Eigen::MatrixXd g = pinv(st.gamma);                   // Γ_s⁺, n x ps
+  const Eigen::MatrixXd g1 = pinv(st.gamma.topRows(ky - p));  // Γ_{s-1}⁺
   // The residual's U_f columns.
   const Eigen::MatrixXd xs = cd::multiply(g, f.L.block(ku + kw, 0, ky, ku));
   Eigen::MatrixXd res(n + p, ku);
   res.topRows(n) = cd::multiply(g1, f.L.block(ku + kw + p, 0, ky - p, ku)) - cd::multiply(st.A, xs);
   res.bottomRows(p) = f.L.block(ku + kw, 0, p, ku) - cd::multiply(st.C, xs);
-  Eigen::MatrixXd ob(std::max<Eigen::Index>(ky - p, 1), n);  // O_{s-1} = [C; C A; ...; C A^{s-2}]
-  ob.topRows(p) = st.C;
-  for (Eigen::Index i = 1; i + 1 < s; ++i)
-    ob.middleRows(i * p, p) = cd::multiply(ob.middleRows((i - 1) * p, p), st.A);
-  // T_c: block column c of 𝒦 as a function of one input column's (b, d): 𝒦(:, c m + j) = T_c [b_j; d_j].
+  // T_c: block column c of 𝒦 as a function of one input column's (b, d): 𝒦(:, c m + j) = T_c [b_j; d_j],
+  // stored as column c of tt (vec T_c, h nt values) for the product below.
   const Eigen::Index nt = n + nd, h = n + p;
-  Eigen::MatrixXd t(h * s, nt);  // [T_0; ...; T_{s-1}]
-  for (Eigen::Index c = 0; c < s; ++c) {
-    // Γ_s⁺ H_s(:, c) = G_c D + N_c B with N_c = Γ_s⁺(:, blocks > c) O_{s-1-c}; the same for Γ_{s-1}⁺ H_{s-1}
-    // at block c - 1.
-    const Eigen::Index later = (s - 1 - c) * p;
-    Eigen::MatrixXd nb = Eigen::MatrixXd::Zero(n, n), nb1 = Eigen::MatrixXd::Zero(n, n);
-    if (later > 0) nb = cd::multiply(g.middleCols((c + 1) * p, later), ob.topRows(later));
-    if (c == 0) {
-      nb1.setIdentity();  // the B of [B, Γ_{s-1}⁺ H_{s-1}]
-    } else if (later > 0) {
-      nb1 = cd::multiply(g1.middleCols(c * p, later), ob.topRows(later));
-    }
-    t.block(c * h, 0, n, n) = nb1 - cd::multiply(st.A, nb);
-    t.block(c * h + n, 0, p, n) = -cd::multiply(st.C, nb);
+  Eigen::MatrixXd tt(h * nt, s);
+  // Γ_s⁺ H_s(:, c) = G_c D + N_c B with N_c = Σ_{b>c} G_b C A^{b-c-1} (G_b: block column b of Γ_s⁺); the
+  // same for Γ_{s-1}⁺ H_{s-1} at block c - 1, M_c = Σ_{c<=b<=s-2} G1_b C A^{b-c}. Both by the backward
+  // recurrences N_{c-1} = G_c C + N_c A, M_{c-1} = G1_{c-1} C + M_c A (n x n products, where the sums
+  // over blocks were n x (s-1-c) p x n products with O_{s-1}).
+  Eigen::MatrixXd nb = Eigen::MatrixXd::Zero(n, n), nb1 = Eigen::MatrixXd::Zero(n, n);  // N_{s-1}, M_{s-1}
+  for (Eigen::Index c = s - 1; c >= 0; --c) {
+    Eigen::Map<Eigen::MatrixXd> tc(tt.col(c).data(), h, nt);
+    if (c == 0) nb1.setIdentity();  // the B of [B, Γ_{s-1}⁺ H_{s-1}]
+    tc.topLeftCorner(n, n) = nb1 - cd::multiply(st.A, nb);
+    tc.bottomLeftCorner(p, n) = -cd::multiply(st.C, nb);
     if (nd > 0) {
       const Eigen::MatrixXd gc = g.middleCols(c * p, p);
       Eigen::MatrixXd top = -cd::multiply(st.A, gc), bottom = -cd::multiply(st.C, gc);
       if (c > 0) top += g1.middleCols((c - 1) * p, p);
       if (c == 0) bottom.diagonal().array() += 1.0;
-      t.block(c * h, n, n, p) = top;
-      t.block(c * h + n, n, p, p) = bottom;
+      tc.topRightCorner(n, p) = top;
+      tc.bottomRightCorner(p, p) = bottom;
     }
+    if (c > 0) nb = cd::multiply(g.middleCols(c * p, p), st.C) + cd::multiply(nb, st.A);
+    if (c > 1) nb1 = cd::multiply(g1.middleCols((c - 1) * p, p), st.C) + cd::multiply(nb1, st.A);
   }
   // The equations 𝒦(B, D) L11 = residual in the data's own coordinates (vec, column-major over h x m s):
   // dividing by L11 first would weight weakly excited input directions as much as strong ones and
   // amplify their noise by L11's condition number (it did: -500 % fits on the CD-player arm).
-  const Eigen::MatrixXd l11 = f.L.topLeftCorner(ku, ku);
-  Eigen::MatrixXd sys = Eigen::MatrixXd::Zero(h * ku, m * nt + 1);
-  for (Eigen::Index col = 0; col < ku; ++col) {
-    for (Eigen::Index c = 0; c < s; ++c)
-      for (Eigen::Index j = 0; j < m; ++j) {
-        const double w = l11(c * m + j, col);  // lower triangular: zero for col > c m + j
-        if (w == 0.0) continue;
-        for (Eigen::Index k = 0; k < nt; ++k)
-          for (Eigen::Index r = 0; r < h; ++r) sys(col * h + r, j * nt + k) += w * t(c * h + r, k);
-      }
-    for (Eigen::Index r = 0; r < h; ++r) sys(col * h + r, m * nt) = res(r, col);
+  // Input j's columns of the system, Σ_c L11(c m + j, col) T_c for every col, are one product
+  // tt L11(j::m, :) (where coefficient loops over the 12 x 12 blocks were a tenth of the stage).
+  Eigen::MatrixXd sys(h * ku, m * nt + 1);
+  Eigen::MatrixXd lj(s, ku);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    for (Eigen::Index c = 0; c < s; ++c) lj.row(c) = f.L.block(c * m + j, 0, 1, ku);
+    const Eigen::MatrixXd pj = cd::multiply(tt, lj);  // column col: vec of the h x nt block
+    for (Eigen::Index col = 0; col < ku; ++col)
+      sys.block(col * h, j * nt, h, nt) = Eigen::Map<const Eigen::MatrixXd>(pj.col(col).data(), h, nt);
   }
+  for (Eigen::Index col = 0; col < ku; ++col) sys.block(col * h, m * nt, h, 1) = res.col(col);
   StreamedLeastSquares ls(m * nt);
   ls.add(sys);
   InputMatrices out;
