@@ -66,9 +66,10 @@ class StreamedLeastSquares {
     for (Eigen::Index j = 0; j < c; ++j) {
       double* bj = b + j * ld;
       double big = 0.0;
-      if (colscale_(j) != 1.0)  // (the usual case 1 needs no pass)
-        for (Eigen::Index i = 0; i < r; ++i) bj[i] *= colscale_(j);
-      for (Eigen::Index i = 0; i < r; ++i) big = std::max(big, std::abs(bj[i]));
+      for (Eigen::Index i = 0; i < r; ++i) {
+        bj[i] *= colscale_(j);
+        big = std::max(big, std::abs(bj[i]));
+      }
       for (Eigen::Index i = 0; i <= j; ++i) big = std::max(big, std::abs(tri_(i, j)));
       if (big > 1e100 && std::isfinite(big)) {
         const double f = std::ldexp(1.0, -std::ilogb(big));
