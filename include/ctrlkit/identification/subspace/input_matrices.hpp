@@ -337,10 +337,12 @@ Eigen::Index initial_state_rows(InitialStateState& st, const double* u, Eigen::I
   return k;
 }
 
-/// `initial_state_rows<n>` for 1 <= n <= 8, `initial_state_rows<0>` (run-time n) otherwise.
+/// `initial_state_rows<n>` for 1 <= n <= 8, `initial_state_rows<0>` (run-time n) otherwise (a template, so
+/// that a program instantiates the nine kernels only if it uses `InitialStateAccumulator`).
 using InitialStateKernel = Eigen::Index (*)(InitialStateState&, const double*, Eigen::Index, const double*,
                                             Eigen::Index, Eigen::Index, double*, Eigen::Index, bool&);
-inline InitialStateKernel initial_state_kernel(Eigen::Index n) {
+template <class CompiledOnUse = void>
+InitialStateKernel initial_state_kernel(Eigen::Index n) {
   switch (n) {
     case 1:
       return &initial_state_rows<1>;
@@ -532,7 +534,7 @@ class InitialStateAccumulator {
     detail::InitialStateState st{n,         b_.cols(), p,         a_.data(),   at_.data(),   b_.data(),
                                  c_.data(), d_.data(), x_.data(), next.data(), cakt_.data(), cakt_next.data(),
                                  cut_};
-    const detail::InitialStateKernel kernel = detail::initial_state_kernel(n);
+    const detail::InitialStateKernel kernel = detail::initial_state_kernel<CompiledOnUse>(n);
     for (Eigen::Index k = 0; k < u.rows() && !decayed_;) {
       const Eigen::Index take = std::min(rows.rows() / p, u.rows() - k);
       const Eigen::Index done = kernel(st, u.data() + k, u.outerStride(), y.data() + k, y.outerStride(), take,
