@@ -457,7 +457,7 @@ void estimate_noise(const HankelFactor& f, const SubspaceStep& st, SubspaceResul
 /// lower-triangular Toeplitz matrix of D, C B, C A B, ...). In the Q basis U_f = L11 Q1ᵀ and w, v are
 /// orthogonal to it, so the residual's first m s columns equal 𝒦(B, D) L11: (n + p) m s equations in the
 /// m (n + p) unknowns, solved by `StreamedLeastSquares` (column scaling, rank decision reported). Cost
-/// O((n + p)² m² s² + s² p n²), independent of N. Exact on noise-free data. x0 is zero here
+/// O((n + p)² m² s² + s p n²), independent of N. Exact on noise-free data. x0 is zero here
 /// (`add_initial_state`).
 template <class CompiledOnUse = void>
 InputMatrices input_matrices_from_factor(const HankelFactor& f, const SubspaceStep& st, bool estimate_d,
