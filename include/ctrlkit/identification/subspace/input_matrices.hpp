@@ -40,8 +40,8 @@ namespace detail {
 /// Householder QR (a TSQR with one running factor): the (q+1) x (q+1) triangular factor of `[Φ z]`
 /// is updated by the QR of `[R; new rows]`, so memory is O(q (q + block)) for any number of rows and
 /// the condition number is that of Φ, not its square (as with normal equations).
-/// `solve` scales the columns of R to unit norm, takes its singular values (`detail::left_svd`) and, when
-/// one is below `rank_tolerance` times the largest, drops those directions (minimum-norm solution in the
+/// `solve` scales the columns of R to unit norm, takes its singular values (`detail::gram_spectrum`) and,
+/// when one is below `rank_tolerance` times the largest, drops those directions (minimum-norm solution in the
 /// kept subspace); at full rank it solves the triangular system.
 class StreamedLeastSquares {
  public:
@@ -126,11 +126,12 @@ class StreamedLeastSquares {
       rank = 0;
       return Eigen::VectorXd::Constant(q_, std::numeric_limits<double>::quiet_NaN());
     }
-    // The singular values by `left_svd` (Gram eigenproblem, then Jacobi sweeps: within a few ε σ₁ of the
-    // exact ones, as a Jacobi SVD's, at a fraction of its cost: the two-sided Jacobi SVD was half of the
-    // B/D stage of InputEstimator::factor on 6 outputs).
-    cd::LeftSvd svd = cd::left_svd(rs);
-    singular_values = svd.values;
+    // The singular values by `gram_spectrum`: from the Gram matrix's eigenvalues when every value exceeds
+    // 1e-4 σ₁ (within about ε σ₁² / σ_i ≤ 2e-12 σ₁: full rank at any tolerance below 1e-4, no vectors
+    // needed), otherwise `left_svd`'s (Gram eigenvectors and Jacobi sweeps, within a few ε σ₁ of the exact
+    // values, as a Jacobi SVD's).
+    const cd::GramSpectrum spectrum = cd::gram_spectrum(rs);
+    singular_values = spectrum.values;
     rank = cd::numerical_rank(singular_values, rank_tolerance);
     Eigen::VectorXd theta(q_);
     if (rank == q_) {
@@ -145,6 +146,7 @@ class StreamedLeastSquares {
     } else {
       // Minimum norm on the kept directions: θ = V_r Σ_r⁻¹ U_rᵀ c = W_r Σ_r⁻² U_rᵀ c (W = Rᵀ U = V Σ), with
       // the leading r vectors refined to the accuracy of a Jacobi SVD first.
+      cd::LeftSvd svd = spectrum.from_gram ? cd::left_svd(rs) : spectrum.full;  // a tolerance above 1e-4
       cd::refine_leading_svd(svd, rank);
       singular_values = svd.values;
       theta.setZero();
