@@ -301,7 +301,7 @@ struct GramSpectrum {
 /// second half (`leading_left_svd`) forms only the leading n left vectors once the order n is chosen.
 ///
 /// The Gram matrix `A Aᵀ` is reduced to tridiagonal form T (`Eigen::Tridiagonalization`) and T's
-/// eigenvalues are computed without vectors (implicit QR, `computeFromTridiagonal`). They carry an absolute
+/// eigenvalues are computed without vectors (root-free QL, `tridiagonal_eigenvalues`). They carry an absolute
 /// error of about ε σ₁², so a value σ_i taken as their square root is within about ε σ₁² / σ_i of the exact
 /// one: that is done when every eigenvalue exceeds 1e-8 λ_max (every σ_i above 1e-4 σ₁, as on noisy data),
 /// which bounds the error by about 1e4 ε σ₁ ≈ 2e-12 σ₁. Otherwise (values near sqrt(ε) σ₁, as on exact or
