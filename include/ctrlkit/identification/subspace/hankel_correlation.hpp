@@ -14,17 +14,6 @@
 
 namespace ctrlkit::identification::subspace {
 
-namespace detail {
-
-/// True when every entry of `a` is finite: `a - a` is zero for finite entries and NaN otherwise, and its sum
-/// is a vectorised reduction (Eigen's `allFinite` tests entry by entry: 24-35 us against 3 us on 240 x 240).
-template <class CompiledOnUse = void>
-bool all_finite(const Eigen::Ref<const Eigen::MatrixXd>& a) {
-  return (a.array() - a.array()).sum() == 0.0;
-}
-
-}  // namespace detail
-
 /// Streaming accumulator of `Φ = H Hᵀ` for the block Hankel matrix H of `w_k = [u_k; y_k]`
 /// (d = m + p) with `2s` block rows and `j = N - 2s + 1` columns (see `block_hankel`).
 ///
@@ -67,9 +56,8 @@ class HankelCorrelation {
     constexpr const char* fn = "ctrlkit::identification::subspace::HankelCorrelation::push";
     CTRLKIT_REQUIRE(u.cols() == m_, fn, "u: expected ", m_, " columns, got ", u.cols());
     CTRLKIT_REQUIRE_SIZE(y, u.rows(), p_, fn, "y");
-    // The fast test first; `CTRLKIT_REQUIRE_FINITE` finds and reports the bad entry.
-    if (!detail::all_finite(u)) CTRLKIT_REQUIRE_FINITE(u, fn, "u");
-    if (!detail::all_finite(y)) CTRLKIT_REQUIRE_FINITE(y, fn, "y");
+    CTRLKIT_REQUIRE_FINITE(u, fn, "u");
+    CTRLKIT_REQUIRE_FINITE(y, fn, "y");
     for (Eigen::Index k = 0; k < u.rows(); ++k) {
       buf_.col(fill_).head(m_) = u.row(k).transpose();
       buf_.col(fill_).tail(p_) = y.row(k).transpose();

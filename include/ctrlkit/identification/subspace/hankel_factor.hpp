@@ -136,7 +136,7 @@ template <class CompiledOnUse = void>
   const std::vector<Eigen::Index> perm = detail::factor_row_order(m, p, s);
   const Eigen::MatrixXd r = corr.correlation(perm);  // factor order
   CTRLKIT_REQUIRE(
-      detail::all_finite(r), "ctrlkit::identification::subspace::hankel_factor",
+      ::ctrlkit::detail::all_finite(r), "ctrlkit::identification::subspace::hankel_factor",
       "u, y: too large in magnitude, the sums of their products overflow (beyond 1e308); scale the "
       "data (e.g. to unit variance) before identification");
   HankelFactor f{Eigen::MatrixXd(), m, p, s, corr.columns(), false, 0.0};

@@ -466,16 +466,8 @@ InputMatrices input_matrices_from_factor(const HankelFactor& f, const SubspaceSt
   const Eigen::Index m = f.inputs, p = f.outputs, s = f.block_rows, n = st.order;
   const Eigen::Index ku = m * s, kw = (m + p) * s, ky = p * s, nd = estimate_d ? p : 0;
   namespace cd = ::ctrlkit::detail;
-  // Pseudo-inverses V_r Σ_r⁻¹ U_rᵀ: `lstsq(Γ, I)` without its product by the identity (n (ps)² flops and
-  // the packing of I, 7 % of the stage on 6 outputs, s = 15); the same values.
-  const auto pinv = [rtol](const Eigen::MatrixXd& a) {
-    const cd::Svd d = cd::svd(a, cd::svd_u | cd::svd_v);
-    const Eigen::Index rank = cd::numerical_rank(d.values, rtol);
-    const Eigen::VectorXd inv = d.values.head(rank).cwiseInverse();
-    return cd::multiply(d.V.leftCols(rank), cd::scale_rows(cd::transposed(d.U.leftCols(rank)), inv));
-  };
-  const Eigen::MatrixXd g = pinv(st.gamma);                   // Γ_s⁺, n x ps
-  const Eigen::MatrixXd g1 = pinv(st.gamma.topRows(ky - p));  // Γ_{s-1}⁺
+  const Eigen::MatrixXd g = cd::pseudo_inverse(st.gamma, rtol);                   // Γ_s⁺, n x ps
+  const Eigen::MatrixXd g1 = cd::pseudo_inverse(st.gamma.topRows(ky - p), rtol);  // Γ_{s-1}⁺
   // The residual's U_f columns.
   const Eigen::MatrixXd xs = cd::multiply(g, f.L.block(ku + kw, 0, ky, ku));
   Eigen::MatrixXd res(n + p, ku);

@@ -439,6 +439,16 @@ Eigen::MatrixXd lstsq(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double
   return multiply(d.V.leftCols(rank), scale_rows(multiply(transposed(d.U.leftCols(rank)), b), inv));
 }
 
+/// Pseudo-inverse `V_r Σ_r⁻¹ U_rᵀ` of A with the rank rule of `lstsq`; cheaper than `lstsq(A, I)`, which
+/// would multiply by the identity (n (ps)² flops, 7 % of the B/D stage on 6 outputs with s = 15).
+template <class CompiledOnUse = void>
+Eigen::MatrixXd pseudo_inverse(const Eigen::MatrixXd& a, double rtol) {
+  const Svd d = svd(a, svd_u | svd_v);
+  const Eigen::Index rank = numerical_rank(d.values, rtol);
+  const Eigen::VectorXd inv = d.values.head(rank).cwiseInverse();
+  return multiply(d.V.leftCols(rank), scale_rows(transposed(d.U.leftCols(rank)), inv));
+}
+
 /// X with `X T = B` for a square lower-triangular T: by substitution when T is known to be nonsingular
 /// (`nonsingular`, e.g. a Cholesky factor whose pivots passed a threshold), otherwise the minimum-norm
 /// least-squares X of `Tᵀ Xᵀ = Bᵀ` with the rank threshold `rtol` (`lstsq`).
