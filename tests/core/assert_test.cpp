@@ -69,6 +69,30 @@ TEST(RequireFinite, NamesTheFirstNonFiniteEntryInRowMajorOrder) {
   EXPECT_EQ(finite_message(Eigen::MatrixXd(0, 0), "empty"), "");
 }
 
+// `all_finite` against the definition (every entry finite) on each kind of argument it distinguishes:
+// matrices, blocks (contiguous and strided), arrays, refs and an empty matrix take the vectorised sum,
+// an expression takes `allFinite`; an Inf or a NaN anywhere is found by both.
+TEST(AllFinite, AgreesWithTheDefinitionOnMatricesBlocksRefsAndExpressions) {
+  Eigen::MatrixXd a = Eigen::MatrixXd::Ones(5, 4);
+  const Eigen::ArrayXd v = Eigen::ArrayXd::Ones(3);
+  EXPECT_TRUE(ctrlkit::detail::all_finite(a));
+  EXPECT_TRUE(ctrlkit::detail::all_finite(a.block(1, 1, 2, 2)));
+  EXPECT_TRUE(ctrlkit::detail::all_finite(a * 2.0));
+  EXPECT_TRUE(ctrlkit::detail::all_finite(v));
+  EXPECT_TRUE(ctrlkit::detail::all_finite(Eigen::MatrixXd(0, 3)));
+  for (const double bad : {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN()}) {
+    a(3, 2) = bad;
+    const Eigen::Ref<const Eigen::MatrixXd> r = a;
+    EXPECT_FALSE(ctrlkit::detail::all_finite(a)) << bad;
+    EXPECT_FALSE(ctrlkit::detail::all_finite(a.col(2))) << bad;
+    EXPECT_FALSE(ctrlkit::detail::all_finite(a.row(3))) << bad;
+    EXPECT_FALSE(ctrlkit::detail::all_finite(r)) << bad;
+    EXPECT_FALSE(ctrlkit::detail::all_finite(a * 2.0)) << bad;
+    EXPECT_TRUE(ctrlkit::detail::all_finite(a.leftCols(2))) << bad;
+  }
+}
+
 TEST(Status, EveryStatusHasADistinctName) {
   using ctrlkit::Status;
   EXPECT_EQ(ctrlkit::to_string(Status::success), "success");

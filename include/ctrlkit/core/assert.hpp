@@ -53,12 +53,14 @@ template <class Matrix, class Func, class... What>
   throw ::ctrlkit::invalid_argument(concat(func, ": ", what..., ": expected finite entries"));
 }
 
-/// True when every entry of the Eigen matrix, array or expression `m` is finite. For doubles, the sum of
-/// `m - m` (zero for finite entries, NaN otherwise), a vectorised reduction: Eigen's `allFinite` tests entry
-/// by entry (25-35 us against 3 us on a 240 x 240 matrix). Like `allFinite`, meaningless under -ffast-math.
+/// True when every entry of the Eigen matrix, array or expression `m` is finite. For doubles in memory
+/// (matrices, blocks, maps, refs: what has `data()`), the sum of `m - m` (zero for finite entries, NaN
+/// otherwise), a vectorised reduction: Eigen's `allFinite` tests entry by entry (25-35 us against 3 us on a
+/// 240 x 240 matrix). An expression keeps `allFinite`, which evaluates each coefficient once. Like
+/// `allFinite`, meaningless under -ffast-math.
 template <class Matrix>
 bool all_finite(const Matrix& m) {
-  if constexpr (std::is_same_v<typename Matrix::Scalar, double>)
+  if constexpr (std::is_same_v<typename Matrix::Scalar, double> && requires { m.data(); })
     return (m.array() - m.array()).sum() == 0.0;
   else
     return m.allFinite();
